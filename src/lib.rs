@@ -41,7 +41,6 @@
 //! Citations read "Eq. 8" / "Eqs. 11-13" throughout.
 #![warn(missing_docs)]
 
-#[allow(missing_docs)] // steady, point, classify, sweep are documented by their owners
 pub mod analysis;
 pub mod export;
 #[allow(missing_docs)]

@@ -15,9 +15,13 @@ pub const MAX_PERIOD: usize = 32;
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
 #[serde(into = "String", try_from = "String")]
 pub enum Motion {
+    /// Period-n motion: the Poincaré section repeats after n mesh periods ("period-n").
     Periodic(u32),
+    /// Quasi-periodic motion: the section fills a closed curve, LLE ≈ 0.
     QuasiPeriodic,
+    /// Chaotic motion: the section is a scattered set, LLE > 0.
     Chaotic,
+    /// The state left every sane bound or became non-finite (no steady motion).
     Diverged,
 }
 

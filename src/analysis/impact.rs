@@ -1,4 +1,5 @@
-//! Impact regime of the mesh from the range of u (Kahraman & Singh's classification).
+//! Impact regime of the mesh from the range of u (Kahraman & Singh's classification): where u
+//! goes relative to the backlash dead zone |u| ≤ b of Eq. 9.
 
 use serde::{Deserialize, Serialize};
 

@@ -1,6 +1,6 @@
 //! Lyapunov exponents from the variational equations, renormalised once per period
 //! (Benettin et al. 1980; Wolf et al. 1985). The gear field is continuous and piecewise linear
-//! in the clearances, so its a.e. Jacobian gives the tangent flow.
+//! in the clearances (Eqs. 9-10), so the a.e. Jacobian of Eq. 8 gives the tangent flow.
 
 use nalgebra::DMatrix;
 

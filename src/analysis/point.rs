@@ -16,6 +16,7 @@ use super::Window;
 pub struct PointAnalysis {
     /// The run over the requested window (its series and section are what the user sees).
     pub run: SteadyRun,
+    /// The type of the steady motion (period-n, quasi-periodic, chaotic or diverged).
     pub motion: Motion,
     /// LLE per unit τ: exact, ln|μ_max|/(nT), for an orbit confirmed by shooting; otherwise
     /// the finite-window estimate (or the converged one, after [`converge_exponent`]).

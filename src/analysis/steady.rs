@@ -26,16 +26,20 @@ pub struct SteadyRun {
     pub final_state: State,
     /// States at τ = kT over the sampled window (the Poincaré section, all six coordinates).
     pub poincare: Vec<State>,
-    /// u and u' at every step of the sampled window (if recorded).
+    /// u, the dimensionless relative displacement along the line of action (Eq. 7), at every
+    /// step of the sampled window (empty unless [`Record::series`]).
     pub u: Vec<f64>,
+    /// u' = du/dτ at the same steps as `u`.
     pub du: Vec<f64>,
+    /// Smallest u over every step of the sampled window, recorded or not (+∞ when none ran).
     pub u_min: f64,
+    /// Largest u over every step of the sampled window (−∞ when none ran).
     pub u_max: f64,
     /// Growth of the tangent vector over the sampled periods (empty if not computed).
     pub exponent: ExponentSum,
     /// The state left every sane bound (or became non-finite).
     pub diverged: bool,
-    /// Mesh period T and step h, τ.
+    /// Mesh period T = 2π/Ω, τ.
     pub period: f64,
 }
 

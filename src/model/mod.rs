@@ -5,7 +5,6 @@ pub mod controls;
 pub mod limits;
 pub mod params;
 pub mod range;
-#[allow(missing_docs)] // owned elsewhere: fields of DimensionlessSystem and Scales
 pub mod system;
 pub mod units;
 

@@ -1,10 +1,10 @@
-//! The dimensionless system of Eq. (8): constants derived from the physical inputs, and its
+//! The dimensionless system of Eq. 8: constants derived from the physical inputs, and its
 //! right-hand side with the mesh period tabulated once.
 //!
 //! State `x = [ȳ_1, ȳ_2, u, ȳ_1', ȳ_2', u']`, primes are d/dτ, τ = ω_n t.
 //! Trigonometric functions come from `libm` (not the platform's maths library), so a trajectory is
 //! the same bit for bit natively and in wasm32, chaotic ones included.
-//! Solving Eq. (8) for the accelerations (its mass matrix has rows [1 0 0; 0 1 0; −1 1 1]):
+//! Solving Eq. 8 for the accelerations (its mass matrix has rows [1 0 0; 0 1 0; −1 1 1]):
 //!
 //! ```text
 //! ȳ_1'' = −F̄_b1 − 2ζ_11 ȳ_1' − 2ζ_13 u' − k_11 f̄_b1(ȳ_1) − k_13(τ) f̄_m(u)
@@ -24,67 +24,79 @@ pub const STATE_DIM: usize = 6;
 /// State `[ȳ_1, ȳ_2, u, ȳ_1', ȳ_2', u']`.
 pub type State = [f64; STATE_DIM];
 
-/// The constants of Eq. (8) at one operating point, derived from [`GearPairParams`].
+/// The constants of Eq. 8 at one operating point, derived from [`GearPairParams`].
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct DimensionlessSystem {
-    /// Ω = ω_m / ω_n.
+    /// Excitation frequency ratio Ω = ω_m / ω_n: mesh frequency over the natural frequency
+    /// (Eq. 8).
     pub omega: f64,
-    /// ζ_11 = c_b1 / (2 m_1 ω_n), ζ_22 = c_b2 / (2 m_2 ω_n).
+    /// Pinion bearing damping ratio ζ_11 = c_b1 / (2 m_1 ω_n) (Eq. 8).
     pub zeta11: f64,
+    /// Gear bearing damping ratio ζ_22 = c_b2 / (2 m_2 ω_n) (Eq. 8).
     pub zeta22: f64,
-    /// ζ_13 = c_m / (2 m_1 ω_n), ζ_23 = c_m / (2 m_2 ω_n), ζ_33 = c_m / (2 m_e ω_n).
+    /// Mesh damping on the pinion, ζ_13 = c_m / (2 m_1 ω_n) (Eq. 8).
     pub zeta13: f64,
+    /// Mesh damping on the gear, ζ_23 = c_m / (2 m_2 ω_n) (Eq. 8).
     pub zeta23: f64,
+    /// Mesh damping on the relative displacement, ζ_33 = c_m / (2 m_e ω_n) (Eq. 8).
     pub zeta33: f64,
-    /// k_11 = k_b1 / (m_1 ω_n²), k_22 = k_b2 / (m_2 ω_n²).
+    /// Pinion bearing stiffness k_11 = k_b1 / (m_1 ω_n²) (Eq. 8).
     pub k11: f64,
+    /// Gear bearing stiffness k_22 = k_b2 / (m_2 ω_n²) (Eq. 8).
     pub k22: f64,
-    /// Mean values of k_13 = k_m / (m_1 ω_n²), k_23 = k_m / (m_2 ω_n²), k_33 = k_m / (m_e ω_n²)
-    /// (k_33 mean is 1 by the choice of ω_n).
+    /// Mean of k_13 = k_m / (m_1 ω_n²), k_m at its mean k_0 (Eq. 8).
     pub k13_mean: f64,
+    /// Mean of k_23 = k_m / (m_2 ω_n²), k_m at its mean k_0 (Eq. 8).
     pub k23_mean: f64,
+    /// Mean of k_33 = k_m / (m_e ω_n²) (Eq. 8); 1 by the choice ω_n = sqrt(k_0 / m_e).
     pub k33_mean: f64,
-    /// Relative stiffness harmonics `[k_aj / k_0, k_bj / k_0]` (Eq. 20 at φ = jΩτ).
+    /// Relative TVMS harmonics `[k_aj / k_0, k_bj / k_0]`, j = 1, 2, … (Eq. 20 at φ = jΩτ).
     pub stiffness_harmonics: Vec<[f64; 2]>,
-    /// F̄_m = F_m / (m_e ω_n² b_c).
+    /// Mean mesh force F̄_m = F_m / (m_e ω_n² b_c) (Eq. 8).
     pub fm: f64,
-    /// F̄_b1 = F_b1 / (m_1 ω_n² b_c), F̄_b2 = F_b2 / (m_2 ω_n² b_c).
+    /// Pinion bearing preload F̄_b1 = F_b1 / (m_1 ω_n² b_c) (Eq. 8).
     pub fb1: f64,
+    /// Gear bearing preload F̄_b2 = F_b2 / (m_2 ω_n² b_c) (Eq. 8).
     pub fb2: f64,
-    /// F_e = e_a / b_c; F̄_eh = F_e Ω² sin(Ωτ + φ).
+    /// Error fluctuation F_e = e_a / b_c; the STE excitation is F̄_eh = F_e Ω² sin(Ωτ + φ)
+    /// (Eqs. 3 and 8).
     pub fe: f64,
-    /// STE phase φ, rad.
+    /// Initial phase φ of the STE, rad (Eq. 3).
     pub ste_phase_rad: f64,
-    /// b = b_n / b_c.
+    /// Gear backlash b = b_n / b_c, the half-width of the mesh dead zone (Eq. 9).
     pub backlash: f64,
-    /// b̄_i = b_i / b_c.
+    /// Bearing radial clearances b̄_i = b_i / b_c, i = 1, 2 (Eq. 10).
     pub bearing_clearance: [f64; 2],
-    /// Reference scales, for read-outs.
+    /// The dimensional scales behind these constants, for read-outs in physical units.
     pub scales: Scales,
 }
 
-/// Dimensional scales behind the dimensionless system.
+/// Dimensional scales behind the dimensionless system (Eqs. 6-7): multiply a dimensionless
+/// value by its scale to read it in SI units.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct Scales {
-    /// ω_n, rad/s.
+    /// Natural frequency of the gear pair ω_n = sqrt(k_0 / m_e), rad/s; τ = ω_n t (Eq. 7).
     pub natural_frequency_rad_s: f64,
-    /// m_e, kg.
+    /// Equivalent mass m_e = I_1 I_2 / (I_1 R_2² + I_2 R_1²), kg (Eq. 6).
     pub equivalent_mass_kg: f64,
-    /// c_m = 2 ζ_m sqrt(k_0 m_e), N s/m.
+    /// Mesh damping c_m = 2 ζ_m sqrt(k_0 m_e), N s/m (Eq. 6).
     pub mesh_damping_n_s_per_m: f64,
-    /// b_c, m.
+    /// Nominal dimension b_c, m: δ = u b_c, y_i = ȳ_i b_c (Eq. 7).
     pub nominal_dimension_m: f64,
-    /// F_m, N.
+    /// Mean force transmitted by the pair F_m = T_1 / R_1, N (Eq. 6).
     pub mean_mesh_force_n: f64,
-    /// Pinion speed, rpm.
+    /// Pinion speed at this Ω, rpm.
     pub pinion_rpm: f64,
-    /// Mesh frequency ω_m / 2π, Hz.
+    /// Meshing frequency ω_m / 2π = Ω ω_n / 2π, Hz.
     pub mesh_frequency_hz: f64,
 }
 
 /// A physical input that makes the dimensionless system meaningless.
 #[derive(Debug, Clone, PartialEq)]
-pub struct ModelError(pub String);
+pub struct ModelError(
+    /// What is wrong, naming the input (e.g. "module_m must be finite and > 0, got 0").
+    pub String,
+);
 
 impl std::fmt::Display for ModelError {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
@@ -115,7 +127,7 @@ fn non_negative(name: &str, value: f64) -> Result<f64, ModelError> {
 }
 
 impl DimensionlessSystem {
-    /// Derive every constant of Eq. (8) from the physical inputs at frequency ratio Ω.
+    /// Derive every constant of Eq. 8 from the physical inputs at frequency ratio Ω.
     pub fn derive(p: &GearPairParams, omega: f64) -> Result<Self, ModelError> {
         positive("omega (Ω)", omega)?;
         for (i, z) in p.teeth.iter().enumerate() {
@@ -236,7 +248,7 @@ impl DimensionlessSystem {
         -2.0 * (self.zeta11 + self.zeta22 + self.zeta13 + self.zeta23 + self.zeta33)
     }
 
-    /// The coefficients of Eq. (8) in the form [`eq8_field`] and [`eq8_tangent`] read them.
+    /// The coefficients of Eq. 8 in the form [`eq8_field`] and [`eq8_tangent`] read them.
     pub fn coefficients(&self) -> Eq8Coefficients<f64> {
         Eq8Coefficients {
             minus_fb1: -self.fb1,
@@ -257,7 +269,7 @@ impl DimensionlessSystem {
         }
     }
 
-    /// Right-hand side of Eq. (8) given the relative stiffness `s = k_m/k_0` and the STE
+    /// Right-hand side of Eq. 8 given the relative stiffness `s = k_m/k_0` and the STE
     /// excitation `feh` at the current time ([`eq8_field`]).
     #[inline(always)]
     pub fn field(&self, s: f64, feh: f64, x: &State) -> State {
@@ -272,7 +284,7 @@ impl DimensionlessSystem {
     }
 }
 
-/// The arithmetic Eq. (8) needs, lane by lane: `f64` for the scalar path, SIMD vectors of
+/// The arithmetic Eq. 8 needs, lane by lane: `f64` for the scalar path, SIMD vectors of
 /// `f64` for the lanes (`integrate::lanes`). Every implementation performs, in each lane,
 /// exactly the IEEE operation the `f64` one performs (no fused multiply-add), so a lane's
 /// result equals the scalar result bit for bit.
@@ -302,7 +314,7 @@ impl Arith for f64 {
     }
 }
 
-/// The constants of Eq. (8) as the field reads them, one value per lane (`T = f64` for one
+/// The constants of Eq. 8 as the field reads them, one value per lane (`T = f64` for one
 /// parameter point). Derived values (`minus_fb1`, `k_u`) are computed once by
 /// [`DimensionlessSystem::coefficients`]; negation and the sum are the same operations the
 /// field performed inline, so the results are unchanged.
@@ -314,17 +326,23 @@ pub struct Eq8Coefficients<T> {
     pub fb2: T,
     /// F̄_m.
     pub fm: T,
-    /// ζ_11, ζ_13, ζ_22, ζ_23, ζ_33.
+    /// ζ_11.
     pub zeta11: T,
+    /// ζ_13.
     pub zeta13: T,
+    /// ζ_22.
     pub zeta22: T,
+    /// ζ_23.
     pub zeta23: T,
+    /// ζ_33.
     pub zeta33: T,
-    /// k_11, k_22.
+    /// k_11.
     pub k11: T,
+    /// k_22.
     pub k22: T,
-    /// Means of k_13, k_23.
+    /// Mean of k_13.
     pub k13: T,
+    /// Mean of k_23.
     pub k23: T,
     /// k_33 + k_13 + k_23 (means): u'' gets −k_u s f̄_m(u) through ȳ_1'' − ȳ_2''.
     pub k_u: T,
@@ -334,7 +352,7 @@ pub struct Eq8Coefficients<T> {
     pub bearing_clearance: [T; 2],
 }
 
-/// Right-hand side of Eq. (8) (module docs) at relative stiffness `s = k_m/k_0` and STE
+/// Right-hand side of Eq. 8 (module docs) at relative stiffness `s = k_m/k_0` and STE
 /// excitation `feh`. The mesh-force terms of the three rows are gathered into one product
 /// `s f̄_m(u)` (u'' gets −(k_33 + k_13 + k_23) of it through ȳ_1'' − ȳ_2''), which shortens
 /// the dependency chain of the hot loop.
@@ -387,11 +405,12 @@ pub fn eq8_tangent<T: Arith>(
     ]
 }
 
-/// Eq. (8) ready to integrate: the constants plus the stiffness and STE excitation
+/// Eq. 8 ready to integrate: the constants plus the stiffness and STE excitation
 /// tabulated at the half-steps of a fixed-step grid of `steps_per_period` steps per mesh period
 /// (planned once per parameter set; the hot loop only indexes).
 #[derive(Debug, Clone)]
 pub struct GearSystem {
+    /// The constants of Eq. 8 the tables were built from.
     pub constants: DimensionlessSystem,
     steps_per_period: usize,
     /// h = T / N, τ.
