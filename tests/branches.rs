@@ -2,11 +2,11 @@
 //! thread independence, exact exponents, and bifurcation events at positions known
 //! independently (closed form, time integration, multipliers computed two ways).
 
-use nalgebra::{Matrix6, Vector3};
+use nalgebra::Matrix6;
 
 #[path = "support/linear.rs"]
 mod linear;
-use linear::LinearLimit;
+use linear::{closed_bearings, constant_stiffness, system_and_limit};
 
 use hcrg::analysis::classify::Motion;
 use hcrg::analysis::continuation::{run_continued, run_sequential, Branch, Family};
@@ -16,7 +16,6 @@ use hcrg::analysis::shooting::{multipliers, newton_orbit};
 use hcrg::analysis::steady::{run, Record};
 use hcrg::analysis::sweep::{family, plan_chunks, Direction, SweepParam};
 use hcrg::analysis::Window;
-use hcrg::gear::MeshStiffnessSeries;
 use hcrg::integrate::rk4;
 use hcrg::model::{Controls, GearPairParams, GearSystem, State, REST};
 
@@ -316,16 +315,7 @@ fn fold_position_agrees_with_time_integration() {
     let x0 = before.exit.state;
     let settle = |v: f64| {
         let sys = f.system_at(v).unwrap();
-        let r = run(
-            &sys,
-            x0,
-            600,
-            1,
-            Record {
-                series: false,
-                lyapunov: false,
-            },
-        );
+        let r = run(&sys, x0, 600, 1, Record::SECTION_ONLY);
         (r.final_state[2] - x0[2]).abs()
     };
     assert!(settle(fold.value + 3e-4) < 0.3, "stays above the fold");
@@ -338,20 +328,12 @@ fn fold_position_agrees_with_time_integration() {
 /// event and the monitor on the orbit at F_e* both find it.
 #[test]
 fn grazing_tooth_separation_at_the_closed_form_excitation() {
-    let mut p = paper();
-    p.stiffness = MeshStiffnessSeries::constant(p.stiffness.k0_n_per_m);
+    let p = constant_stiffness(paper());
     let omega = 0.7;
-    let base = Controls {
-        omega,
-        bearing1: 0.0,
-        bearing2: 0.0,
-        ..Controls::default()
-    };
-    let sys = GearSystem::from_controls(&p, &base, 256).unwrap();
-    let d = &sys.constants;
-    let lin = LinearLimit::of(d);
+    let base = closed_bearings(omega);
+    let (_, lin) = system_and_limit(&p, &base, 256);
     let static_u = lin.static_state()[2];
-    let amp_per_fe = lin.amplitude(omega, Vector3::new(0.0, 0.0, omega * omega))[2].norm();
+    let amp_per_fe = lin.error_response(omega, 1.0)[2].norm();
     let fe_star = static_u / amp_per_fe;
     assert!(fe_star > 0.1 && fe_star < 9.0, "F_e* = {fe_star}");
 
@@ -381,17 +363,7 @@ fn grazing_tooth_separation_at_the_closed_form_excitation() {
 
     // the monitor itself on the orbit at F_e*
     let sys = f.system_at(fe_star).unwrap();
-    let x = run(
-        &sys,
-        REST,
-        900,
-        1,
-        Record {
-            series: false,
-            lyapunov: false,
-        },
-    )
-    .final_state;
+    let x = run(&sys, REST, 900, 1, Record::SECTION_ONLY).final_state;
     let o = newton_orbit(&sys, &x, 1, 10).unwrap();
     let (_, ext) = hcrg::analysis::continuation::orbit_points(&sys, &o);
     let monitor = Boundary::ToothSeparation.monitor(&sys, &ext);

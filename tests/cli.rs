@@ -3,12 +3,9 @@
 use std::path::PathBuf;
 use std::process::{Command, Output};
 
-fn hcrg(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_hcrg"))
-        .args(args)
-        .output()
-        .expect("run hcrg")
-}
+#[path = "support/cli.rs"]
+mod cli;
+use cli::{data_lines, data_rows, hcrg, json, refusal, stdout, tmp, words};
 
 fn hcrg_threads(args: &[&str], threads: &str) -> Output {
     Command::new(env!("CARGO_BIN_EXE_hcrg"))
@@ -16,25 +13,6 @@ fn hcrg_threads(args: &[&str], threads: &str) -> Output {
         .env("RAYON_NUM_THREADS", threads)
         .output()
         .expect("run hcrg")
-}
-
-fn stdout(o: &Output) -> String {
-    assert!(
-        o.status.success(),
-        "hcrg failed: {}",
-        String::from_utf8_lossy(&o.stderr)
-    );
-    String::from_utf8(o.stdout.clone()).unwrap()
-}
-
-fn tmp(name: &str) -> PathBuf {
-    let dir = std::env::temp_dir().join(format!("hcrg-cli-{}", std::process::id()));
-    std::fs::create_dir_all(&dir).unwrap();
-    dir.join(name)
-}
-
-fn json(args: &[&str]) -> serde_json::Value {
-    serde_json::from_str(&stdout(&hcrg(args))).expect("one JSON object")
 }
 
 #[test]
@@ -182,8 +160,7 @@ fn simulate_spectrum_lyapunov() {
         "--csv",
         sim.to_str().unwrap(),
     ]));
-    let s = std::fs::read_to_string(&sim).unwrap();
-    let rows: Vec<&str> = s.lines().filter(|l| !l.starts_with('#')).collect();
+    let rows = data_rows(&sim);
     assert_eq!(rows[0], "tau,y1,y2,u,dy1,dy2,du");
     assert_eq!(rows.len(), 1 + 10 * 256);
     // the last row is the library's steady run's final state, at τ = 60 T
@@ -195,10 +172,7 @@ fn simulate_spectrum_lyapunov() {
             ..Controls::default()
         };
         let sys = GearSystem::from_controls(&GearPairParams::paper(), &c, 256).unwrap();
-        let nothing = Record {
-            series: false,
-            lyapunov: false,
-        };
+        let nothing = Record::SECTION_ONLY;
         let end = run(&sys, REST, 50, 10, nothing).final_state;
         let last: Vec<f64> = rows[rows.len() - 1]
             .split(',')
@@ -336,92 +310,50 @@ fn figures_writes_svg_and_png() {
 /// Bad input: exit code 2 and one line on stderr that names the flag.
 #[test]
 fn bad_input_is_one_line_and_exit_2() {
-    let cases: &[(&[&str], &str)] = &[
-        (&["classify", "--omega", "NaN"], "--omega"),
-        (&["classify", "--omega", "0"], "--omega"),
-        (&["classify", "--omega", "-1"], "--omega"),
-        (&["classify", "--bearing", "-1"], "--bearing"),
-        (&["classify", "--bearing1", "-0.5"], "--bearing1"),
-        (&["classify", "--b", "-2"], "--b"),
-        (&["classify", "--zeta", "-0.1"], "--zeta"),
-        (&["classify", "--fe", "inf"], "--fe"),
-        (&["classify", "--steps", "3"], "--steps"),
-        (&["classify", "--mass1-kg", "0"], "--mass1-kg"),
-        (&["classify", "--omega", "abc"], "--omega"),
-        (
-            &[
-                "bifurcation",
-                "--param",
-                "omega",
-                "--from",
-                "1",
-                "--to",
-                "2",
-                "--points",
-                "0",
-                "--csv",
-                "/tmp/x.csv",
-            ],
-            "--points",
-        ),
-        (
-            &[
-                "bifurcation",
-                "--param",
-                "omega",
-                "--from",
-                "2",
-                "--to",
-                "1",
-                "--points",
-                "5",
-                "--csv",
-                "/tmp/x.csv",
-            ],
-            "--from",
-        ),
-        (
-            &[
-                "bifurcation",
-                "--param",
-                "gamma",
-                "--from",
-                "1",
-                "--to",
-                "2",
-                "--points",
-                "5",
-                "--csv",
-                "/tmp/x.csv",
-            ],
+    // Each case's flag is its second word, and the one line names it.
+    for case in [
+        "classify --omega NaN",
+        "classify --omega 0",
+        "classify --omega -1",
+        "classify --bearing -1",
+        "classify --bearing1 -0.5",
+        "classify --b -2",
+        "classify --zeta -0.1",
+        "classify --fe inf",
+        "classify --steps 3",
+        "classify --mass1-kg 0",
+        "classify --omega abc",
+        "tvms --module-mm nan",
+    ] {
+        let args = words(case);
+        let err = fails(&args);
+        assert!(err.contains(args[1]), "{args:?}: {err}");
+    }
+    // A tooth count is named by its symbol.
+    let err = fails(&["tvms", "--teeth1", "6"]);
+    assert!(err.contains("z1"), "{err}");
+    // bifurcation --param P --from A --to B --points N --csv /tmp/x.csv
+    for ([param, from, to, points], flag) in [
+        (["omega", "1", "2", "0"], "--points"),
+        (["omega", "2", "1", "5"], "--from"),
+        (["gamma", "1", "2", "5"], "--param"),
+        (["b", "-1", "2", "5"], "--from"),
+    ] {
+        let args = [
+            "bifurcation",
             "--param",
-        ),
-        (
-            &[
-                "bifurcation",
-                "--param",
-                "b",
-                "--from",
-                "-1",
-                "--to",
-                "2",
-                "--points",
-                "5",
-                "--csv",
-                "/tmp/x.csv",
-            ],
+            param,
             "--from",
-        ),
-        (&["tvms", "--teeth1", "6"], "z1"),
-        (&["tvms", "--module-mm", "nan"], "--module-mm"),
-    ];
-    for (args, flag) in cases {
-        let o = hcrg(args);
-        assert_eq!(o.status.code(), Some(2), "{args:?}");
-        let err = String::from_utf8_lossy(&o.stderr);
-        assert_eq!(err.trim_end().lines().count(), 1, "{args:?}: {err}");
+            from,
+            "--to",
+            to,
+            "--points",
+            points,
+            "--csv",
+            "/tmp/x.csv",
+        ];
+        let err = fails(&args);
         assert!(err.contains(flag), "{args:?}: {err}");
-        assert!(!err.contains("panicked"), "{args:?}: {err}");
     }
 }
 
@@ -460,16 +392,9 @@ fn help_documents_flags_with_symbols_and_units() {
 /// its sweeps equal the page's exactly: classify's F̄_m equals the library's.
 #[test]
 fn cli_defaults_are_the_library_parameters_exactly() {
-    let v = json(&[
-        "classify",
-        "--omega",
-        "1.3",
-        "--json",
-        "--periods",
-        "8",
-        "--transient",
-        "10",
-    ]);
+    let v = json(&words(
+        "classify --omega 1.3 --json --periods 8 --transient 10",
+    ));
     let lib = hcrg::model::DimensionlessSystem::derive(&hcrg::model::GearPairParams::paper(), 1.3)
         .unwrap();
     assert_eq!(v["fm_bar"].as_f64().unwrap().to_bits(), lib.fm.to_bits());
@@ -534,11 +459,7 @@ fn divergence_is_reported_not_nan() {
 }
 
 fn fails(args: &[&str]) -> String {
-    let o = hcrg(args);
-    assert_eq!(o.status.code(), Some(2), "{args:?}");
-    let err = String::from_utf8_lossy(&o.stderr).to_string();
-    assert_eq!(err.trim_end().lines().count(), 1, "{args:?}: {err}");
-    err
+    refusal(&hcrg(args), &format!("{args:?}"))
 }
 
 /// A sweep needs one output, any of --csv, --summary, --svg; none names all three.
@@ -609,18 +530,9 @@ fn classify_json_is_the_pages_summary() {
     use hcrg::analysis::point::{analyse_observed, converge_exponent};
     use hcrg::analysis::Window;
     use hcrg::model::{Controls, GearPairParams, GearSystem, REST};
-    let v = json(&[
-        "classify",
-        "--omega",
-        "1.3",
-        "--json",
-        "--periods",
-        "12",
-        "--transient",
-        "40",
-        "--steps",
-        "64",
-    ]);
+    let v = json(&words(
+        "classify --omega 1.3 --json --periods 12 --transient 40 --steps 64",
+    ));
     let window = Window {
         transient_periods: 40,
         sampled_periods: 12,
@@ -771,7 +683,7 @@ fn bifurcation_events_name_both_folds_and_the_coexistence() {
         ev.to_str().unwrap(),
     ]));
     let text = std::fs::read_to_string(&ev).unwrap();
-    let rows: Vec<&str> = text.lines().filter(|l| !l.starts_with('#')).collect();
+    let rows = data_lines(&text);
     assert_eq!(rows[0], "direction,kind,value,detail");
     let kinds = [
         "fold",

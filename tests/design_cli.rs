@@ -2,51 +2,17 @@
 //! issue's field names at top level, equal to the library's accumulator over the same window),
 //! the sweep summary's `dynamic_factor` column, and the operating point in an engineer's terms.
 
-use std::path::PathBuf;
-use std::process::{Command, Output};
-
 use hcrg::analysis::engineering::DesignAccumulator;
 use hcrg::integrate::rk4;
 use hcrg::model::{Controls, GearPairParams, GearSystem, REST};
 
-fn hcrg(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_hcrg"))
-        .args(args)
-        .output()
-        .expect("run hcrg")
-}
+#[path = "support/cli.rs"]
+mod cli;
+use cli::{hcrg, json, refusal, stdout, tmp};
 
-fn stdout(o: &Output) -> String {
-    assert!(
-        o.status.success(),
-        "hcrg failed: {}",
-        String::from_utf8_lossy(&o.stderr)
-    );
-    String::from_utf8(o.stdout.clone()).unwrap()
-}
-
-fn json(args: &[&str]) -> serde_json::Value {
-    serde_json::from_str(&stdout(&hcrg(args))).expect("one JSON object")
-}
-
-fn tmp(name: &str) -> PathBuf {
-    let dir = std::env::temp_dir().join(format!("hcrg-design-{}", std::process::id()));
-    std::fs::create_dir_all(&dir).unwrap();
-    dir.join(name)
-}
-
-/// The issue's field names, exactly.
-const ISSUE_FIELDS: [&str; 9] = [
-    "dynamic_factor",
-    "mesh_force_min_ratio",
-    "mesh_force_rms_ratio",
-    "dte_pp_um",
-    "dte_rms_um",
-    "separations_per_period",
-    "back_flank_contacts_per_period",
-    "bearing1_force_max_n",
-    "bearing2_force_max_n",
-];
+#[path = "support/design.rs"]
+mod design;
+use design::ISSUE_FIELDS;
 
 /// The design quantities of `transient` + `sampled` periods from rest, by a plain RK4 loop and
 /// the accumulator's own step-index API (not the CLI's analysis path or its observer hook).
@@ -172,14 +138,7 @@ fn the_sweep_summary_has_a_dynamic_factor_column_equal_to_the_point_value() {
 
 /// A failed run: exit code 2 and one line on stderr that names `flag`.
 fn refused(args: &[&str], flag: &str) {
-    let o = hcrg(args);
-    let err = String::from_utf8_lossy(&o.stderr);
-    assert_eq!(o.status.code(), Some(2), "{args:?}: {err}");
-    assert_eq!(
-        err.trim_end().lines().count(),
-        1,
-        "{args:?}: one line, got {err}"
-    );
+    let err = refusal(&hcrg(args), &format!("{args:?}"));
     assert!(err.contains(flag), "{args:?}: {err} should name {flag}");
 }
 
@@ -297,8 +256,9 @@ fn units_physical_names_the_units_and_converts_simulate_and_spectrum_csvs() {
     // Independent scales: b_c and ω_n = sqrt(k_0 / m_e) of the paper's pair.
     let bc = p.nominal_dimension_m;
     let wn = (p.stiffness.k0_n_per_m / p.equivalent_mass_kg()).sqrt();
-    let run = |cmd: &str, units: &str| {
-        stdout(&hcrg(&[
+    // One short window for every run; `units` adds `--units`.
+    let args = |cmd: &'static str, units: Option<&'static str>| {
+        let mut a = vec![
             cmd,
             "--omega",
             "1.2",
@@ -308,10 +268,11 @@ fn units_physical_names_the_units_and_converts_simulate_and_spectrum_csvs() {
             "8",
             "--steps",
             "64",
-            "--units",
-            units,
-        ]))
+        ];
+        a.extend(units.map(|u| ["--units", u]).into_iter().flatten());
+        a
     };
+    let run = |cmd, units| stdout(&hcrg(&args(cmd, Some(units))));
     let close = |a: f64, b: f64| (a - b).abs() <= 1e-12 * a.abs().max(b.abs()).max(1e-300);
 
     let (dh, dr) = table(&run("simulate", "dimensionless"));
@@ -371,17 +332,7 @@ fn units_physical_names_the_units_and_converts_simulate_and_spectrum_csvs() {
         assert!(close(q[2], d[2] * bc * 1e6), "{} vs {}", q[2], d[2]);
     }
     // The paper's own units stay the default: no units line, the old columns.
-    let plain = stdout(&hcrg(&[
-        "spectrum",
-        "--omega",
-        "1.2",
-        "--transient",
-        "20",
-        "--periods",
-        "8",
-        "--steps",
-        "64",
-    ]));
+    let plain = stdout(&hcrg(&args("spectrum", None)));
     assert!(!plain.contains("# units"));
     assert_eq!(
         table(&plain).0,

@@ -13,6 +13,10 @@ use nalgebra::{Complex, Vector3};
 mod linear;
 use linear::LinearLimit;
 
+#[path = "support/design.rs"]
+mod design;
+use design::ISSUE_FIELDS;
+
 /// The paper's pair with a constant mesh stiffness k_m = k_0 (every harmonic zero).
 fn constant_stiffness_pair() -> GearPairParams {
     let mut p = GearPairParams::paper();
@@ -306,19 +310,7 @@ fn the_summary_crosses_the_wire_with_the_issue_field_names() {
     acc.sample(0, &[0.0, 0.0, 6.0, 0.0, 0.0, 0.0]);
     let d = acc.finish();
     let v = serde_json::to_value(&d).unwrap();
-    for key in [
-        "dynamic_factor",
-        "mesh_force_min_ratio",
-        "mesh_force_rms_ratio",
-        "dte_pp_um",
-        "dte_rms_um",
-        "separations_per_period",
-        "back_flank_contacts_per_period",
-        "bearing1_force_max_n",
-        "bearing2_force_max_n",
-        "f_d_min_n",
-        "f_d_max_n",
-    ] {
+    for key in ISSUE_FIELDS.into_iter().chain(["f_d_min_n", "f_d_max_n"]) {
         assert!(v.get(key).is_some(), "missing {key}");
     }
     assert_eq!(v["window_state"], "settled");

@@ -10,30 +10,16 @@ use hcrg::analysis::Window;
 use hcrg::map_csv::{self, MapSettings, MergeError};
 use hcrg::model::{Controls, GearPairParams, GearSystem, REST};
 
+#[path = "support/small_map.rs"]
+mod small_map;
+use small_map::spec;
+
 fn short_window() -> Window {
     Window {
         transient_periods: 40,
         sampled_periods: 12,
         steps_per_period: 64,
         waveform_periods: 0,
-    }
-}
-
-fn spec(direction: Direction) -> MapSpec {
-    MapSpec {
-        x: Axis {
-            param: SweepParam::Omega,
-            from: 0.6,
-            to: 2.1,
-            count: 6,
-        },
-        y: Axis {
-            param: SweepParam::B,
-            from: 0.5,
-            to: 4.0,
-            count: 4,
-        },
-        direction,
     }
 }
 

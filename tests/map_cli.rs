@@ -5,11 +5,17 @@
 use std::path::{Path, PathBuf};
 use std::process::{Command, Output};
 
-use hcrg::analysis::map::{self, Axis, MapSpec, Shard};
-use hcrg::analysis::sweep::{Direction, SweepParam};
+use hcrg::analysis::map::{self, Shard};
+use hcrg::analysis::sweep::Direction;
 use hcrg::analysis::Window;
 use hcrg::map_csv::{self, MapSettings};
 use hcrg::model::{Controls, GearPairParams};
+
+#[path = "support/cli.rs"]
+mod cli;
+use cli::{data_lines, hcrg, refusal};
+#[path = "support/small_map.rs"]
+mod small_map;
 
 const HCRG: &str = env!("CARGO_BIN_EXE_hcrg");
 
@@ -39,10 +45,6 @@ const MAP: &[&str] = &[
     "--steps",
     "64",
 ];
-
-fn hcrg(args: &[&str]) -> Output {
-    Command::new(HCRG).args(args).output().expect("run hcrg")
-}
 
 fn dir(name: &str) -> PathBuf {
     let d = std::env::temp_dir().join(format!("hcrg-map-cli-{}-{name}", std::process::id()));
@@ -81,9 +83,7 @@ fn whole(d: &Path) -> String {
 
 /// Exit code 2 and one stderr line containing `needle` (the flag).
 fn refused(o: &Output, needle: &str) {
-    let err = String::from_utf8_lossy(&o.stderr);
-    assert_eq!(o.status.code(), Some(2), "stderr: {err}");
-    assert_eq!(err.trim_end().lines().count(), 1, "one line: {err}");
+    let err = refusal(o, needle);
     assert!(err.contains(needle), "{needle:?} not in {err:?}");
 }
 
@@ -94,21 +94,7 @@ fn the_cli_map_is_the_library_map_at_the_same_settings() {
     let s = MapSettings {
         params: GearPairParams::default(),
         base: Controls::default(),
-        spec: MapSpec {
-            x: Axis {
-                param: SweepParam::Omega,
-                from: 0.6,
-                to: 2.1,
-                count: 6,
-            },
-            y: Axis {
-                param: SweepParam::B,
-                from: 0.5,
-                to: 4.0,
-                count: 4,
-            },
-            direction: Direction::Up,
-        },
+        spec: small_map::spec(Direction::Up),
         window: Window {
             transient_periods: 40,
             sampled_periods: 12,
@@ -117,16 +103,13 @@ fn the_cli_map_is_the_library_map_at_the_same_settings() {
         },
     };
     let rows = map::solve(&s.params, &s.base, &s.spec, &s.window, Shard::WHOLE, |_| {}).unwrap();
-    let data = |t: &str| {
-        t.lines()
-            .filter(|l| !l.starts_with('#'))
-            .map(str::to_string)
-            .collect::<Vec<_>>()
-    };
-    assert_eq!(data(&text), data(&map_csv::write(&s, Shard::WHOLE, &rows)));
+    assert_eq!(
+        data_lines(&text),
+        data_lines(&map_csv::write(&s, Shard::WHOLE, &rows))
+    );
     assert_eq!(text, map_csv::write(&s, Shard::WHOLE, &rows));
-    assert_eq!(data(&text)[0], map_csv::HEADER);
-    assert_eq!(data(&text).len(), 1 + 24);
+    assert_eq!(data_lines(&text)[0], map_csv::HEADER);
+    assert_eq!(data_lines(&text).len(), 1 + 24);
     assert!(text.starts_with(map_csv::MAGIC));
     // stdout when no file is given
     let o = run(&with(&[]));

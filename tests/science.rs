@@ -2,18 +2,17 @@
 //! linear response, a second integrator, Lorenz's exponent, an exact invariant of the
 //! Lyapunov spectrum, and the paper's Sect. 3 findings.
 
-use nalgebra::{Complex, Vector3};
+use nalgebra::Complex;
 
 #[path = "support/linear.rs"]
 mod linear;
-use linear::LinearLimit;
+use linear::{closed_bearings, constant_stiffness, system_and_limit};
 
 use hcrg::analysis::classify::Motion;
 use hcrg::analysis::lyapunov;
 use hcrg::analysis::point::analyse;
 use hcrg::analysis::steady::{run, run_adaptive, Record};
 use hcrg::analysis::Window;
-use hcrg::gear::MeshStiffnessSeries;
 use hcrg::integrate::dopri::Tolerances;
 use hcrg::integrate::{rk4, Linearised, VectorField};
 use hcrg::model::{Controls, DimensionlessSystem, GearPairParams, GearSystem, REST};
@@ -82,34 +81,19 @@ fn derived_constants_match_hand_values() {
 #[test]
 fn linear_limit_matches_closed_form() {
     for omega in [0.45, 1.0, 1.7] {
-        let mut p = GearPairParams::paper();
-        p.stiffness = MeshStiffnessSeries::constant(p.stiffness.k0_n_per_m);
+        let mut p = constant_stiffness(GearPairParams::paper());
         p.bearing_preload_n = [150.0, -80.0];
         let c = Controls {
-            omega,
             b: 0.0,
-            bearing1: 0.0,
-            bearing2: 0.0,
-            ..Controls::default()
+            ..closed_bearings(omega)
         };
-        let sys = GearSystem::from_controls(&p, &c, 1024).unwrap();
-        let d = &sys.constants;
-        let lin = LinearLimit::of(d);
+        let (sys, lin) = system_and_limit(&p, &c, 1024);
         let xs = lin.static_state();
-        let amp = lin.amplitude(omega, Vector3::new(0.0, 0.0, d.fe * omega * omega));
+        let amp = lin.error_response(omega, sys.constants.fe);
         // at τ = kT: sin-forcing response is Im(X e^{iΩτ}) = Im(X), velocity Im(iΩX)
         let want_x = xs + amp.map(|z| z.im);
         let want_v = amp.map(|z| (Complex::new(0.0, omega) * z).im);
-        let r = run(
-            &sys,
-            REST,
-            900,
-            3,
-            Record {
-                series: false,
-                lyapunov: false,
-            },
-        );
+        let r = run(&sys, REST, 900, 3, Record::SECTION_ONLY);
         let got = r.poincare.last().unwrap();
         for i in 0..3 {
             let scale = want_x.amax();
@@ -134,10 +118,7 @@ fn linear_limit_matches_closed_form() {
 fn rk4_and_dormand_prince_agree_on_poincare_points() {
     for omega in [0.5, 1.4, 1.6, 2.6] {
         let sys = GearSystem::from_controls(&GearPairParams::paper(), &at(omega), 512).unwrap();
-        let rec = Record {
-            series: false,
-            lyapunov: false,
-        };
+        let rec = Record::SECTION_ONLY;
         let a = run(&sys, REST, 40, 5, rec);
         let tol = Tolerances {
             relative: 1e-11,

@@ -18,7 +18,7 @@ use proptest::prelude::*;
 
 #[path = "support/panel.rs"]
 mod panel;
-use panel::fake_answer;
+use panel::{fake_answer, pick_response_preset};
 
 // ---------------------------------------------------------------- URL state
 
@@ -364,6 +364,22 @@ fn fake(panel: &SweepPanel, s: &Send) -> ChunkAnswer {
     fake_answer(&panel.run().unwrap().plans()[s.index])
 }
 
+/// Deal to one worker and answer each chunk with [`fake`] (held by none) at `now` until none
+/// is left.
+fn answer_all_with_fakes(panel: &mut SweepPanel, now: f64) {
+    while let Some(s) = panel.deal(&[0]).pop() {
+        let columns = fake(panel, &s);
+        panel.update(
+            Msg::Chunk {
+                id: s.id,
+                held: None,
+                answer: columns,
+            },
+            now,
+        );
+    }
+}
+
 #[test]
 fn zoom_sweeps_over_the_first_runs_fixed_values_and_back_restores() {
     let mut panel = SweepPanel::default();
@@ -411,17 +427,7 @@ fn zoom_sweeps_over_the_first_runs_fixed_values_and_back_restores() {
     );
     assert_eq!(panel.run().unwrap().columns_done, 0);
     // Finish the zoomed sweep, zoom again, go back twice.
-    while let Some(s) = panel.deal(&[0]).pop() {
-        let columns = fake(&panel, &s);
-        panel.update(
-            Msg::Chunk {
-                id: s.id,
-                held: None,
-                answer: columns,
-            },
-            80.0,
-        );
-    }
+    answer_all_with_fakes(&mut panel, 80.0);
     assert_eq!(panel.phase(), Phase::Done);
     panel.update(
         Msg::Zoom {
@@ -481,17 +487,7 @@ fn a_pick_sets_the_live_panel_to_the_nearest_column_over_the_sweeps_fixed_values
         panel.update(Msg::Pick { value: 0.6 }, 1.0).is_empty(),
         "no column yet"
     );
-    while let Some(s) = panel.deal(&[0]).pop() {
-        let columns = fake(&panel, &s);
-        panel.update(
-            Msg::Chunk {
-                id: s.id,
-                held: None,
-                answer: columns,
-            },
-            2.0,
-        );
-    }
+    answer_all_with_fakes(&mut panel, 2.0);
     // Grid 0.5, 0.6, 0.7, 0.8: 0.64 is nearest 0.6.
     let fx = panel.update(Msg::Pick { value: 0.64 }, 3.0);
     let expected = Controls {
@@ -653,23 +649,13 @@ fn a_response_preset_leaves_the_sweep_and_names_the_files() {
     // running under its own caption (tests/ui_faults.rs has the whole case).
     let mut p = SweepPanel::default();
     assert_eq!(p.file_stem(), "hcrg");
-    let fx = p.update(
-        Msg::ResponsePreset {
-            preset: "fig8a".into(),
-        },
-        0.5,
-    );
+    let fx = pick_response_preset(&mut p, "fig8a", 0.5);
     assert_eq!(fx, [Effect::WriteHash]);
     assert_eq!((p.phase(), p.preset()), (Phase::Idle, Some("fig8a")));
     assert_eq!(p.file_stem(), "hcrg-fig8a");
     p.update(run_msg(spec(20, vec![Direction::Up]), base()), 0.0);
     assert_eq!(p.file_stem(), "hcrg-omega-sweep");
-    let fx = p.update(
-        Msg::ResponsePreset {
-            preset: "fig8a".into(),
-        },
-        1.0,
-    );
+    let fx = pick_response_preset(&mut p, "fig8a", 1.0);
     assert_eq!(fx, [Effect::WriteHash]);
     assert_eq!((p.phase(), p.preset()), (Phase::Running, None));
     assert_eq!(

@@ -3,7 +3,7 @@
 //! shuffled order, gives bit for bit the columns of `sweep::run_continuation`, the events of
 //! `events::detect` over `continuation::run_continued`'s branches, and their coexistence range.
 
-use hcrg::analysis::continuation::{run_continued, run_sequential};
+use hcrg::analysis::continuation::{run_continued, run_sequential, Family};
 use hcrg::analysis::events::{coexistence, detect, to_csv, Event, EventKind};
 use hcrg::analysis::live::LiveSolver;
 use hcrg::analysis::sweep::{family, run_continuation, Direction, SweepParam, SweepSpec};
@@ -86,14 +86,20 @@ fn drive(spec: SweepSpec, workers: usize, seed: u64) -> (SweepPanel, usize, usiz
     (panel, chunks, event_requests)
 }
 
+/// The sweep family of `params` at the default controls, `param` swept on the test window's
+/// grid.
+fn paper_family(params: &GearPairParams, param: SweepParam) -> impl Family + '_ {
+    family(
+        params,
+        Controls::default(),
+        param,
+        window().steps_per_period,
+    )
+}
+
 fn native_events(spec: &SweepSpec) -> (Vec<Event>, Vec<[f64; 2]>) {
     let params = GearPairParams::paper();
-    let f = family(
-        &params,
-        Controls::default(),
-        spec.param,
-        window().steps_per_period,
-    );
+    let f = paper_family(&params, spec.param);
     let branches = run_continued(&f, &spec.plan(), &window(), |_| {}).unwrap();
     let mut events = Vec::new();
     for b in &branches {
@@ -163,12 +169,7 @@ fn reset_sweeps_accept_every_chunk_and_equal_the_sequential_run() {
         ..spec(true)
     };
     let params = GearPairParams::paper();
-    let f = family(
-        &params,
-        Controls::default(),
-        spec.param,
-        window().steps_per_period,
-    );
+    let f = paper_family(&params, spec.param);
     let seq = run_sequential(&f, &spec.plan(), &window()).unwrap();
     let (panel, chunks, _) = drive(spec.clone(), 3, 99);
     let run = panel.run().unwrap();

@@ -17,7 +17,7 @@ use proptest::prelude::*;
 
 #[path = "support/panel.rs"]
 mod panel;
-use panel::answer_sent;
+use panel::{answer_sent, pick_response_preset};
 
 /// The longest run of ASCII digits in a text.
 fn longest_digit_run(s: &str) -> usize {
@@ -303,12 +303,7 @@ fn a_response_preset_during_a_sweep_keeps_the_sweep_and_its_caption() {
     panel.update(run(omega_sweep(1.0, 1.3, 600), Some("fig5")), 0.0);
     let first = panel.deal(&[0, 1]);
     assert_eq!(panel.phase(), Phase::Running);
-    let fx = panel.update(
-        Msg::ResponsePreset {
-            preset: "fig6a".into(),
-        },
-        1.0,
-    );
+    let fx = pick_response_preset(&mut panel, "fig6a", 1.0);
     // Only the live panel changes (its controls go to the URL); the sweep runs on under its
     // own caption, so no half diagram ever sits under another figure's caption.
     assert_eq!(fx, [Effect::WriteHash]);
@@ -327,12 +322,7 @@ fn a_response_preset_during_a_sweep_keeps_the_sweep_and_its_caption() {
     assert_eq!(panel.preset(), Some("fig5"));
     // With no sweep on the diagram a response preset is the page's figure.
     let mut idle = SweepPanel::default();
-    let fx = idle.update(
-        Msg::ResponsePreset {
-            preset: "fig6a".into(),
-        },
-        0.0,
-    );
+    let fx = pick_response_preset(&mut idle, "fig6a", 0.0);
     assert_eq!(fx, [Effect::WriteHash]);
     assert_eq!(idle.preset(), Some("fig6a"));
 }

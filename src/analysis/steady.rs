@@ -19,6 +19,14 @@ pub struct Record {
     pub lyapunov: bool,
 }
 
+impl Record {
+    /// The Poincaré section and the range of u only: no series, no exponent.
+    pub const SECTION_ONLY: Record = Record {
+        series: false,
+        lyapunov: false,
+    };
+}
+
 /// The result of one steady-state run.
 #[derive(Debug, Clone, PartialEq)]
 pub struct SteadyRun {

@@ -3,18 +3,11 @@
 // (first solve from rest with the page's window 300 + 100 periods, 256 steps), to the printed
 // precision. Prints "e2e: N passed, M failed".
 // Usage: node design.mjs [dist-dir] [hcrg-cli]
-import fs from 'node:fs';
 import path from 'node:path';
-import { fileURLToPath } from 'node:url';
 import { execFileSync } from 'node:child_process';
-import { waitUpdate, waitOmega, tally, openPage } from './lib.mjs';
+import { waitUpdate, waitOmega, tally, openPage, testPaths } from './lib.mjs';
 
-const here = path.dirname(fileURLToPath(import.meta.url));
-const root = path.join(here, '..', '..');
-const dist = process.argv[2] || path.join(root, 'dist');
-const cli = process.argv[3] || path.join(root, 'target', 'release', 'hcrg');
-const shots = path.join(here, 'screenshots');
-fs.mkdirSync(shots, { recursive: true });
+const { dist, cli, shots } = testPaths();
 
 const { check, finish } = tally();
 const { server, browser, page, errors } = await openPage(dist);

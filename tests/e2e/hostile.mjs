@@ -13,7 +13,7 @@ import { tally, openPage, drawnFraction, LIVE_CHARTS, waitUpdate, updates, testP
 const { dist, shots } = testPaths();
 const SEED = Number(process.env.HOSTILE_SEED || 13);
 const COUNT = Number(process.env.HOSTILE_COUNT || 200);
-const { check, finish } = tally();
+const { check, crashed, finish } = tally();
 
 const rnd = prng(SEED);
 const pick = (a) => a[Math.floor(rnd() * a.length)];
@@ -110,7 +110,7 @@ function makeCase(i) {
   return { hash: parts.join('&'), bad: bad === true ? true : bad === null ? null : false, defaults: [...defaults], kind: 'mixed' };
 }
 
-const { server, browser, page, errors } = await openPage(dist);
+const { server, page, errors, close } = await openPage(dist);
 const failures = { settle: [], drawn: [], notice: [], defaults: [], errors: [], injected: [] };
 const short = (h) => (h.length > 90 ? `${h.slice(0, 90)}…(${h.length})` : h);
 const controlsOf = (hash) => Object.fromEntries(hash.replace(/^#/, '').split('&').map((p) => p.split('=')).filter(([k]) => k in CONTROLS));
@@ -175,9 +175,8 @@ try {
   check('zero console errors', errors.length === 0 && failures.errors.length === 0, detail(failures.errors));
   if (Object.values(failures).some((l) => l.length)) console.log(`reproduce: HOSTILE_SEED=${SEED} HOSTILE_COUNT=${COUNT} node tests/e2e/hostile.mjs dist`);
 } catch (err) {
-  check('no exception in the test', false, err.stack || String(err));
+  crashed(err);
 } finally {
-  await browser.close();
-  await server.close();
+  await close();
 }
 finish();

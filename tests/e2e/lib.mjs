@@ -110,14 +110,19 @@ export async function inkFraction(page, sel) {
   }, sel);
 }
 
-// A tally of named checks: `check(name, ok, detail)` prints "ok"/"FAIL" lines; `finish()`
-// prints the closing "e2e: N passed, M failed" line (read by scripts/test-all.sh) and exits.
+// A tally of named checks: `check(name, ok, detail)` prints "ok"/"FAIL" lines; `crashed(err)`
+// is the failed check of an exception that ended the test early; `finish()` prints the
+// closing "e2e: N passed, M failed" line (read by scripts/test-all.sh) and exits.
 export function tally() {
   let passed = 0;
   let failed = 0;
+  const check = (name, ok, detail = '') => {
+    if (ok) { passed += 1; console.log(`ok   ${name}${detail ? `  (${detail})` : ''}`); } else { failed += 1; console.log(`FAIL ${name} ${detail}`); }
+  };
   return {
-    check(name, ok, detail = '') {
-      if (ok) { passed += 1; console.log(`ok   ${name}${detail ? `  (${detail})` : ''}`); } else { failed += 1; console.log(`FAIL ${name} ${detail}`); }
+    check,
+    crashed(err) {
+      check('no exception in the test', false, err.stack || String(err));
     },
     finish() {
       console.log(`e2e: ${passed} passed, ${failed} failed`);
@@ -128,13 +133,16 @@ export function tally() {
 
 const HERE = path.dirname(fileURLToPath(import.meta.url));
 
-/** A page test's folders: `dist` from the command line (else the repository's dist/),
- * `shots` the screenshots folder (created), `here` this folder. */
+/** A page test's folders: `dist` from the command line (else the repository's dist/), `cli`
+ * the hcrg binary (second argument, else target/release/hcrg), `shots` the screenshots
+ * folder (created), `here` this folder, `root` the repository. */
 export function testPaths() {
-  const dist = process.argv[2] || path.join(HERE, '..', '..', 'dist');
+  const root = path.join(HERE, '..', '..');
+  const dist = process.argv[2] || path.join(root, 'dist');
+  const cli = process.argv[3] || path.join(root, 'target', 'release', 'hcrg');
   const shots = path.join(HERE, 'screenshots');
   fs.mkdirSync(shots, { recursive: true });
-  return { here: HERE, dist, shots };
+  return { here: HERE, root, dist, cli, shots };
 }
 
 /** mulberry32: a small seeded PRNG; `prng(seed)()` is uniform in [0, 1). */
@@ -149,7 +157,8 @@ export function prng(seed) {
 }
 
 // Serve `dist`, launch Chromium, open one page and collect its console errors and uncaught
-// exceptions into `errors` (the tests assert it stays empty).
+// exceptions into `errors` (the tests assert it stays empty). `close()` closes the browser,
+// then the server.
 export async function openPage(dist) {
   const server = await serve(dist);
   const browser = await launch();
@@ -157,7 +166,8 @@ export async function openPage(dist) {
   const errors = [];
   page.on('console', (m) => { if (m.type() === 'error') errors.push(m.text()); });
   page.on('pageerror', (e) => errors.push(String(e)));
-  return { server, browser, page, errors };
+  const close = async () => { await browser.close(); await server.close(); };
+  return { server, browser, page, errors, close };
 }
 
 // ---- Additions for the deployment tests (deploy.mjs, offline.mjs, hostile.mjs, soak.mjs) ----

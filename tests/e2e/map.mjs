@@ -12,15 +12,9 @@ import fs from 'node:fs';
 import os from 'node:os';
 import path from 'node:path';
 import { execFileSync, spawnSync } from 'node:child_process';
-import { fileURLToPath } from 'node:url';
-import { tally, openPage, waitUpdate } from './lib.mjs';
+import { tally, openPage, waitUpdate, testPaths } from './lib.mjs';
 
-const here = path.dirname(fileURLToPath(import.meta.url));
-const root = path.join(here, '..', '..');
-const dist = process.argv[2] || path.join(root, 'dist');
-const cli = process.argv[3] || path.join(root, 'target', 'release', 'hcrg');
-const shots = path.join(here, 'screenshots');
-fs.mkdirSync(shots, { recursive: true });
+const { root, dist, cli, shots } = testPaths();
 const tmp = fs.mkdtempSync(path.join(os.tmpdir(), 'hcrg-map-'));
 const { check, finish } = tally();
 

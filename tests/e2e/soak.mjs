@@ -22,14 +22,14 @@ const { dist, shots } = testPaths();
 const MINUTES = Number(process.env.SOAK_MINUTES || 10);
 const SEED = Number(process.env.SOAK_SEED || 2026);
 const GROWTH_LIMIT = 0.2;
-const { check, finish } = tally();
+const { check, crashed, finish } = tally();
 
 const rnd = prng(SEED);
 const pick = (a) => a[Math.floor(rnd() * a.length)];
 const between = (lo, hi) => lo + rnd() * (hi - lo);
 const round = (x, d = 3) => Math.round(x * 10 ** d) / 10 ** d;
 
-const { server, browser, page, errors } = await openPage(dist);
+const { server, browser, page, errors, close } = await openPage(dist);
 const cdp = await browser.context.newCDPSession(page);
 const SLIDERS = ['omega', 'backlash', 'damping', 'error', 'bearing'];
 let ranges = {};
@@ -283,9 +283,8 @@ try {
   check(`page wasm memory grows < 20 %`, g.pageWasm != null && g.pageWasm < GROWTH_LIMIT, `${mb(baseline.pageWasm)} → ${mb(last.pageWasm)} MB (${pct(g.pageWasm)})`);
   check(`every worker's wasm memory grows < 20 %`, g.workers.length >= 2 && g.workers.every((x) => x != null && x < GROWTH_LIMIT), workerGrowth.map((w) => `${w.name}${w.same ? '' : ' (new)'} ${pct(w.growth)}`).join(', '));
 } catch (err) {
-  check('no exception in the test', false, err.stack || String(err));
+  crashed(err);
 } finally {
-  await browser.close();
-  await server.close();
+  await close();
 }
 finish();

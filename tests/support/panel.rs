@@ -45,3 +45,13 @@ pub fn answer_sent(panel: &mut SweepPanel, sent: &Send, now_ms: f64) -> Vec<Effe
         now_ms,
     )
 }
+
+/// A response preset picked on the page (`Msg::ResponsePreset`) at `now_ms`; the effects.
+pub fn pick_response_preset(panel: &mut SweepPanel, preset: &str, now_ms: f64) -> Vec<Effect> {
+    panel.update(
+        Msg::ResponsePreset {
+            preset: preset.into(),
+        },
+        now_ms,
+    )
+}

@@ -1,0 +1,15 @@
+//! The design quantities' names as issue 11 gives them: the wire and `classify --json` carry
+//! exactly these keys.
+
+/// The issue's field names, exactly.
+pub const ISSUE_FIELDS: [&str; 9] = [
+    "dynamic_factor",
+    "mesh_force_min_ratio",
+    "mesh_force_rms_ratio",
+    "dte_pp_um",
+    "dte_rms_um",
+    "separations_per_period",
+    "back_flank_contacts_per_period",
+    "bearing1_force_max_n",
+    "bearing2_force_max_n",
+];
