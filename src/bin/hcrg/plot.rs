@@ -2,7 +2,10 @@
 //! output pixel before drawing, so a 10⁵-point diagram stays a small file.
 
 use std::collections::HashSet;
+use std::ops::Range;
 
+use plotters::coord::types::RangedCoordf64;
+use plotters::coord::Shift;
 use plotters::prelude::*;
 
 use hcrg::analysis::point::PointAnalysis;
@@ -37,6 +40,68 @@ fn range(values: impl Iterator<Item = f64>) -> (f64, f64) {
     (lo - pad, hi + pad)
 }
 
+/// A chart's frame: margin and label areas in px, the axis labels' font size (plotters'
+/// default when `None`).
+#[derive(Debug, Clone, Copy)]
+struct Frame {
+    margin: u32,
+    x_label_area: u32,
+    y_label_area: u32,
+    label_size: Option<u32>,
+}
+
+/// The bifurcation diagram and its LLE chart.
+const DIAGRAM: Frame = Frame {
+    margin: 12,
+    x_label_area: 40,
+    y_label_area: 80,
+    label_size: Some(16),
+};
+/// One of the three response panels.
+const PANEL: Frame = Frame {
+    margin: 10,
+    x_label_area: 35,
+    y_label_area: 55,
+    label_size: None,
+};
+/// The TVMS curve.
+const TVMS: Frame = Frame {
+    margin: 12,
+    x_label_area: 40,
+    y_label_area: 70,
+    label_size: None,
+};
+
+type Chart<'a, DB> = ChartContext<'a, DB, Cartesian2d<RangedCoordf64, RangedCoordf64>>;
+
+/// A chart over `x` × `y` on `area` in `frame`, with its caption (text, font size), mesh and
+/// axis descriptions drawn; `None` when plotters cannot lay it out (the figure then lacks it).
+fn framed<'a, DB: DrawingBackend>(
+    area: &'a DrawingArea<DB, Shift>,
+    frame: Frame,
+    caption: Option<(&str, u32)>,
+    (x, y): (Range<f64>, Range<f64>),
+    (x_desc, y_desc): (&str, &str),
+) -> Option<Chart<'a, DB>> {
+    let mut builder = ChartBuilder::on(area);
+    if let Some((text, size)) = caption {
+        builder.caption(text, ("sans-serif", size));
+    }
+    let mut chart = builder
+        .margin(frame.margin)
+        .x_label_area_size(frame.x_label_area)
+        .y_label_area_size(frame.y_label_area)
+        .build_cartesian_2d(x, y)
+        .ok()?;
+    let mut mesh = chart.configure_mesh();
+    mesh.x_desc(x_desc).y_desc(y_desc);
+    if let Some(size) = frame.label_size {
+        mesh.label_style(("sans-serif", size));
+    }
+    let _ = mesh.draw();
+    Some(chart)
+}
+
 /// Bifurcation diagram (Poincaré u over the parameter) above its LLE chart, one x axis.
 pub fn bifurcation_svg(pts: &[SweepPoint], symbol: &str, title: &str) -> String {
     let mut s = String::new();
@@ -50,19 +115,13 @@ pub fn bifurcation_svg(pts: &[SweepPoint], symbol: &str, title: &str) -> String 
             1.0,
         );
         let (l0, l1) = range(pts.iter().map(|p| p.lle).chain([0.0]));
-        if let Ok(mut chart) = ChartBuilder::on(&top)
-            .caption(title, ("sans-serif", 24))
-            .margin(12)
-            .x_label_area_size(40)
-            .y_label_area_size(80)
-            .build_cartesian_2d(x0..x1, u0..u1)
-        {
-            let _ = chart
-                .configure_mesh()
-                .x_desc(symbol)
-                .y_desc("u (Poincaré section, τ = kT)")
-                .label_style(("sans-serif", 16))
-                .draw();
+        if let Some(mut chart) = framed(
+            &top,
+            DIAGRAM,
+            Some((title, 24)),
+            (x0..x1, u0..u1),
+            (symbol, "u (Poincaré section, τ = kT)"),
+        ) {
             for (dir, color) in [(Direction::Up, UP), (Direction::Down, DOWN)] {
                 let mut seen = HashSet::new();
                 let marks: Vec<(f64, f64)> = pts
@@ -82,18 +141,13 @@ pub fn bifurcation_svg(pts: &[SweepPoint], symbol: &str, title: &str) -> String 
                 );
             }
         }
-        if let Ok(mut chart) = ChartBuilder::on(&bottom)
-            .margin(12)
-            .x_label_area_size(40)
-            .y_label_area_size(80)
-            .build_cartesian_2d(x0..x1, l0..l1)
-        {
-            let _ = chart
-                .configure_mesh()
-                .x_desc(symbol)
-                .y_desc("LLE λ (per unit τ)")
-                .label_style(("sans-serif", 16))
-                .draw();
+        if let Some(mut chart) = framed(
+            &bottom,
+            DIAGRAM,
+            None,
+            (x0..x1, l0..l1),
+            (symbol, "LLE λ (per unit τ)"),
+        ) {
             let _ = chart.draw_series(LineSeries::new(
                 [(x0, 0.0), (x1, 0.0)],
                 BLACK.stroke_width(1),
@@ -139,29 +193,23 @@ pub fn response_svg(
             .collect();
         let (t0, t1) = range(wave.iter().map(|p| p.0));
         let (u0, u1) = range(a.run.u.iter().copied());
-        if let Ok(mut c) = ChartBuilder::on(&panels[0])
-            .caption("time waveform", ("sans-serif", 18))
-            .margin(10)
-            .x_label_area_size(35)
-            .y_label_area_size(55)
-            .build_cartesian_2d(t0..t1, u0..u1)
-        {
-            let _ = c
-                .configure_mesh()
-                .x_desc("τ (from start of window)")
-                .y_desc("u")
-                .draw();
+        if let Some(mut c) = framed(
+            &panels[0],
+            PANEL,
+            Some(("time waveform", 18)),
+            (t0..t1, u0..u1),
+            ("τ (from start of window)", "u"),
+        ) {
             let _ = c.draw_series(LineSeries::new(wave, UP.stroke_width(1)));
         }
         let (v0, v1) = range(a.run.du.iter().copied());
-        if let Ok(mut c) = ChartBuilder::on(&panels[1])
-            .caption("phase portrait + Poincaré map", ("sans-serif", 18))
-            .margin(10)
-            .x_label_area_size(35)
-            .y_label_area_size(55)
-            .build_cartesian_2d(u0..u1, v0..v1)
-        {
-            let _ = c.configure_mesh().x_desc("u").y_desc("u'").draw();
+        if let Some(mut c) = framed(
+            &panels[1],
+            PANEL,
+            Some(("phase portrait + Poincaré map", 18)),
+            (u0..u1, v0..v1),
+            ("u", "u'"),
+        ) {
             let phase: Vec<(f64, f64)> = (start..a.run.u.len())
                 .map(|i| (a.run.u[i], a.run.du[i]))
                 .collect();
@@ -180,18 +228,13 @@ pub fn response_svg(
         let limit = hcrg::analysis::live::spectrum_limit(sys.constants.omega);
         let line: Vec<(f64, f64)> = f.iter().zip(amp).map(|(w, a)| (*w, *a)).collect();
         let (a0, a1) = range(line.iter().map(|p| p.1).chain([0.0]));
-        if let Ok(mut c) = ChartBuilder::on(&panels[2])
-            .caption("FFT spectrum of u", ("sans-serif", 18))
-            .margin(10)
-            .x_label_area_size(35)
-            .y_label_area_size(55)
-            .build_cartesian_2d(0.0..limit, a0.max(0.0)..a1)
-        {
-            let _ = c
-                .configure_mesh()
-                .x_desc("ω/ω_n")
-                .y_desc("amplitude")
-                .draw();
+        if let Some(mut c) = framed(
+            &panels[2],
+            PANEL,
+            Some(("FFT spectrum of u", 18)),
+            (0.0..limit, a0.max(0.0)..a1),
+            ("ω/ω_n", "amplitude"),
+        ) {
             let _ = c.draw_series(LineSeries::new(line, UP.stroke_width(1)));
         }
         let _ = root.present();
@@ -214,21 +257,14 @@ pub fn tvms_svg(r: &TvmsReport) -> String {
                 .map(|k| k / 1e8)
                 .chain([0.0]),
         );
-        if let Ok(mut chart) = ChartBuilder::on(&root)
-            .caption(
-                format!("TVMS, ε = {:.3}, k0 = {:.4e} N/m", r.contact_ratio, r.k0),
-                ("sans-serif", 22),
-            )
-            .margin(12)
-            .x_label_area_size(40)
-            .y_label_area_size(70)
-            .build_cartesian_2d(x0..x1, k0..k1)
-        {
-            let _ = chart
-                .configure_mesh()
-                .x_desc("pinion angle θ_1 (°)")
-                .y_desc("stiffness (10⁸ N/m)")
-                .draw();
+        let caption = format!("TVMS, ε = {:.3}, k0 = {:.4e} N/m", r.contact_ratio, r.k0);
+        if let Some(mut chart) = framed(
+            &root,
+            TVMS,
+            Some((&caption, 22)),
+            (x0..x1, k0..k1),
+            ("pinion angle θ_1 (°)", "stiffness (10⁸ N/m)"),
+        ) {
             for pair in &c.per_pair_n_per_m {
                 let line = c
                     .pinion_angle_deg
