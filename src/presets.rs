@@ -78,29 +78,30 @@ pub struct Preset {
     pub kind: PresetKind,
 }
 
-/// A sweep preset; its caption ends with its protocol in brackets.
-#[allow(clippy::too_many_arguments)]
-fn sweep(
-    id: &str,
-    caption: &str,
-    controls: Controls,
+/// What a sweep preset sweeps: `param` over [`from`, `to`] at `points` values, going up, by
+/// `protocol`.
+#[derive(Debug, Clone, Copy)]
+struct Swept {
     param: SweepParam,
     from: f64,
     to: f64,
     points: usize,
     protocol: Protocol,
-) -> Preset {
+}
+
+/// A sweep preset; its caption ends with its protocol in brackets.
+fn sweep(id: &str, caption: &str, controls: Controls, s: Swept) -> Preset {
     Preset {
         id: id.into(),
-        caption: format!("{caption} [{}]", protocol.label()),
+        caption: format!("{caption} [{}]", s.protocol.label()),
         controls,
         kind: PresetKind::Sweep {
-            param,
-            from,
-            to,
-            points,
+            param: s.param,
+            from: s.from,
+            to: s.to,
+            points: s.points,
             directions: vec![Direction::Up],
-            protocol,
+            protocol: s.protocol,
         },
     }
 }
@@ -121,6 +122,28 @@ fn at(omega: f64) -> Controls {
     }
 }
 
+/// A continued sweep of `param` over [`from`, `to`] at `points` values.
+fn continued(param: SweepParam, from: f64, to: f64, points: usize) -> Swept {
+    Swept {
+        param,
+        from,
+        to,
+        points,
+        protocol: Protocol::Continuation,
+    }
+}
+
+/// An Ω sweep over [`from`, `to`] at `points` values from rest at each (the paper's jumps).
+fn omega_from_rest(from: f64, to: f64, points: usize) -> Swept {
+    Swept {
+        param: SweepParam::Omega,
+        from,
+        to,
+        points,
+        protocol: Protocol::Reset,
+    }
+}
+
 /// Every preset, in figure order.
 pub fn presets() -> Vec<Preset> {
     let d = Controls::default();
@@ -129,21 +152,13 @@ pub fn presets() -> Vec<Preset> {
             "fig4",
             "Fig. 4: Ω sweep, period-doubling, quasi-periodic and crisis routes to chaos",
             d,
-            SweepParam::Omega,
-            0.2,
-            3.0,
-            1400,
-            Protocol::Reset,
+            omega_from_rest(0.2, 3.0, 1400),
         ),
         sweep(
             "fig5",
             "Fig. 5: Ω ∈ [1.0, 1.3] enlarged, Hopf bifurcation, quasi-periodic and chaotic windows",
             d,
-            SweepParam::Omega,
-            1.0,
-            1.3,
-            600,
-            Protocol::Reset,
+            omega_from_rest(1.0, 1.3, 600),
         ),
     ];
     for (i, om) in [1.04, 1.055, 1.2, 1.25, 1.27, 1.29].iter().enumerate() {
@@ -167,11 +182,7 @@ pub fn presets() -> Vec<Preset> {
             &format!("fig7{letter}"),
             &format!("Fig. 7{letter}: backlash sweep b ∈ [0, 1.5] (range assumed) at Ω = {om}"),
             at(om),
-            SweepParam::B,
-            0.0,
-            1.5,
-            500,
-            Protocol::Continuation,
+            continued(SweepParam::B, 0.0, 1.5, 500),
         ));
     }
     for (fig, b, what) in [
@@ -193,11 +204,7 @@ pub fn presets() -> Vec<Preset> {
             &format!("fig14{letter}"),
             &format!("Fig. 14{letter}: mesh damping sweep ζ_m ∈ [0.03, 0.17] at Ω = {om}"),
             at(om),
-            SweepParam::Zeta,
-            0.03,
-            0.17,
-            400,
-            Protocol::Continuation,
+            continued(SweepParam::Zeta, 0.03, 0.17, 400),
         ));
     }
     for (letter, zeta) in [("a", 0.05), ("b", 0.04), ("c", 0.035)] {
@@ -214,30 +221,20 @@ pub fn presets() -> Vec<Preset> {
                 "Fig. 16{letter}: error fluctuation sweep F_e ∈ [0, 1] (range assumed) at Ω = {om}"
             ),
             at(om),
-            SweepParam::Fe,
-            0.0,
-            1.0,
-            400,
-            Protocol::Continuation,
+            continued(SweepParam::Fe, 0.0, 1.0, 400),
         ));
     }
     for (letter, fe) in [("a", 0.0), ("b", 0.2), ("c", 0.5), ("d", 0.8)] {
+        let assumed = if letter == "b" {
+            " (value assumed)"
+        } else {
+            ""
+        };
         v.push(sweep(
             &format!("fig17{letter}"),
-            &format!(
-                "Fig. 17{letter}: Ω sweep at F_e = {fe}{}",
-                if letter == "b" {
-                    " (value assumed)"
-                } else {
-                    ""
-                }
-            ),
+            &format!("Fig. 17{letter}: Ω sweep at F_e = {fe}{assumed}"),
             Controls { fe, ..d },
-            SweepParam::Omega,
-            0.2,
-            3.0,
-            700,
-            Protocol::Reset,
+            omega_from_rest(0.2, 3.0, 700),
         ));
     }
     for (letter, fe) in [("a", 0.0), ("b", 0.2), ("c", 0.5), ("d", 0.8)] {
@@ -252,11 +249,7 @@ pub fn presets() -> Vec<Preset> {
             &format!("fig19{letter}"),
             &format!("Fig. 19{letter}: bearing clearance sweep b̄ ∈ [0, 3] at Ω = {om}"),
             at(om),
-            SweepParam::Bearing,
-            0.0,
-            3.0,
-            300,
-            Protocol::Continuation,
+            continued(SweepParam::Bearing, 0.0, 3.0, 300),
         ));
     }
     v

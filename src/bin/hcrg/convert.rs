@@ -216,39 +216,9 @@ impl ModelArgs {
 
     /// The steady state at this point with the chosen integrator.
     pub fn point(&self, series: bool) -> Result<(GearSystem, Window, PointAnalysis)> {
-        let (sys, window, a, ()) = self.point_observed(series, |_, _| ())?;
+        let (_, _, window, sys) = self.setup()?;
+        let a = self.analyse(&sys, &window, series, &mut ())?;
         Ok((sys, window, a))
-    }
-
-    /// [`Self::point`] with an observer (built from the system and the pair) seeing every step
-    /// of the sampled window in the same pass, e.g. the design quantities' accumulator.
-    pub fn point_observed<O: SampleObserver>(
-        &self,
-        series: bool,
-        observer: impl FnOnce(&GearSystem, &GearPairParams) -> O,
-    ) -> Result<(GearSystem, Window, PointAnalysis, O)> {
-        let (params, _, window, sys) = self.setup()?;
-        let mut obs = observer(&sys, &params);
-        let a = if self.integrator == IntegratorArg::Dopri {
-            let tol = self.tolerances()?;
-            let run = run_observed(
-                &sys,
-                REST,
-                window.transient_periods as usize,
-                window.sampled_periods as usize,
-                Record {
-                    series,
-                    lyapunov: true,
-                },
-                Integrator::Adaptive(tol),
-                &mut obs,
-            )
-            .map_err(|e| UserError(format!("Dormand-Prince failed: {e}")))?;
-            first_look(run)
-        } else {
-            analyse_observed(&sys, REST, &window, series, true, &mut obs)
-        };
-        Ok((sys, window, a, obs))
     }
 
     /// [`Self::point`] with the exponent of quasi-periodic or chaotic motion run on until it
@@ -260,18 +230,51 @@ impl ModelArgs {
         Ok((sys, window, a))
     }
 
-    /// [`Self::point_converged`] with an observer of the sampled window, as
-    /// [`Self::point_observed`] (the exponent's extension runs are not observed).
+    /// [`Self::point_converged`] with an observer (built from the system and the pair) seeing
+    /// every step of the sampled window in the same pass, e.g. the design quantities'
+    /// accumulator (the exponent's extension runs are not observed).
     pub fn point_converged_observed<O: SampleObserver>(
         &self,
         series: bool,
         observer: impl FnOnce(&GearSystem, &GearPairParams) -> O,
     ) -> Result<(GearSystem, Window, PointAnalysis, O)> {
-        let (sys, window, mut a, obs) = self.point_observed(series, observer)?;
+        let (params, _, window, sys) = self.setup()?;
+        let mut obs = observer(&sys, &params);
+        let mut a = self.analyse(&sys, &window, series, &mut obs)?;
         if self.integrator == IntegratorArg::Rk4 {
             converge_exponent(&sys, &mut a, &SINGLE_POINT);
         }
         Ok((sys, window, a, obs))
+    }
+
+    /// The analysis of `sys` over `window` with the chosen integrator, `observer` seeing
+    /// every step of the sampled window.
+    fn analyse<O: SampleObserver>(
+        &self,
+        sys: &GearSystem,
+        window: &Window,
+        series: bool,
+        observer: &mut O,
+    ) -> Result<PointAnalysis> {
+        if self.integrator == IntegratorArg::Dopri {
+            let tol = self.tolerances()?;
+            let run = run_observed(
+                sys,
+                REST,
+                window.transient_periods as usize,
+                window.sampled_periods as usize,
+                Record {
+                    series,
+                    lyapunov: true,
+                },
+                Integrator::Adaptive(tol),
+                observer,
+            )
+            .map_err(|e| UserError(format!("Dormand-Prince failed: {e}")))?;
+            Ok(first_look(run))
+        } else {
+            Ok(analyse_observed(sys, REST, window, series, true, observer))
+        }
     }
 
     /// The integrator chosen (`--integrator`, with `--rtol`/`--atol` for Dormand-Prince).
