@@ -11,7 +11,8 @@
 //! - [`inputs`]: typed values applied on Enter, blur or a pause, never per keystroke;
 //! - [`export`]: the charts by name and the CSV text behind each;
 //! - [`kv`]: the sweep's dynamic-factor chart (model K_v, ISO 6336-1 K_v, Ω or rpm);
-//! - [`stiffness`]: the mesh-stiffness panel's inputs, read-out and CSV header line.
+//! - [`stiffness`]: the mesh-stiffness panel's inputs, read-out and CSV header line;
+//! - [`stories`]: the guided tours through the paper's findings (data) and their panel.
 
 pub mod classroom;
 pub mod controls;
@@ -22,6 +23,7 @@ pub mod map_link;
 pub mod map_panel;
 pub mod queue;
 pub mod stiffness;
+pub mod stories;
 pub mod sweep;
 pub mod sweep_panel;
 pub mod url_state;

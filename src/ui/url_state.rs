@@ -13,6 +13,7 @@ use crate::model::{Control, Controls};
 use crate::protocol::StiffnessSource;
 
 use crate::ui::controls::{fmt_value, percent_decode, quoted, range_message, SPECS};
+use crate::ui::stories::{self, StoryLink};
 
 /// Everything the page shows, apart from results.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -80,6 +81,8 @@ pub struct Link {
     pub extras: Extras,
     /// Table 2 or a gear geometry.
     pub stiffness: StiffnessSource,
+    /// The guided tour's story and step (`story=jump&step=3`), if one is open.
+    pub story: Option<StoryLink>,
 }
 
 impl Link {
@@ -91,11 +94,14 @@ impl Link {
         notices.extend(more);
         let (stiffness, more) = stiffness_from_hash(hash);
         notices.extend(more);
+        let (story, more) = story_from_hash(hash);
+        notices.extend(more);
         (
             Self {
                 page,
                 extras,
                 stiffness,
+                story,
             },
             notices,
         )
@@ -103,7 +109,9 @@ impl Link {
 
     /// The hash (with its `#`) that [`Link::parse`] reads back to this link.
     pub fn to_hash(&self) -> String {
-        to_hash_with(&self.page, &self.extras) + &stiffness_to_hash(&self.stiffness)
+        to_hash_with(&self.page, &self.extras)
+            + &stiffness_to_hash(&self.stiffness)
+            + &stories::to_hash(self.story.as_ref())
     }
 }
 
@@ -231,6 +239,7 @@ pub fn from_hash(hash: &str) -> (PageState, Vec<String>) {
         } else if !EXTRA_KEYS.contains(&k)
             && !STIFF_KEYS.contains(&k)
             && !super::map_link::is_key(k)
+            && !stories::KEYS.contains(&k)
         {
             notices.push(format!("unknown setting “{}”", shown(k)));
         }
@@ -537,5 +546,18 @@ pub fn stiffness_from_hash(hash: &str) -> (StiffnessSource, Vec<String>) {
             geometry: geometry_from_fields(&values),
         },
         notices,
+    )
+}
+
+/// The story and step of a hash (`story=jump&step=3`, [`stories::link_of`]): an unknown story
+/// is dropped and a step out of range clamped, each with a notice. Parsing never fails.
+pub fn story_from_hash(hash: &str) -> (Option<StoryLink>, Vec<String>) {
+    let h = hash.strip_prefix('#').unwrap_or(hash);
+    if h.len() > MAX_HASH_LEN {
+        return (None, Vec::new());
+    }
+    stories::link_of(
+        value_of(h, "story").as_deref(),
+        value_of(h, "step").as_deref(),
     )
 }
