@@ -31,6 +31,7 @@ use crate::ui::url_state::{self, Link, PageState, View};
 
 mod map_ui;
 mod stiffness_ui;
+mod stories_ui;
 mod sweep_ui;
 pub use sweep_ui::synthetic_columns;
 
@@ -71,6 +72,8 @@ pub struct App {
     jumps: u64,
     /// The regime-map panel (its own worker pool, started at the first map).
     mp: map_ui::MapUi,
+    /// The guided tours (issue 12 item 3).
+    stories: stories_ui::StoriesUi,
 }
 
 /// Trailing delay of URL-hash writes during a drag: Chromium throttles (and warns about)
@@ -286,6 +289,7 @@ pub fn start() {
         page: state,
         extras,
         stiffness,
+        story,
     } = link;
     let app = App {
         params: GearPairParams::paper(),
@@ -309,6 +313,7 @@ pub fn start() {
         last_range: None,
         jumps: 0,
         mp: map_ui::MapUi::default(),
+        stories: stories_ui::StoriesUi::default(),
     };
     if let Some(list) = by_id("controls-list") {
         for s in &SPECS {
@@ -317,6 +322,7 @@ pub fn start() {
     }
     sweep_ui::build();
     map_ui::build();
+    stories_ui::build();
     APP.with(|slot| *slot.borrow_mut() = Some(app));
     with_app(move |app| {
         app.sync_all_inputs();
@@ -331,6 +337,7 @@ pub fn start() {
         app.start_pool();
         app.start_from_link(extras);
         app.start_map_from_link(&location_hash());
+        app.story(crate::ui::stories::Msg::FromLink(story));
         app.write_hash();
     });
     wire_page_events();
@@ -388,6 +395,8 @@ fn listen_capture(target: &web_sys::EventTarget, kind: &str, f: impl FnMut(Event
 }
 
 fn wire_page_events() {
+    // Before the banner's: an Escape that dismisses a banner does not also close the story.
+    stories_ui::wire_escape();
     wire_banner();
     stiffness_ui::wire();
     if let Some(c) = checkbox("hold") {
@@ -568,6 +577,7 @@ impl App {
             page: self.state,
             extras: self.sw.extras(),
             stiffness: self.st.applied.clone(),
+            story: self.stories.link(),
         }
         .to_hash()
             + &self.mp.hash();
@@ -711,6 +721,7 @@ impl App {
                 page: state,
                 extras,
                 stiffness,
+                story,
             },
             notices,
         ) = Link::parse(&hash);
@@ -724,6 +735,9 @@ impl App {
         self.request(false);
         if extras != self.sw.extras() {
             self.start_from_link(extras);
+        }
+        if story != self.stories.link() {
+            self.story(crate::ui::stories::Msg::FromLink(story));
         }
         self.written_hash.clear();
         self.write_hash();
