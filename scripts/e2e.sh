@@ -31,4 +31,6 @@ node tests/e2e/classroom.mjs dist || status=1
 node tests/e2e/design.mjs dist target/release/hcrg || status=1
 node tests/e2e/map.mjs dist target/release/hcrg || status=1
 node tests/e2e/kv.mjs dist || status=1
+# Issue 12 item 3: the guided tours (stories).
+node tests/e2e/stories.mjs dist || status=1
 exit $status

@@ -6,7 +6,7 @@
 //! [data-story][data-step][data-revealed][data-target] (the pointed element's id) with #story-title,
 //! #story-progress, #story-text, #story-predict[hidden] (#story-question, #story-reveal,
 //! #story-answer), #story-back, #story-next, #story-close and the list #story-list (one button
-//! per story, data-story its id); the pointed element has the class `story-target`; the callout
+//! per story, data-story its id); the pointed element has the attribute `data-story-target`; the callout
 //! #story-callout; on the diagram the marker #story-marker[data-x] (hidden until the diagram
 //! is drawn over its x).
 
@@ -26,8 +26,14 @@ use super::{after_ms, checkbox, listen, listen_capture, with_app, App};
 /// costs nothing noticeable.
 const FOLLOW_MS: f64 = 400.0;
 
-/// Class of the pointed element (an outline, `assets/stories.css`).
-const TARGET_CLASS: &str = "story-target";
+/// Attribute of the pointed element (an outline, `assets/stories.css`). An attribute, not a
+/// class: the read-out rewrites its elements' classes with every result.
+const TARGET_ATTR: &str = "data-story-target";
+
+/// Follow ticks after a step starts during which the pointed element is scrolled into view
+/// again if the page's layout moved it (results, fonts and the diagram arrive after the step's
+/// first scroll); a wheel or touch by the user ends them.
+const SETTLE_TICKS: u32 = 4;
 
 /// The story panel: its state machine and the pointer on the page.
 #[derive(Default)]
@@ -36,6 +42,8 @@ pub struct StoriesUi {
     point: Option<Point>,
     /// The follow timer is running.
     following: bool,
+    /// Follow ticks left that may scroll the pointed element into view ([`SETTLE_TICKS`]).
+    settle: u32,
 }
 
 impl StoriesUi {
@@ -112,6 +120,10 @@ pub fn wire_escape() {
     });
     if let Some(w) = web_sys::window() {
         listen(&w, "resize", |_| with_app(|app| app.follow_point()));
+        // The user scrolls: the page stops scrolling the pointed element back into view.
+        for kind in ["wheel", "touchstart"] {
+            listen(&w, kind, |_| with_app(|app| app.stories.settle = 0));
+        }
     }
 }
 
@@ -134,6 +146,31 @@ fn show(id: &str, on: bool) {
             let _ = e.set_attribute("hidden", "");
         }
     }
+}
+
+/// Whether `e` lies whole in the part of the screen the story panel leaves free (above a
+/// bottom sheet, left of a side column).
+fn in_free_view(e: &Element) -> bool {
+    let Some(w) = web_sys::window() else {
+        return true;
+    };
+    let r = e.get_bounding_client_rect();
+    let (mut right, mut bottom) = (
+        w.inner_width().ok().and_then(|v| v.as_f64()).unwrap_or(1e4),
+        w.inner_height()
+            .ok()
+            .and_then(|v| v.as_f64())
+            .unwrap_or(1e4),
+    );
+    if let Some(p) = by_id("story-panel").filter(|p| !p.has_attribute("hidden")) {
+        let pr = p.get_bounding_client_rect();
+        if pr.top() > 1.0 {
+            bottom = bottom.min(pr.top());
+        } else {
+            right = right.min(pr.left());
+        }
+    }
+    r.top() >= 0.0 && r.bottom() <= bottom + 1.0 && r.right() <= right + 1.0
 }
 
 /// A number attribute of an element.
@@ -285,13 +322,15 @@ impl App {
     /// Point at `p` (None: remove the pointer): outline its element, scroll it into view, and
     /// follow it with the callout (and the marker on the diagram) while the story is open.
     fn point_at(&mut self, p: Option<Point>) {
-        let selector = format!(".{TARGET_CLASS}");
+        let selector = format!("[{TARGET_ATTR}]");
         while let Ok(Some(e)) = dom::document().query_selector(&selector) {
-            if e.class_list().remove_1(TARGET_CLASS).is_err() {
+            if e.remove_attribute(TARGET_ATTR).is_err() {
                 break;
             }
         }
         self.stories.point = p;
+        // The marker shows again once the diagram holds a diagram target's x.
+        show("story-marker", false);
         set_attr(
             "story-panel",
             "data-target",
@@ -299,9 +338,10 @@ impl App {
         );
         match p.and_then(|p| by_id(p.element_id()).map(|e| (p, e))) {
             Some((p, e)) => {
-                let _ = e.class_list().add_1(TARGET_CLASS);
+                let _ = e.set_attribute(TARGET_ATTR, "");
                 set_text("story-callout", p.label);
                 scroll_into_view(&e);
+                self.stories.settle = SETTLE_TICKS;
             }
             None => {
                 show("story-callout", false);
@@ -319,6 +359,14 @@ impl App {
         if self.stories.point.is_none() {
             self.stories.following = false;
             return;
+        }
+        if self.stories.settle > 0 {
+            self.stories.settle -= 1;
+            if let Some(e) = self.stories.point.and_then(|p| by_id(p.element_id())) {
+                if !in_free_view(&e) {
+                    scroll_into_view(&e);
+                }
+            }
         }
         self.follow_point();
         after_ms(FOLLOW_MS, || with_app(|app| app.follow_tick()));
@@ -367,10 +415,15 @@ impl App {
                         );
                         // A ring at (x, y) when the step names a u value too.
                         let dot = y.filter(|_| y1 > y0).map(|y| (y1 - y) / (y1 - y0) * h);
-                        let _ = match dot {
-                            Some(py) => st.set_property("--dot-top", &format!("{py:.1}px")),
-                            None => st.remove_property("--dot-top").map(|_| ()),
-                        };
+                        match dot {
+                            Some(py) => {
+                                let _ = st.set_property("--dot-top", &format!("{py:.1}px"));
+                                let _ = m.set_attribute("data-dot", "");
+                            }
+                            None => {
+                                let _ = m.remove_attribute("data-dot");
+                            }
+                        }
                         set_text("story-marker-label", p.label);
                     }
                     anchor_x = anchor.left() + px;
@@ -382,8 +435,11 @@ impl App {
             anchor = e.get_bounding_client_rect();
         }
         // The callout above the element's top edge (below it if there is no room above),
-        // kept inside the page's width.
-        if let Some(c) = html("story-callout") {
+        // kept inside the page's width; on the diagram the marker's own label says it.
+        let marked = by_id("story-marker").is_some_and(|m| !m.has_attribute("hidden"));
+        if matches!(p.target, Target::Diagram { .. }) && marked {
+            show("story-callout", false);
+        } else if let Some(c) = html("story-callout") {
             show("story-callout", true);
             let ch = c.offset_height() as f64;
             let cw = c.offset_width() as f64;
