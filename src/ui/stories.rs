@@ -424,8 +424,9 @@ pub const STORIES: &[Story] = &[
         steps: &[
             Step {
                 text: "At Ω = 1.04 the motion is period-1: once per mesh period the state \
-                       comes back to the same place, so the Poincaré map is a single point and \
-                       the phase portrait one closed loop.",
+                       comes back to the same place, so the Poincaré points gather on one point \
+                       (the ring: the orbit Newton shooting finds) and the phase portrait is one \
+                       closed loop.",
                 predict: Some(Predict {
                     question: "What will the Poincaré map show at Ω = 1.06?",
                     reveal: "A closed curve. Near Ω = 1.053 a pair of Floquet multipliers leaves \
@@ -1046,6 +1047,8 @@ impl StoryPanel {
                     if let Some(i) = found {
                         let step = l.step.clamp(1, STORIES[i].steps.len()) - 1;
                         self.enter(i, step, &mut fx);
+                        // A lecturer's link: → works at once.
+                        fx.push(Effect::Focus);
                     }
                 }
                 Some(_) => {}
