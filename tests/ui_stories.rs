@@ -395,6 +395,36 @@ fn reveal_needs_a_question_and_the_menu_toggles() {
 }
 
 #[test]
+fn minimise_folds_a_step_and_keeps_it_through_next_and_back() {
+    let mut p = StoryPanel::default();
+    // Nothing to fold without a step.
+    assert!(p.update(Msg::Minimise).is_empty());
+    p.update(Msg::Menu);
+    assert!(p.update(Msg::Minimise).is_empty());
+    p.update(Msg::Open(STORIES[2].id.into()));
+    let folded = |p: &StoryPanel| match p.view() {
+        View::Step(v) => v.minimised,
+        other => panic!("{other:?}"),
+    };
+    assert!(!folded(&p));
+    let fx = p.update(Msg::Minimise);
+    assert_eq!(fx, vec![Effect::Render, Effect::Focus]);
+    assert!(folded(&p));
+    // Steps go on folded (the pointer moves, the link follows).
+    let fx = p.update(Msg::Next);
+    assert!(folded(&p) && fx.contains(&Effect::WriteHash));
+    let View::Step(v) = p.view() else { panic!() };
+    assert_eq!(v.short_progress(), format!("2/{}", STORIES[2].steps.len()));
+    p.update(Msg::Minimise);
+    assert!(!folded(&p));
+    // Closing unfolds: the next story opens whole.
+    p.update(Msg::Minimise);
+    p.update(Msg::Close);
+    p.update(Msg::Open(STORIES[0].id.into()));
+    assert!(!folded(&p));
+}
+
+#[test]
 fn the_link_opens_moves_and_closes_the_panel() {
     let s = &STORIES[1];
     let mut p = StoryPanel::default();

@@ -789,6 +789,9 @@ pub enum Msg {
     Back,
     /// Show the answer of the step's prediction and run its experiment.
     Reveal,
+    /// Fold the panel to a slim strip (its step, Back and Next) or unfold it: the page gets
+    /// its width back while the lecturer talks over the charts.
+    Minimise,
     /// Close the panel (Escape, the close button).
     Close,
     /// The URL's story and step (at load or on a hash change).
@@ -864,9 +867,16 @@ pub struct StepView {
     pub step: &'static Step,
     /// The answer has been revealed.
     pub revealed: bool,
+    /// The panel is folded to a slim strip ([`Msg::Minimise`]).
+    pub minimised: bool,
 }
 
 impl StepView {
+    /// "2/5", the folded panel's progress.
+    pub fn short_progress(&self) -> String {
+        format!("{}/{}", self.number, self.count)
+    }
+
     /// "Step 3 of 5".
     pub fn progress(&self) -> String {
         format!("Step {} of {}", self.number, self.count)
@@ -887,6 +897,8 @@ impl StepView {
 #[derive(Debug, Clone, Default)]
 pub struct StoryPanel {
     place: Place,
+    /// Folded to a slim strip (only while a step is shown).
+    minimised: bool,
 }
 
 /// The effects of carrying out `action`.
@@ -937,6 +949,7 @@ impl StoryPanel {
                     count: s.steps.len(),
                     step: &s.steps[step],
                     revealed,
+                    minimised: self.minimised,
                 })
             }
         }
@@ -982,6 +995,7 @@ impl StoryPanel {
                 }
                 let was_step = matches!(self.place, Place::Step { .. });
                 self.place = Place::Menu;
+                self.minimised = false;
                 if was_step {
                     fx.push(Effect::Point(None));
                 }
@@ -992,6 +1006,7 @@ impl StoryPanel {
             }
             Msg::Open(id) => match STORIES.iter().position(|s| s.id == id) {
                 Some(i) => {
+                    self.minimised = false;
                     self.enter(i, 0, &mut fx);
                     fx.push(Effect::Focus);
                 }
@@ -1031,10 +1046,17 @@ impl StoryPanel {
                     }
                 }
             }
+            Msg::Minimise => {
+                if matches!(self.place, Place::Step { .. }) {
+                    self.minimised = !self.minimised;
+                    fx.extend([Effect::Render, Effect::Focus]);
+                }
+            }
             Msg::Close => {
                 if self.place != Place::Closed {
                     let was_step = matches!(self.place, Place::Step { .. });
                     self.place = Place::Closed;
+                    self.minimised = false;
                     fx.extend([Effect::Point(None), Effect::Render]);
                     if was_step {
                         fx.push(Effect::WriteHash);

@@ -283,6 +283,26 @@ try {
     const v = await axe();
     const bad = v.list.filter((x) => x.impact === 'serious' || x.impact === 'critical');
     check(`${name}: axe finds no serious / critical violation with a story open`, bad.length === 0 && v.passes > 20, JSON.stringify(bad));
+    // Folded to a strip: the page gets its width back, the pointer and the keys stay.
+    const width = () => page.evaluate(() => ({ panel: document.querySelector('#story-panel').getBoundingClientRect(), readout: document.querySelector('#readout').getBoundingClientRect().width }));
+    const open = await width();
+    await page.click('#story-min');
+    await page.waitForFunction(() => document.documentElement.classList.contains('story-min'));
+    await page.waitForTimeout(300);
+    const folded = await width();
+    const gf = await geometry();
+    const small = w > 900 ? folded.panel.width <= 80 : folded.panel.height <= 90;
+    check(`${name}: folded, the panel is a strip and the read-out widens; the pointer stays uncovered`, small && folded.readout >= open.readout && gf.target && overlap(gf.panel, gf.target) === 0 && overlap(gf.panel, gf.controls) === 0 && (await page.getAttribute('#story-min', 'aria-pressed')) === 'true', JSON.stringify({ open: [open.panel.width, open.panel.height, open.readout], folded: [folded.panel.width, folded.panel.height, folded.readout] }));
+    await shot(`stories-5-folded-${name}`);
+    await page.focus('#story-panel');
+    await page.keyboard.press('PageDown');
+    await page.waitForFunction(() => document.querySelector('#story-panel').dataset.step === '2');
+    check(`${name}: folded, PageDown still steps (2/…)`, (await page.textContent('#story-mini')).startsWith('2/') && (await page.evaluate(() => document.documentElement.classList.contains('story-min'))));
+    const vf = await axe();
+    const badf = vf.list.filter((x) => x.impact === 'serious' || x.impact === 'critical');
+    check(`${name}: axe, folded: no serious / critical violation`, badf.length === 0, JSON.stringify(badf));
+    await page.click('#story-min');
+    check(`${name}: unfolded again`, !(await page.evaluate(() => document.documentElement.classList.contains('story-min'))) && (await page.isVisible('#story-text')));
   }
 
   check('no console errors', errors.length === 0, errors.slice(0, 3).join(' | '));

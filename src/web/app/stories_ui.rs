@@ -4,7 +4,7 @@
 //!
 //! Test contract: the header button #stories[aria-expanded]; the panel #story-panel[hidden]
 //! [data-story][data-step][data-revealed][data-target] (the pointed element's id) with #story-title,
-//! #story-progress, #story-text, #story-predict[hidden] (#story-question, #story-reveal,
+//! #story-progress, #story-min[aria-pressed] (fold to a strip, html.story-min), #story-text, #story-predict[hidden] (#story-question, #story-reveal,
 //! #story-answer), #story-back, #story-next, #story-close and the list #story-list (one button
 //! per story, data-story its id); the pointed element has the attribute `data-story-target`; the callout
 //! #story-callout; on the diagram the marker #story-marker[data-x] (hidden until the diagram
@@ -76,6 +76,7 @@ pub fn build() {
         ("story-next", Msg::Next),
         ("story-reveal", Msg::Reveal),
         ("story-close", Msg::Close),
+        ("story-min", Msg::Minimise),
     ] {
         if let Some(b) = by_id(id) {
             listen(&b, "click", move |_| {
@@ -257,6 +258,11 @@ impl App {
             let _ = root.class_list().toggle_with_force("story-open", open);
         }
         show("story-panel", open);
+        if !matches!(view, View::Step(_)) {
+            if let Some(root) = dom::document().document_element() {
+                let _ = root.class_list().remove_1("story-min");
+            }
+        }
         set_attr(
             "stories",
             "aria-expanded",
@@ -285,6 +291,17 @@ impl App {
                 set_attr("story-panel", "data-step", "");
             }
             View::Step(v) => {
+                if let Some(root) = dom::document().document_element() {
+                    let _ = root
+                        .class_list()
+                        .toggle_with_force("story-min", v.minimised);
+                }
+                set_attr(
+                    "story-min",
+                    "aria-pressed",
+                    if v.minimised { "true" } else { "false" },
+                );
+                set_text("story-mini", &v.short_progress());
                 set_text("story-title", v.story.title);
                 set_text("story-progress", &v.progress());
                 set_text("story-text", v.step.text);
