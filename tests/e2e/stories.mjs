@@ -86,10 +86,11 @@ const geometry = () => page.evaluate(() => {
 const overlap = (a, b) => Math.max(0, Math.min(a.r, b.r) - Math.max(a.l, b.l)) * Math.max(0, Math.min(a.b, b.b) - Math.max(a.t, b.t));
 const onScreen = (a, g) => a.b > 0 && a.t < g.vh && a.r > 0 && a.l < g.vw;
 
-/** The marker on the diagram: shown, at its x, at the pixel the diagram's axis puts x. */
+/** The marker on the diagram: shown, at its x, at the pixel the diagram's axis puts x (it
+ * follows the diagram within a follow tick, 400 ms, as the diagram is redrawn). */
 async function markerPlaced() {
   await page.waitForFunction(() => !document.querySelector('#story-marker').hidden, null, { timeout: 30000 }).catch(() => {});
-  return page.evaluate(() => {
+  const place = () => page.evaluate(() => {
     const m = document.querySelector('#story-marker');
     const c = document.querySelector('#bifurcation');
     const d = (k) => Number(c.dataset[k]);
@@ -98,6 +99,12 @@ async function markerPlaced() {
     const got = m.getBoundingClientRect().left - c.getBoundingClientRect().left;
     return { shown: !m.hidden, x, x0: d('x0'), x1: d('x1'), want, got, label: document.querySelector('#story-marker-label').textContent };
   });
+  let m = await place();
+  for (let k = 0; k < 10 && Math.abs(m.got - m.want) >= 3; k++) {
+    await page.waitForTimeout(250);
+    m = await place();
+  }
+  return m;
 }
 
 async function checkStep(id, n) {
