@@ -271,6 +271,8 @@ impl App {
         let menu = view == View::Menu;
         show("story-menu", menu);
         show("story-step", matches!(view, View::Step(_)));
+        // Only a step folds.
+        show("story-min", matches!(view, View::Step(_)));
         match view {
             View::Closed => {
                 set_attr("story-panel", "data-story", "");
