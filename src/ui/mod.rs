@@ -11,7 +11,8 @@
 //! - [`inputs`]: typed values applied on Enter, blur or a pause, never per keystroke;
 //! - [`export`]: the charts by name and the CSV text behind each;
 //! - [`kv`]: the sweep's dynamic-factor chart (model K_v, ISO 6336-1 K_v, Ω or rpm);
-//! - [`stiffness`]: the mesh-stiffness panel's inputs, read-out and CSV header line.
+//! - [`stiffness`]: the mesh-stiffness panel's inputs, read-out and CSV header line;
+//! - [`mesh`]: the mesh picture's geometry (tooth outlines, rotation, pairs in contact).
 
 pub mod classroom;
 pub mod controls;
@@ -20,6 +21,7 @@ pub mod inputs;
 pub mod kv;
 pub mod map_link;
 pub mod map_panel;
+pub mod mesh;
 pub mod queue;
 pub mod stiffness;
 pub mod sweep;

@@ -1,0 +1,233 @@
+// Slow laptops (issue 12 item 6): the Ω slider dragged for 5 s with the pointer (a move every
+// ~16 ms) in headless Chromium at 4× CPU throttle (CDP Emulation.setCPUThrottlingRate).
+// Asserts: no main-thread long task over 50 ms during the drag (PerformanceObserver
+// 'longtask'), the slider's value tracks the pointer (read after every move, against the
+// value of the pointer's x on the track), the charts end showing the final value, and the
+// unthrottled live update (slider change → four charts redrawn, as bench.mjs) stays within
+// its budget.
+//
+// PROFILE=1 also records a CDP CPU profile and a trace of the drag and prints where the
+// main-thread time goes per pointer move (the table in BENCHMARKS.md, "Slow laptop").
+// Usage: node throttle.mjs [dist-dir]   (PROFILE=1 node throttle.mjs dist)
+import path from "node:path";
+import { waitUpdate, waitOmega, setSlider, tally, openPage, testPaths } from './lib.mjs';
+
+const { dist, shots } = testPaths();
+const PROFILE = process.env.PROFILE === '1';
+const TRACE = process.env.TRACE === '1';
+const RATE = Number(process.env.THROTTLE || 4);
+const DRAG_MS = 5000;
+const MOVE_MS = 16;
+/** The longest main-thread task allowed during the drag (RAIL's 50 ms). */
+const LONG_TASK_MAX_MS = 50;
+/** The unthrottled live update budget (median slider change → four charts drawn). */
+/** The live update's budget as bench.mjs asserts it (the target on a quiet machine is 20 ms). */
+const LIVE_MEDIAN_MAX_MS = 50;
+
+const { check, finish } = tally();
+const { server, browser, page, errors } = await openPage(dist);
+await page.setViewportSize({ width: 1280, height: 800 });
+const median = (xs) => { const s = [...xs].sort((a, b) => a - b); const m = s.length >> 1; return s.length ? (s.length % 2 ? s[m] : (s[m - 1] + s[m]) / 2) : NaN; };
+const pct = (xs, p) => { const s = [...xs].sort((a, b) => a - b); return s[Math.min(s.length - 1, Math.floor(p * s.length))]; };
+const f1 = (x) => Number(x).toFixed(1);
+
+/** Where main-thread time went, from a CDP CPU profile: self time of each sample attributed to
+ * the outermost frame matching a category (so a chart's draw includes the plotters and canvas
+ * calls below it). */
+const CATEGORIES = [
+  ['waveform chart', /charts::waveform/],
+  ['phase chart', /charts::phase/],
+  ['Poincaré chart', /charts::poincare/],
+  ['spectrum chart', /charts::spectrum/],
+  ['mesh canvas', /web::mesh|ui::mesh/],
+  ['read-out (DOM writes)', /readout::|web::design::show|name_jump/],
+  ['response decode', /decode_response|wire::bulk|on_worker_message/],
+  ['request posting', /WorkerClient.*send|encode_request|post_message/],
+  ['hash write', /write_hash/],
+  ['input handling (slider)', /on_slider|sync_input|App::apply/],
+];
+function breakdown(profile) {
+  const byId = new Map(profile.nodes.map((n) => [n.id, n]));
+  const parent = new Map();
+  for (const n of profile.nodes) for (const c of n.children || []) parent.set(c, n.id);
+  const cat = new Map();
+  const categoryOf = (id) => {
+    if (cat.has(id)) return cat.get(id);
+    const chain = [];
+    for (let x = id; x !== undefined; x = parent.get(x)) chain.push(byId.get(x).callFrame.functionName || '');
+    let found = null;
+    for (let i = chain.length - 1; i >= 0 && !found; i--) {
+      for (const [name, re] of CATEGORIES) if (re.test(chain[i])) { found = name; break; }
+    }
+    const leaf = chain[0];
+    if (!found) {
+      if (leaf === '(garbage collector)') found = 'garbage collector';
+      else if (leaf === '(idle)') found = 'idle';
+      else if (leaf === '(program)') found = '(program): style, layout, paint, other native';
+      else found = 'other script';
+    }
+    cat.set(id, found);
+    return found;
+  };
+  const totals = new Map();
+  const dts = profile.timeDeltas;
+  for (let i = 0; i < profile.samples.length; i++) {
+    const dt = (dts[i + 1] ?? 0) / 1000;
+    const c = categoryOf(profile.samples[i]);
+    totals.set(c, (totals.get(c) || 0) + dt);
+  }
+  return totals;
+}
+/** Main-thread time by trace event name over the drag (inclusive ms; TRACE=1). */
+function traceTotals(events) {
+  const main = events.find((e) => e.name === 'thread_name' && e.args?.name === 'CrRendererMain');
+  const sums = new Map();
+  for (const e of events) {
+    if (!main || e.tid !== main.tid || e.ph !== 'X' || !e.dur) continue;
+    sums.set(e.name, (sums.get(e.name) || 0) + e.dur / 1000);
+  }
+  return [...sums].sort((a, b) => b[1] - a[1]).slice(0, 25);
+}
+
+try {
+  await page.goto(`${server.url}#omega=0.8`);
+  await waitUpdate(page, 0);
+  await waitOmega(page, 0.8);
+
+  // Unthrottled live update first (as bench.mjs: Ω alternating, slider change → data-drawn-at).
+  const live = [];
+  for (let i = 0; i < 20; i++) {
+    const v = i % 2 === 0 ? 0.81 : 0.8;
+    live.push(await page.evaluate(async (value) => {
+      const m = document.querySelector('#motion');
+      const n0 = m.dataset.updates;
+      const done = new Promise((resolve) => {
+        const ob = new MutationObserver(() => { if (m.dataset.updates !== n0) { ob.disconnect(); resolve(); } });
+        ob.observe(m, { attributes: true });
+      });
+      const el = document.querySelector('#omega');
+      const t0 = performance.now();
+      el.value = String(value);
+      el.dispatchEvent(new Event('input', { bubbles: true }));
+      await done;
+      return Number(m.dataset.drawnAt) - t0;
+    }, v));
+  }
+  check(`unthrottled live update median ≤ ${LIVE_MEDIAN_MAX_MS} ms`, median(live) <= LIVE_MEDIAN_MAX_MS,
+    `median ${f1(median(live))} ms, p90 ${f1(pct(live, 0.9))} ms`);
+
+  const cdp = await page.context().newCDPSession(page);
+  await cdp.send('Emulation.setCPUThrottlingRate', { rate: RATE });
+  await page.evaluate(() => {
+    window.__long = [];
+    new PerformanceObserver((l) => { for (const e of l.getEntries()) window.__long.push({ start: e.startTime, dur: e.duration }); })
+      .observe({ type: 'longtask', buffered: false });
+    // Event → next frame: how long the thumb waits to be painted after a pointer move; and each
+    // frame, the slider's value beside the pointer's last x.
+    window.__lag = [];
+    window.__track = [];
+    let lastX = null;
+    const slider = document.querySelector('#omega');
+    slider.addEventListener('pointermove', (e) => {
+      const t = e.timeStamp;
+      lastX = e.clientX;
+      requestAnimationFrame(() => window.__lag.push(performance.now() - t));
+    });
+    const frame = () => {
+      if (lastX !== null) window.__track.push({ x: lastX, v: Number(slider.value) });
+      if (!window.__stopTrack) requestAnimationFrame(frame);
+    };
+    requestAnimationFrame(frame);
+  });
+
+  const box = await page.locator('#omega').boundingBox();
+  const [min, max] = [0.2, 3.0];
+  const y = box.y + box.height / 2;
+  const xOf = (v) => box.x + box.width * (v - min) / (max - min);
+  const x0 = xOf(0.8);
+  await page.mouse.move(x0, y);
+  await page.mouse.down();
+  if (PROFILE) {
+    await cdp.send('Profiler.enable');
+    await cdp.send('Profiler.setSamplingInterval', { interval: 200 });
+    await cdp.send('Profiler.start');
+  }
+  const events = [];
+  if (TRACE) {
+    cdp.on('Tracing.dataCollected', (d) => events.push(...d.value));
+    await cdp.send('Tracing.start', { categories: 'devtools.timeline,disabled-by-default-devtools.timeline,blink,cc', transferMode: 'ReportEvents' });
+  }
+  const tStart = await page.evaluate(() => performance.now());
+  // Ω 0.8 → 1.3 and back to 1.1 over 5 s, a move every 16 ms. The moves are dispatched as a
+  // mouse does: on time, not waiting for the page to handle the previous one.
+  const omegaAt = (t) => (t < 0.6 ? 0.8 + 0.5 * (t / 0.6) : 1.3 - 0.2 * ((t - 0.6) / 0.4));
+  const sent = [];
+  const t0 = Date.now();
+  let moves = 0;
+  let last = x0;
+  for (;;) {
+    const el = Date.now() - t0;
+    if (el > DRAG_MS) break;
+    last = xOf(omegaAt(el / DRAG_MS));
+    sent.push(cdp.send('Input.dispatchMouseEvent', { type: 'mouseMoved', x: last, y, button: 'left', buttons: 1 }));
+    moves += 1;
+    const wait = t0 + moves * MOVE_MS - Date.now();
+    if (wait > 0) await new Promise((r) => setTimeout(r, wait));
+  }
+  await Promise.all(sent);
+  await page.mouse.move(last, y);
+  await page.mouse.up();
+  const tEnd = await page.evaluate(() => { window.__stopTrack = true; return performance.now(); });
+  let profile = null;
+  if (PROFILE) ({ profile } = await cdp.send('Profiler.stop'));
+  if (TRACE) {
+    const done = new Promise((r) => cdp.once('Tracing.tracingComplete', r));
+    await cdp.send('Tracing.end');
+    await done;
+    console.log(`\nTrace of the drag, main thread, inclusive ms by event (${moves} pointer moves):`);
+    for (const [k, v] of traceTotals(events)) console.log(`- ${k}: ${f1(v)} ms`);
+  }
+  const finalV = Number(await page.inputValue('#omega'));
+  const long = await page.evaluate(([a, b]) => window.__long.filter((e) => e.start >= a && e.start <= b), [tStart, tEnd]);
+  const track = await page.evaluate(() => window.__track);
+  const lag = await page.evaluate(() => window.__lag);
+  const maxLong = long.reduce((m, e) => Math.max(m, e.dur), 0);
+  console.log(`drag: ${moves} pointer moves in ${DRAG_MS} ms at ${RATE}× throttle; long tasks ${long.length}, max ${f1(maxLong)} ms, total ${f1(long.reduce((s, e) => s + e.dur, 0))} ms`);
+  check(`no main-thread task over ${LONG_TASK_MAX_MS} ms during the drag (${RATE}× throttle)`, maxLong <= LONG_TASK_MAX_MS,
+    `${long.length} long tasks, max ${f1(maxLong)} ms`);
+  check('the pointer moved every ~16 ms', moves >= DRAG_MS / 20, `${moves} moves`);
+  // The value of the pointer's x on the track (the thumb's centre runs over the track minus
+  // half a thumb at each end: allow 8 px of that plus 3 steps of 0.01).
+  const valueAt = (x) => min + (max - min) * (x - box.x) / box.width;
+  const tol = 3 * 0.01 + (max - min) * 8 / box.width;
+  const off = track.filter(({ x, v }) => Math.abs(v - valueAt(x)) > tol);
+  check('the slider value tracks the pointer in every frame of the drag', track.length > 30 && off.length === 0,
+    `${track.length} frames, ${off.length} off${off.length ? `: ${JSON.stringify(off.slice(0, 3))}` : ''}`);
+  check('the slider ends at the pointer', Math.abs(finalV - valueAt(last)) <= tol, `value ${finalV}, pointer ${valueAt(last).toFixed(3)}`);
+  check('pointer move → next frame: median ≤ 50 ms, p95 ≤ 100 ms', median(lag) <= 50 && pct(lag, 0.95) <= 100, `median ${f1(median(lag))} ms, p95 ${f1(pct(lag, 0.95))} ms over ${lag.length}`);
+
+  await cdp.send('Emulation.setCPUThrottlingRate', { rate: 1 });
+  const shown = await waitOmega(page, finalV, 30000).then(() => true, () => false);
+  const drawnOmega = Number(await page.getAttribute('#motion', 'data-omega'));
+  check('the charts end showing the final value', shown && Math.abs(drawnOmega - finalV) < 1e-9, `slider ${finalV}, drawn ${drawnOmega}`);
+  await page.screenshot({ path: path.join(shots, 'throttle-after-drag.png') });
+
+  if (PROFILE) {
+    const totals = breakdown(profile);
+    const busy = [...totals].filter(([k]) => k !== 'idle').reduce((s, [, v]) => s + v, 0);
+    console.log(`\nCPU profile of the drag (${moves} pointer moves; ms of main thread per move, throttled):`);
+    console.log('| where | total ms | per move |');
+    console.log('|---|---|---|');
+    for (const [k, v] of [...totals].sort((a, b) => b[1] - a[1])) console.log(`| ${k} | ${f1(v)} | ${(v / moves).toFixed(2)} |`);
+    console.log(`| **busy (not idle)** | ${f1(busy)} | ${(busy / moves).toFixed(2)} |`);
+    const upd = await page.getAttribute('#motion', 'data-updates');
+    console.log(`results drawn (data-updates) at the end: ${upd}`);
+  }
+  check('no console errors', errors.length === 0, errors.slice(0, 3).join(' | '));
+} catch (e) {
+  check('throttle test ran', false, String(e?.stack || e));
+} finally {
+  await browser.close();
+  await server.close();
+}
+finish();
