@@ -71,7 +71,46 @@ pub struct App {
     jumps: u64,
     /// The regime-map panel (its own worker pool, started at the first map).
     mp: map_ui::MapUi,
+    /// Live charts drawn in slices (issue 12 item 6): see [`LiveDraw`].
+    ld: LiveDraw,
 }
+
+/// The live panel's drawing and posting schedule (issue 12 item 6, slow laptops): the newest
+/// answer waits in `pending`; a pass draws the four charts of one answer, as many per task as
+/// fit in [`SLICE_BUDGET_MS`] (all four at once on a fast machine, one per frame on a slow
+/// one), then the read-out. Answers that arrive during a pass wait for the next; only the
+/// newest is drawn. Control changes post at most one request per animation frame.
+#[derive(Default)]
+struct LiveDraw {
+    pending: Option<LiveResult>,
+    /// The answer being drawn and the next chart of [`LIVE_CHARTS`] to draw.
+    pass: Option<(LiveResult, usize)>,
+    /// JS time of the pass's charts so far, ms.
+    pass_ms: f64,
+    /// Last cost of each live chart, ms (predicts whether the next fits in the slice).
+    chart_ms: [f64; 4],
+    /// A continuation slice is scheduled.
+    slice_scheduled: bool,
+    /// A request was posted in this animation frame; `deferred`: another is wanted after it.
+    posted_in_frame: bool,
+    deferred: bool,
+    /// Controls whose inputs are written at the next frame ([`App::flush_inputs`]).
+    dirty: Vec<Control>,
+    /// "solving…" is due in the status line at the next frame.
+    solving: bool,
+}
+
+/// The live charts in drawing order.
+const LIVE_CHARTS: [Chart; 4] = [
+    Chart::Waveform,
+    Chart::Phase,
+    Chart::Poincare,
+    Chart::Spectrum,
+];
+
+/// Main-thread time one slice of live drawing may take before yielding to the next frame:
+/// with the frame's own style, layout and paint it stays under RAIL's 50 ms long task.
+const SLICE_BUDGET_MS: f64 = 24.0;
 
 /// Trailing delay of URL-hash writes during a drag: Chromium throttles (and warns about)
 /// more than a few hundred history updates in ten seconds.
@@ -309,6 +348,7 @@ pub fn start() {
         last_range: None,
         jumps: 0,
         mp: map_ui::MapUi::default(),
+        ld: LiveDraw::default(),
     };
     if let Some(list) = by_id("controls-list") {
         for s in &SPECS {
@@ -317,6 +357,7 @@ pub fn start() {
     }
     sweep_ui::build();
     map_ui::build();
+    super::mesh::init(GearPairParams::paper().nominal_dimension_m);
     APP.with(|slot| *slot.borrow_mut() = Some(app));
     with_app(move |app| {
         app.sync_all_inputs();
@@ -334,6 +375,16 @@ pub fn start() {
         app.write_hash();
     });
     wire_page_events();
+    let mut watched: Vec<&str> = LIVE_CHARTS.iter().map(|c| c.name()).collect();
+    watched.extend(["mesh", "bifurcation", "lle", "sweep-kv", "tvms", "map"]);
+    charts::watch_sizes(&watched, || {
+        super::mesh::refit();
+        with_app(|app| {
+            app.schedule_redraw();
+            app.draw_sweep();
+            app.draw_tvms();
+        })
+    });
 }
 
 fn location_hash() -> String {
@@ -438,6 +489,7 @@ fn wire_page_events() {
     if let Some(w) = web_sys::window() {
         listen(&w, "hashchange", |_| with_app(|app| app.on_hashchange()));
         listen(&w, "resize", |_| {
+            super::mesh::refit();
             with_app(|app| {
                 app.schedule_redraw();
                 app.draw_sweep();
@@ -524,6 +576,7 @@ impl App {
             if on { "true" } else { "false" },
         );
         charts::set_style(charts::Style::of(self.state.view));
+        super::mesh::refit();
     }
 
     fn toggle_projector(&mut self) {
@@ -609,14 +662,72 @@ impl App {
             self.sync_input(controls::spec(Control::Bearing2), true);
         }
         self.write_hash_soon();
-        self.request(false);
+        self.request_coalesced();
     }
 
+    /// [`Self::request`] at most once per animation frame: the first change of a frame posts
+    /// at once (no added latency), later ones in the same frame post once, at the next frame.
+    fn request_coalesced(&mut self) {
+        if self.ld.posted_in_frame {
+            self.ld.deferred = true;
+            return;
+        }
+        self.post(false, false);
+        self.ld.solving = true;
+        self.ld.posted_in_frame = true;
+        let cb = Closure::once_into_js(|| {
+            with_app(|app| {
+                app.ld.posted_in_frame = false;
+                app.flush_inputs();
+                if std::mem::take(&mut app.ld.deferred) {
+                    app.request_coalesced();
+                }
+            })
+        });
+        if let Some(w) = web_sys::window() {
+            let _ = w.request_animation_frame(cb.unchecked_ref());
+        }
+    }
+
+    /// The status line, written only when its text changes (reading text costs no layout).
+    fn set_status(&self, text: &str) {
+        let shown = by_id("status").and_then(|e| e.text_content());
+        if shown.as_deref() != Some(text) {
+            readout::status(text);
+        }
+    }
+
+    /// A slider moved: the state changes and a request is posted at once; the number box, the
+    /// physical value and the status are written on the next animation frame, with the frame's
+    /// other DOM writes (a write here would make the slider's next pointer move, which reads
+    /// the layout, lay out the page again: issue 12 item 6).
     fn on_slider(&mut self, key: Control, v: f64) {
         self.drafts.remove(&key);
         match key.check(v) {
-            Ok(v) => self.apply(key, v, true),
+            Ok(v) => {
+                self.state.controls.set(key, v);
+                self.ld.dirty.push(key);
+                if key == Control::Bearing1 && !self.state.apart {
+                    self.state.controls.bearing2 = v;
+                    self.ld.dirty.push(Control::Bearing2);
+                }
+                self.write_hash_soon();
+                self.request_coalesced();
+            }
             Err(e) => self.set_message(controls::spec(key).id, &e.message()),
+        }
+    }
+
+    /// The inputs of slider moves since the last frame, and the status line.
+    fn flush_inputs(&mut self) {
+        let mut dirty = std::mem::take(&mut self.ld.dirty);
+        dirty.sort();
+        dirty.dedup();
+        for key in dirty {
+            self.sync_input(controls::spec(key), true);
+        }
+        if std::mem::take(&mut self.ld.solving) {
+            self.set_status("solving…");
         }
     }
 
@@ -731,6 +842,11 @@ impl App {
 
     /// Post a live request for the current controls (from rest when `reset`).
     fn request(&mut self, reset: bool) {
+        self.post(reset, true);
+    }
+
+    /// [`Self::request`]; the status line says so now (`status_now`) or at the next frame.
+    fn post(&mut self, reset: bool, status_now: bool) {
         self.next_id += 1;
         let id = self.next_id;
         if reset {
@@ -741,11 +857,13 @@ impl App {
         while self.sent.len() > 64 {
             self.sent.pop_front();
         }
-        readout::status(if reset {
-            "restarting from rest…"
-        } else {
-            "solving…"
-        });
+        if status_now {
+            self.set_status(if reset {
+                "restarting from rest…"
+            } else {
+                "solving…"
+            });
+        }
         let request = Request::Live {
             id,
             controls: self.state.controls,
@@ -838,14 +956,102 @@ impl App {
             return; // stale: a newer result is on screen, or it predates a reset
         }
         self.last_drawn = result.id;
-        let diverged = result.summary.motion == crate::analysis::Motion::Diverged;
-        let t_draw = dom::now_ms();
-        if !diverged {
-            if let Err(e) = self.draw_all(&result) {
-                show_banner(&e, true);
+        if result.summary.motion == crate::analysis::Motion::Diverged {
+            // Nothing to draw: the charts keep the last good result.
+            self.ld.pending = None;
+            self.ld.pass = None;
+            self.finish_result(result, 0.0);
+            return;
+        }
+        self.ld.pending = Some(result);
+        // A fast machine draws at once (no added latency). A slow one draws on the next
+        // animation frame: a message handler that draws after the input handlers' DOM writes
+        // forces a synchronous layout, and the frame lays out again after it.
+        if self.ld.chart_ms.iter().sum::<f64>() <= 0.5 * SLICE_BUDGET_MS {
+            self.draw_slice();
+        } else {
+            super::mesh::set_busy(true);
+            self.schedule_slice();
+        }
+    }
+
+    /// One slice of live drawing: charts of the current pass while they fit in
+    /// [`SLICE_BUDGET_MS`] (the first always), the read-out when the pass is complete; the rest
+    /// on the next animation frame.
+    fn draw_slice(&mut self) {
+        let start = dom::now_ms();
+        let mut drawn = 0;
+        loop {
+            if self.ld.pass.is_none() {
+                match self.ld.pending.take() {
+                    Some(r) => {
+                        self.ld.pass = Some((r, 0));
+                        self.ld.pass_ms = 0.0;
+                    }
+                    None => {
+                        super::mesh::set_busy(false);
+                        return;
+                    }
+                }
+            }
+            let Some((r, i)) = self.ld.pass.take() else {
+                return;
+            };
+            if r.id < self.drop_below {
+                continue; // issued before a reset: not drawn
+            }
+            // A slow machine draws one chart per frame: a chart's canvas is rasterised and
+            // committed with the frame, which the JS time measured here does not include.
+            let slow = self.ld.chart_ms.iter().sum::<f64>() > 0.5 * SLICE_BUDGET_MS;
+            let over = dom::now_ms() - start + self.ld.chart_ms[i] > SLICE_BUDGET_MS;
+            if drawn > 0 && (slow || over) {
+                self.ld.pass = Some((r, i));
+                super::mesh::set_busy(true);
+                self.schedule_slice();
+                return;
+            }
+            let t = dom::now_ms();
+            let chart = LIVE_CHARTS[i];
+            if let Some(cv) = dom::canvas(chart.name()) {
+                if let Err(e) = draw_live(chart, &cv, &r, self.spectrum_options()) {
+                    show_banner(&e, true);
+                }
+            }
+            let cost = dom::now_ms() - t;
+            self.ld.chart_ms[i] = cost;
+            self.ld.pass_ms += cost;
+            drawn += 1;
+            if i + 1 < LIVE_CHARTS.len() {
+                self.ld.pass = Some((r, i + 1));
+            } else {
+                let ms = self.ld.pass_ms;
+                self.finish_result(r, ms);
             }
         }
+    }
+
+    fn schedule_slice(&mut self) {
+        if self.ld.slice_scheduled {
+            return;
+        }
+        self.ld.slice_scheduled = true;
+        let cb = Closure::once_into_js(|| {
+            with_app(|app| {
+                app.ld.slice_scheduled = false;
+                app.draw_slice();
+            })
+        });
+        if let Some(w) = web_sys::window() {
+            let _ = w.request_animation_frame(cb.unchecked_ref());
+        }
+    }
+
+    /// The read-out, jump line, design read-out, status and mesh of a result whose charts are
+    /// drawn (`draw_ms` their JS time), or of a diverged one.
+    fn finish_result(&mut self, result: LiveResult, draw_ms: f64) {
+        let diverged = result.summary.motion == crate::analysis::Motion::Diverged;
         self.updates += 1;
+        let t_readout = dom::now_ms();
         readout::show(&result.summary, self.updates, result.controls.omega);
         if !diverged {
             self.name_jump(&result);
@@ -858,16 +1064,19 @@ impl App {
             .find(|(id, _)| *id == result.id)
             .map(|(_, t)| now - t);
         let pending = self.next_id > result.id;
-        readout::status(&match (diverged, sent) {
+        self.ld.solving = false; // the line below says whether more is being solved
+        let text = match (diverged, sent) {
             (true, _) => "diverged: the charts keep the last good result".to_string(),
             (false, Some(ms)) => format!(
                 "{ms:.0} ms (draw {:.0} ms){}",
-                now - t_draw,
+                draw_ms + (now - t_readout),
                 if pending { " · solving…" } else { "" }
             ),
             (false, None) => "up to date".to_string(),
-        });
+        };
+        self.set_status(&text);
         if !diverged {
+            super::mesh::show(&result, &self.st.applied);
             self.last = Some(result);
         }
     }

@@ -11,6 +11,7 @@ pub mod charts;
 pub mod design;
 pub mod dom;
 pub mod export;
+pub mod mesh;
 pub mod panic;
 pub mod pool;
 pub mod readout;

@@ -88,6 +88,18 @@ function traceTotals(events) {
   }
   return [...sums].sort((a, b) => b[1] - a[1]).slice(0, 25);
 }
+/** The main thread's tasks over 50 ms and the biggest events inside each (TRACE=1). */
+function longTasks(events) {
+  const main = events.find((e) => e.name === 'thread_name' && e.args?.name === 'CrRendererMain');
+  const mine = events.filter((e) => main && e.tid === main.tid && e.ph === 'X' && e.dur);
+  const out = [];
+  for (const t of mine.filter((e) => e.name === 'RunTask' && e.dur > 50000)) {
+    const inner = mine.filter((e) => e !== t && e.ts >= t.ts && e.ts + e.dur <= t.ts + t.dur && e.name !== 'RunTask');
+    const top = inner.sort((a, b) => b.dur - a.dur).slice(0, 6).map((e) => `${e.name} ${(e.dur / 1000).toFixed(0)}`);
+    out.push(`${(t.dur / 1000).toFixed(0)} ms: ${top.join(', ')}`);
+  }
+  return out;
+}
 
 try {
   await page.goto(`${server.url}#omega=0.8`);
@@ -186,6 +198,8 @@ try {
     await done;
     console.log(`\nTrace of the drag, main thread, inclusive ms by event (${moves} pointer moves):`);
     for (const [k, v] of traceTotals(events)) console.log(`- ${k}: ${f1(v)} ms`);
+    console.log('Tasks over 50 ms (biggest events inside, ms):');
+    for (const l of longTasks(events)) console.log(`- ${l}`);
   }
   const finalV = Number(await page.inputValue('#omega'));
   const long = await page.evaluate(([a, b]) => window.__long.filter((e) => e.start >= a && e.start <= b), [tStart, tEnd]);

@@ -144,7 +144,7 @@ pub fn fit(canvas: &HtmlCanvasElement) -> Metrics {
         .filter(|r| r.is_finite() && *r > 0.0)
         .unwrap_or(1.0)
         .min(3.0);
-    let (cw, ch) = (canvas.client_width(), canvas.client_height());
+    let (cw, ch) = css_size(canvas);
     if cw > 0 && ch > 0 {
         let w = (cw as f64 * scale).round() as u32;
         let h = (ch as f64 * scale).round() as u32;
@@ -173,6 +173,61 @@ pub fn fit(canvas: &HtmlCanvasElement) -> Metrics {
             height: canvas.height(),
             scale,
             style: STYLE.with(|c| c.get()),
+        }
+    }
+}
+
+thread_local! {
+    /// CSS box sizes of the watched canvases by id, as their ResizeObserver last reported.
+    static SIZES: std::cell::RefCell<std::collections::BTreeMap<String, (i32, i32)>> =
+        const { std::cell::RefCell::new(std::collections::BTreeMap::new()) };
+}
+
+/// A canvas's CSS box: the size its ResizeObserver reported ([`watch_sizes`]), else measured.
+/// Reading `clientWidth` after a DOM write forces a synchronous layout of the whole page (at
+/// 4× CPU throttle ~20 ms per live update, issue 12 item 6), so watched canvases never do.
+fn css_size(canvas: &HtmlCanvasElement) -> (i32, i32) {
+    let id = canvas.id();
+    if !id.is_empty() {
+        // A hidden canvas (0 × 0) is measured: it is about to be shown.
+        if let Some(size) = SIZES.with(|s| s.borrow().get(&id).copied()) {
+            if size.0 > 0 && size.1 > 0 {
+                return size;
+            }
+        }
+    }
+    (canvas.client_width(), canvas.client_height())
+}
+
+/// Watch the CSS boxes of the canvases `ids` with one ResizeObserver (its callback runs after
+/// layout, so reading the sizes there costs no extra layout); `on_change` runs when one changed.
+pub fn watch_sizes(ids: &[&str], on_change: impl Fn() + 'static) {
+    use wasm_bindgen::JsCast;
+    let cb = wasm_bindgen::closure::Closure::<dyn FnMut(js_sys::Array)>::new(
+        move |entries: js_sys::Array| {
+            let mut changed = false;
+            for e in entries.iter() {
+                let Ok(e) = e.dyn_into::<web_sys::ResizeObserverEntry>() else {
+                    continue;
+                };
+                let t = e.target();
+                let size = (t.client_width(), t.client_height());
+                let old = SIZES.with(|s| s.borrow_mut().insert(t.id(), size));
+                // The first report of each canvas is its size at start: drawn already.
+                changed |= old.is_some_and(|o| o != size);
+            }
+            if changed {
+                on_change();
+            }
+        },
+    );
+    let Ok(observer) = web_sys::ResizeObserver::new(cb.as_ref().unchecked_ref()) else {
+        return;
+    };
+    cb.forget();
+    for id in ids {
+        if let Some(e) = super::dom::by_id(id) {
+            observer.observe(&e);
         }
     }
 }
