@@ -46,7 +46,12 @@ fn distance_to(poly: &[[f64; 2]], p: [f64; 2]) -> f64 {
 fn placed(poly: &[[f64; 2]], angle: f64, center: [f64; 2]) -> Vec<[f64; 2]> {
     let (s, c) = angle.sin_cos();
     poly.iter()
-        .map(|p| [center[0] + c * p[0] - s * p[1], center[1] + s * p[0] + c * p[1]])
+        .map(|p| {
+            [
+                center[0] + c * p[0] - s * p[1],
+                center[1] + s * p[0] + c * p[1],
+            ]
+        })
         .collect()
 }
 
@@ -58,7 +63,10 @@ fn crossings(poly: &[[f64; 2]], origin: [f64; 2], dir: [f64; 2]) -> Vec<f64> {
         let (da, db) = (dot(sub(w[0], origin), n), dot(sub(w[1], origin), n));
         if da == 0.0 || da.signum() != db.signum() {
             let f = da / (da - db);
-            let p = [w[0][0] + f * (w[1][0] - w[0][0]), w[0][1] + f * (w[1][1] - w[0][1])];
+            let p = [
+                w[0][0] + f * (w[1][0] - w[0][0]),
+                w[0][1] + f * (w[1][1] - w[0][1]),
+            ];
             out.push(dot(sub(p, origin), dir));
         }
     }
@@ -112,8 +120,13 @@ fn adjacent_flanks_are_a_base_pitch_apart_on_a_base_tangent() {
             let rb = gear.base_radius_m;
             let n = pic.profiles[i].len();
             let flank = |center: f64| {
-                tooth_outline(&pic.profiles[i], gear.teeth, gear.root_radius_m, center, 0.0)
-                    [1..=n]
+                tooth_outline(
+                    &pic.profiles[i],
+                    gear.teeth,
+                    gear.root_radius_m,
+                    center,
+                    0.0,
+                )[1..=n]
                     .to_vec()
             };
             // A tangent to the base circle that meets tooth 0's counter-clockwise flank just
@@ -157,8 +170,15 @@ fn three_pairs_for_a_share_eps_minus_two_of_the_mesh_period() {
     }
     let share = three as f64 / n as f64;
     let share_back = three_back as f64 / n as f64;
-    assert!((share - (eps - 2.0)).abs() < 2.0 / n as f64, "{share} vs {}", eps - 2.0);
-    assert!((share_back - (eps - 2.0)).abs() < 2.0 / n as f64, "{share_back}");
+    assert!(
+        (share - (eps - 2.0)).abs() < 2.0 / n as f64,
+        "{share} vs {}",
+        eps - 2.0
+    );
+    assert!(
+        (share_back - (eps - 2.0)).abs() < 2.0 / n as f64,
+        "{share_back}"
+    );
     // A second method: the stiffness model's own count over the period.
     let samples = MeshStiffnessModel::new(&pair).sample_period(720);
     for (i, &count) in samples.pairs_in_contact.iter().enumerate() {
@@ -169,7 +189,11 @@ fn three_pairs_for_a_share_eps_minus_two_of_the_mesh_period() {
     let std = standard();
     let pic = MeshPicture::new(&std);
     let two = (0..n)
-        .filter(|k| pic.drive_pairs(2.0 * PI * (*k as f64 + 0.5) / n as f64).len() == 2)
+        .filter(|k| {
+            pic.drive_pairs(2.0 * PI * (*k as f64 + 0.5) / n as f64)
+                .len()
+                == 2
+        })
         .count();
     assert!((two as f64 / n as f64 - (std.contact_ratio - 1.0)).abs() < 2.0 / n as f64);
 }
@@ -205,7 +229,11 @@ fn placed_gears(pic: &MeshPicture, psi: f64, j: f64, x: f64) -> [Vec<[f64; 2]>; 
     let centers = pic.centers();
     [0, 1].map(|i| {
         let g = &pic.pair.gears[i];
-        placed(&gear_outline(&pic.profiles[i], g, thin[i]), angles[i], centers[i])
+        placed(
+            &gear_outline(&pic.profiles[i], g, thin[i]),
+            angles[i],
+            centers[i],
+        )
     })
 }
 
