@@ -31,4 +31,7 @@ node tests/e2e/classroom.mjs dist || status=1
 node tests/e2e/design.mjs dist target/release/hcrg || status=1
 node tests/e2e/map.mjs dist target/release/hcrg || status=1
 node tests/e2e/kv.mjs dist || status=1
+# Issue 12 items 4 and 6: the mesh canvas; the Ω drag at 4× CPU throttle.
+node tests/e2e/mesh.mjs dist || status=1
+node tests/e2e/throttle.mjs dist || status=1
 exit $status

@@ -89,6 +89,8 @@ struct Mesh {
     /// The live charts are drawing in slices ([`set_busy`]); the last frame drawn, ms.
     busy: bool,
     drawn_at: f64,
+    /// The canvas is on screen (an IntersectionObserver says); off screen nothing is drawn.
+    visible: bool,
 }
 
 thread_local! {
@@ -158,6 +160,7 @@ pub fn init(nominal_m: f64) {
             projector: false,
             busy: false,
             drawn_at: 0.0,
+            visible: true,
         })
     });
     show_play_state(playing);
@@ -166,7 +169,38 @@ pub fn init(nominal_m: f64) {
         let _ = b.add_event_listener_with_callback("click", cb.as_ref().unchecked_ref());
         cb.forget();
     }
+    watch_visibility();
     refit();
+}
+
+/// Draw only while the canvas is on screen (below the fold it would cost every frame for
+/// nothing, which a slow laptop feels during a drag).
+fn watch_visibility() {
+    let cb = Closure::<dyn FnMut(Array)>::new(|entries: Array| {
+        let Some(last) = entries
+            .iter()
+            .filter_map(|e| e.dyn_into::<web_sys::IntersectionObserverEntry>().ok())
+            .next_back()
+        else {
+            return;
+        };
+        let on = last.is_intersecting();
+        MESH.with(|m| {
+            if let Some(m) = m.borrow_mut().as_mut() {
+                m.visible = on;
+            }
+        });
+        if on {
+            kick();
+        }
+    });
+    let Ok(observer) = web_sys::IntersectionObserver::new(cb.as_ref().unchecked_ref()) else {
+        return;
+    };
+    cb.forget();
+    if let Some(c) = dom::by_id("mesh") {
+        observer.observe(&c);
+    }
 }
 
 fn show_play_state(playing: bool) {
@@ -351,6 +385,9 @@ fn frame() {
             return false;
         };
         m.raf = false;
+        if !m.visible {
+            return false; // the observer kicks again when it comes into view
+        }
         let t0 = dom::now_ms();
         if m.busy && t0 - m.drawn_at < BUSY_INTERVAL_MS {
             return m.playing;

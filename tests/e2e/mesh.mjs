@@ -3,7 +3,8 @@
 // around the draw, window.__hcrgMesh.costs) has median and p95 ≤ 4 ms over ≥ 120 frames; the
 // number of pairs on the path of contact changes between 2 and 3 over a mesh period (Table 1's
 // ε ≈ 2.10); at an operating point where u < b the picture shows "teeth part"; with
-// prefers-reduced-motion: reduce no frame is drawn until Play, then frames run.
+// prefers-reduced-motion: reduce no frame is drawn until Play, then frames run; nothing is drawn
+// while the canvas is off screen.
 // Screenshots: tests/e2e/screenshots/mesh-*.png.
 // Usage: node mesh.mjs [dist-dir]
 import path from 'node:path';
@@ -83,12 +84,23 @@ try {
     check('no double-sided impact here: no back-flank contact drawn', !states2.has('back'), `${contact}; states ${[...states2]}`);
   }
 
+  // ---- Off screen: no frames.
+  await page.evaluate(() => window.scrollTo(0, 0));
+  await page.waitForTimeout(300);
+  const off0 = (await mesh()).frames;
+  await page.waitForTimeout(1000);
+  const off1 = (await mesh()).frames;
+  const inView = await page.evaluate(() => { const r = document.querySelector('#mesh').getBoundingClientRect(); return r.top < innerHeight && r.bottom > 0; });
+  check('off screen the picture is not drawn', inView || off1 - off0 <= 1, `in view ${inView}, frames ${off0} → ${off1} in 1 s`);
+
   // ---- Reduced motion: a still frame and a play button.
   await page.emulateMedia({ reducedMotion: 'reduce' });
   await page.goto('about:blank');
   await page.goto(server.url);
   await waitUpdate(page, 0);
   await waitOmega(page, 1.0);
+  // Off screen nothing is drawn; in view, one still frame.
+  await page.locator('#mesh').scrollIntoViewIfNeeded();
   await page.waitForTimeout(500);
   const f0 = (await mesh()).frames;
   await page.waitForTimeout(1500);

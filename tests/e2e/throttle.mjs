@@ -199,6 +199,9 @@ try {
     await done;
     console.log(`\nTrace of the drag, main thread, inclusive ms by event (${moves} pointer moves):`);
     for (const [k, v] of traceTotals(events)) console.log(`- ${k}: ${f1(v)} ms`);
+    const layouts = events.filter((e) => e.name === 'Layout' && e.args?.beginData);
+    const objs = layouts.map((e) => `${e.args.beginData.dirtyObjects}/${e.args.beginData.totalObjects}${e.args.beginData.partialLayout ? 'p' : ''} ${(e.dur / 1000).toFixed(0)}ms`);
+    console.log(`Layouts: ${layouts.length}; dirty/total objects and time of the first 15: ${objs.slice(0, 15).join(', ')}`);
     console.log('Tasks over 50 ms (biggest events inside, ms):');
     for (const l of longTasks(events)) console.log(`- ${l}`);
   }
