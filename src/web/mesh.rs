@@ -589,11 +589,19 @@ impl Mesh {
         );
         ctx.set_text_align("right");
         label(&format!("u and backlash drawn ×{gain}"), cw - 8.0, line);
-        label(
-            &format!("slow motion: 1 mesh period = {SECONDS_PER_MESH_PERIOD} s"),
-            cw - 8.0,
-            ch - 8.0,
-        );
+        // A narrow canvas (a phone) keeps the bottom line for the pinion.
+        let (slow_y, slow) = if cw < 32.0 * font {
+            (
+                line * 3.2,
+                format!("1 period = {SECONDS_PER_MESH_PERIOD} s"),
+            )
+        } else {
+            (
+                ch - 8.0,
+                format!("slow motion: 1 mesh period = {SECONDS_PER_MESH_PERIOD} s"),
+            )
+        };
+        label(&slow, cw - 8.0, slow_y);
         ctx.set_text_align("left");
         label(
             &format!("u = {:.2}, b = {:.2} (ε = {:.2})", u, b, pair.contact_ratio),
