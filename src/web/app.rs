@@ -1035,10 +1035,14 @@ impl App {
             return;
         }
         self.ld.slice_scheduled = true;
+        // One slice per frame, drawn in a task of its own just after the frame: the chart's JS
+        // and the frame's style, layout, paint and commit are then two tasks, not one long one.
         let cb = Closure::once_into_js(|| {
-            with_app(|app| {
-                app.ld.slice_scheduled = false;
-                app.draw_slice();
+            later(|| {
+                with_app(|app| {
+                    app.ld.slice_scheduled = false;
+                    app.draw_slice();
+                })
             })
         });
         if let Some(w) = web_sys::window() {
