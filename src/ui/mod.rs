@@ -13,6 +13,7 @@
 //! - [`kv`]: the sweep's dynamic-factor chart (model K_v, ISO 6336-1 K_v, Ω or rpm);
 //! - [`stiffness`]: the mesh-stiffness panel's inputs, read-out and CSV header line;
 //! - [`stories`]: the guided tours through the paper's findings (data) and their panel.
+//! - [`mesh`]: the mesh picture's geometry (tooth outlines, rotation, pairs in contact).
 
 pub mod classroom;
 pub mod controls;
@@ -21,6 +22,7 @@ pub mod inputs;
 pub mod kv;
 pub mod map_link;
 pub mod map_panel;
+pub mod mesh;
 pub mod queue;
 pub mod stiffness;
 pub mod stories;
