@@ -106,3 +106,125 @@ pub fn band_mark_colour(fill: [u8; 3]) -> [u8; 3] {
         [20, 20, 20]
     }
 }
+
+/// WCAG relative luminance of an sRGB colour.
+pub fn luminance(c: [u8; 3]) -> f64 {
+    let lin = |c: u8| {
+        let c = f64::from(c) / 255.0;
+        if c <= 0.039_28 {
+            c / 12.92
+        } else {
+            ((c + 0.055) / 1.055).powf(2.4)
+        }
+    };
+    0.2126 * lin(c[0]) + 0.7152 * lin(c[1]) + 0.0722 * lin(c[2])
+}
+
+/// WCAG contrast ratio of two colours (1 … 21).
+pub fn contrast_ratio(a: [u8; 3], b: [u8; 3]) -> f64 {
+    let (x, y) = (luminance(a), luminance(b));
+    (x.max(y) + 0.05) / (x.min(y) + 0.05)
+}
+
+/// Smallest contrast with the chart background of every series colour, axis and text in the
+/// projector palette (WCAG AA for normal text).
+pub const PROJECTOR_MIN_CONTRAST: f64 = 4.5;
+
+/// The live charts' colours (sRGB), one set per view: the one place they are chosen.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Palette {
+    /// Chart background.
+    pub background: [u8; 3],
+    /// Axes, tick labels, axis names, the orbit points' ring.
+    pub ink: [u8; 3],
+    /// Major grid lines.
+    pub grid: [u8; 3],
+    /// Minor grid lines.
+    pub grid_light: [u8; 3],
+    /// The trajectory and spectrum line.
+    pub line: [u8; 3],
+    /// Poincaré points.
+    pub point: [u8; 3],
+    /// Reference lines and their labels (u = ±b, kΩ).
+    pub reference: [u8; 3],
+    /// Opacity of the phase portrait's line.
+    pub line_alpha: f64,
+    /// Its opacity factor while a confirmed orbit's own points are drawn over it.
+    pub line_fade: f64,
+    /// Opacity of sampled section points while a confirmed orbit's own points are drawn over
+    /// them (the approach, faded).
+    pub approach_alpha: f64,
+}
+
+impl Palette {
+    /// The standard view's colours.
+    pub const STANDARD: Palette = Palette {
+        background: [255, 255, 255],
+        ink: [25, 28, 36],
+        grid: [222, 226, 232],
+        grid_light: [240, 242, 245],
+        line: [31, 78, 153],
+        point: [214, 60, 30],
+        reference: [120, 128, 140],
+        line_alpha: 0.85,
+        line_fade: 0.5,
+        approach_alpha: 0.22,
+    };
+    /// Projector mode, after PhET's projector profile: white background, black axes and
+    /// text, saturated dark series colours each ≥ [`PROJECTOR_MIN_CONTRAST`] on white, a
+    /// darker grid (washed-out projectors lose light greys), opaque lines (not faded under a
+    /// confirmed orbit's points either), the faded approach points less faint.
+    pub const PROJECTOR: Palette = Palette {
+        background: [255, 255, 255],
+        ink: [0, 0, 0],
+        grid: [190, 190, 190],
+        grid_light: [225, 225, 225],
+        line: [0, 56, 168],
+        point: [192, 0, 0],
+        reference: [64, 64, 64],
+        line_alpha: 1.0,
+        line_fade: 1.0,
+        approach_alpha: 0.45,
+    };
+
+    /// The colours that must read on the background: ink, line, point, reference.
+    pub fn foreground(&self) -> [[u8; 3]; 4] {
+        [self.ink, self.line, self.point, self.reference]
+    }
+}
+
+/// Shorter forms of an axis name, longest first, for a chart too small for the whole name:
+/// the leading words go first (the symbol and unit stay: "deflection u (× 10 µm)" →
+/// "u (× 10 µm)"), then the unit in parentheses, then what follows " = " ("τ = ωₙt" → "τ").
+/// The first entry is `name` itself; no entry is empty.
+pub fn label_candidates(name: &str) -> Vec<String> {
+    let name = name.trim();
+    let (head, unit) = match name.rfind(" (") {
+        Some(i) if name.ends_with(')') && i > 0 => (&name[..i], Some(&name[i..])),
+        _ => (name, None),
+    };
+    let words: Vec<&str> = head.split(' ').filter(|w| !w.is_empty()).collect();
+    // Tails of the head that start at a word other than "=" (a tail "= du/dτ" says nothing).
+    let tails: Vec<String> = (0..words.len())
+        .filter(|&k| words[k] != "=")
+        .map(|k| words[k..].join(" "))
+        .collect();
+    let mut out = vec![name.to_string()];
+    let mut push = |s: String| {
+        if !s.is_empty() && !out.contains(&s) {
+            out.push(s);
+        }
+    };
+    for t in &tails {
+        push(format!("{t}{}", unit.unwrap_or("")));
+    }
+    for t in &tails {
+        push(t.clone());
+    }
+    if let Some(last) = tails.last() {
+        if let Some((sym, _)) = last.split_once(" = ") {
+            push(sym.to_string());
+        }
+    }
+    out
+}

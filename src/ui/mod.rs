@@ -2,12 +2,14 @@
 //!
 //! The DOM code in `web` only renders these values and forwards events into them:
 //! - [`url_state`]: the page's whole state in the URL hash, parsed once into one [`url_state::Link`];
-//! - [`classroom`]: the read-out's branch-change (jump) line;
+//! - [`classroom`]: the read-out's branch-change (jump) line, the charts' palettes;
+//! - [`summary`]: the charts' accessible summaries of what they show now;
 //! - [`controls`]: the panel's control rows (presentation of the model's controls: slider
 //!   step, page id) and typed-value checks;
 //! - [`queue`]: the worker's request queue (newest live request wins);
 //! - [`sweep`]: a sweep's chunks dealt in order and its columns re-assembled;
 //! - [`sweep_panel`]: the sweep panel as a state machine, messages in, effects out;
+//! - [`sweep_keys`]: the sweep chart by keyboard (column cursor, pick, zoom, back);
 //! - [`inputs`]: typed values applied on Enter, blur or a pause, never per keystroke;
 //! - [`export`]: the charts by name and the CSV text behind each;
 //! - [`kv`]: the sweep's dynamic-factor chart (model K_v, ISO 6336-1 K_v, Ω or rpm);
@@ -22,7 +24,9 @@ pub mod map_link;
 pub mod map_panel;
 pub mod queue;
 pub mod stiffness;
+pub mod summary;
 pub mod sweep;
+pub mod sweep_keys;
 pub mod sweep_panel;
 pub mod url_state;
 

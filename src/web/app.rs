@@ -278,6 +278,35 @@ fn draw_live(
     }
 }
 
+/// A live chart's accessible summary of `r` ([`crate::ui::summary`]), its `#…-desc` text.
+fn describe_live(chart: Chart, r: &LiveResult) -> String {
+    use crate::ui::summary;
+    let c = &r.controls;
+    match chart {
+        Chart::Waveform => summary::waveform(
+            &r.summary,
+            &r.waveform_u,
+            c.omega,
+            c.b,
+            waveform::PERIODS_SHOWN,
+        ),
+        Chart::Phase => summary::phase(
+            &r.summary,
+            &r.waveform_u,
+            &r.waveform_du,
+            r.poincare_u.len(),
+        ),
+        Chart::Poincare => summary::poincare(
+            &r.summary,
+            &r.poincare_u,
+            &r.poincare_du,
+            r.orbit_u.len().min(r.orbit_du.len()),
+        ),
+        Chart::Spectrum => summary::spectrum(&r.spectrum_freq, &r.spectrum_amp, c.omega),
+        Chart::Bifurcation | Chart::Lle => String::new(),
+    }
+}
+
 /// Start the page (the UI binary's `main`).
 pub fn start() {
     super::panic::install_page_hook();
@@ -387,6 +416,35 @@ fn listen_capture(target: &web_sys::EventTarget, kind: &str, f: impl FnMut(Event
     cb.forget();
 }
 
+/// The live charts' tabs on a phone (`#tab-{name}`, in page order).
+const CHART_TABS: [&str; 4] = ["waveform", "phase", "poincare", "spectrum"];
+
+/// The phone's chart tabs (`.chart-tabs`, shown at ≤ 640 px only): a tab shows its chart
+/// (`#charts[data-tab]`, CSS hides the others) and redraws it at its size.
+fn wire_chart_tabs() {
+    for name in CHART_TABS {
+        if let Some(t) = by_id(&format!("tab-{name}")) {
+            listen(&t, "click", move |_| {
+                select_chart_tab(name);
+                with_app(|app| app.schedule_redraw());
+            });
+        }
+    }
+}
+
+/// Show chart tab `tab` (a live chart's name).
+fn select_chart_tab(tab: &str) {
+    dom::set_attr("charts", "data-tab", tab);
+    for name in CHART_TABS {
+        let on = name == tab;
+        dom::set_attr(
+            &format!("tab-{name}"),
+            "aria-selected",
+            if on { "true" } else { "false" },
+        );
+    }
+}
+
 fn wire_page_events() {
     wire_banner();
     stiffness_ui::wire();
@@ -415,6 +473,7 @@ fn wire_page_events() {
             });
         }
     }
+    wire_chart_tabs();
     if let Some(b) = by_id("projector") {
         listen(&b, "click", |_| with_app(|app| app.toggle_projector()));
     }
@@ -898,9 +957,11 @@ impl App {
 
     fn draw_all(&self, r: &LiveResult) -> Result<(), String> {
         for chart in Chart::ALL.into_iter().filter(|c| !c.is_sweep()) {
-            if let Some(cv) = dom::canvas(chart.name()) {
+            // A chart not on screen (a phone's other tabs) is drawn when its tab is shown.
+            if let Some(cv) = dom::canvas(chart.name()).filter(|c| c.client_width() > 0) {
                 draw_live(chart, &cv, r, self.spectrum_options())?;
             }
+            dom::set_text(&format!("{}-desc", chart.name()), &describe_live(chart, r));
         }
         Ok(())
     }

@@ -59,6 +59,8 @@ pub struct SweepUi {
     shown: Option<Status>,
     /// The ISO curve's accuracy grade as last typed validly (None: the library default).
     kv_grade: Option<u8>,
+    /// The keyboard's column cursor on the diagram (a column value; [`crate::ui::sweep_keys`]).
+    cursor: Option<f64>,
 }
 
 impl SweepUi {
@@ -321,6 +323,24 @@ pub fn build() {
                 let p = (m.offset_x() as f64, m.offset_y() as f64);
                 with_app(move |app| app.drag_end(p));
             }
+        });
+        // Keyboard: the key → message mapping is ui::sweep_keys; here keys are only forwarded.
+        listen(&c, "keydown", |e| {
+            if let Some(k) = e.dyn_ref::<web_sys::KeyboardEvent>() {
+                let key = k.key();
+                if crate::ui::sweep_keys::handles(&key) && !k.ctrl_key() && !k.meta_key() {
+                    k.prevent_default();
+                    let shift = k.shift_key();
+                    with_app(move |app| app.sweep_key(&key, shift));
+                }
+            }
+        });
+        listen(&c, "blur", |_| {
+            with_app(|app| {
+                if app.sw.cursor.take().is_some() {
+                    app.schedule_sweep_redraw();
+                }
+            })
         });
         listen(&c, "mouseleave", |_| {
             with_app(|app| {
@@ -676,6 +696,8 @@ impl App {
                     }
                     let _ = c.set_attribute("data-drawn-columns", &n.to_string());
                     self.sw.geom = Some(g);
+                    self.draw_cursor(&c, &g);
+                    self.describe_sweep();
                     drawn = n;
                 }
                 Ok((None, n)) => drawn = n,
@@ -743,6 +765,114 @@ impl App {
             }
             Err(e) => show_banner(&e, true),
         }
+    }
+
+    /// The sweep's distinct column values, sorted (the keyboard cursor's stops).
+    fn column_values(&self) -> Vec<f64> {
+        let Some(run) = self.sw.panel.run() else {
+            return Vec::new();
+        };
+        let mut v: Vec<f64> = run.columns().map(|c| c.value).collect();
+        v.sort_by(f64::total_cmp);
+        v.dedup();
+        v
+    }
+
+    /// A key on the focused diagram ([`crate::ui::sweep_keys::on_key`]).
+    fn sweep_key(&mut self, key: &str, shift: bool) {
+        let (Some(run), Some(view)) = (self.sw.panel.run(), self.view()) else {
+            return;
+        };
+        let param = run.spec.param;
+        let values = self.column_values();
+        let r = crate::ui::sweep_keys::on_key(key, shift, &values, self.sw.cursor, view.x, param);
+        let moved = r.cursor != self.sw.cursor;
+        self.sw.cursor = r.cursor;
+        match r.msg {
+            Some(msg) => self.sweep(msg),
+            None if moved => self.schedule_sweep_redraw(),
+            None => {}
+        }
+        self.announce_cursor();
+    }
+
+    /// The cursor's column in words (`#bifurcation-cursor`, a polite live region) and as
+    /// `data-cursor` on the canvas.
+    fn announce_cursor(&self) {
+        let Some(run) = self.sw.panel.run() else {
+            return;
+        };
+        let Some(v) = self.sw.cursor else {
+            set_attr("bifurcation", "data-cursor", "");
+            return;
+        };
+        set_attr("bifurcation", "data-cursor", &v.to_string());
+        let motions: Vec<String> = run
+            .columns()
+            .filter(|c| c.value == v)
+            .map(|c| format!("{} ({} sweep)", c.motion.label(), c.direction.name()))
+            .collect();
+        set_text(
+            "bifurcation-cursor",
+            &format!(
+                "cursor at {} = {}: {}; Enter sets the live panel there",
+                crate::ui::controls::plain(run.spec.param.symbol()),
+                fmt_value(v),
+                motions.join(", ")
+            ),
+        );
+    }
+
+    /// The keyboard cursor: a dashed vertical line over the plot at its column.
+    fn draw_cursor(&self, canvas: &HtmlCanvasElement, g: &Geom) {
+        let Some(v) = self.sw.cursor else { return };
+        if !(g.x.0..=g.x.1).contains(&v) {
+            return;
+        }
+        let Some(ctx) = canvas
+            .get_context("2d")
+            .ok()
+            .flatten()
+            .and_then(|c| c.dyn_into::<web_sys::CanvasRenderingContext2d>().ok())
+        else {
+            return;
+        };
+        let x = g.left as f64 + (v - g.x.0) / (g.x.1 - g.x.0) * g.width as f64;
+        let s = g.scale;
+        ctx.save();
+        ctx.set_stroke_style_str("#000");
+        ctx.set_line_width(3.0 * s);
+        let dash = js_sys::Array::of2(&(6.0 * s).into(), &(4.0 * s).into());
+        let _ = ctx.set_line_dash(&dash);
+        ctx.begin_path();
+        ctx.move_to(x, g.top as f64);
+        ctx.line_to(x, (g.top + g.height) as f64);
+        ctx.stroke();
+        // A white halo, so the cursor reads on dark bands and dense points too.
+        ctx.set_stroke_style_str("#fff");
+        ctx.set_line_width(1.0 * s);
+        ctx.set_line_dash_offset(5.0 * s);
+        ctx.stroke();
+        ctx.restore();
+    }
+
+    /// The diagram's accessible summary (`#bifurcation-desc`, [`crate::ui::summary::sweep`]).
+    fn describe_sweep(&self) {
+        let (Some(run), Some(view)) = (self.sw.panel.run(), self.view()) else {
+            return;
+        };
+        let cols: Vec<(f64, crate::analysis::Motion)> =
+            run.columns().map(|c| (c.value, c.motion)).collect();
+        set_text(
+            "bifurcation-desc",
+            &crate::ui::summary::sweep(
+                crate::ui::controls::plain(run.spec.param.symbol()).as_str(),
+                view.x.0,
+                view.x.1,
+                &cols,
+                run.events().len(),
+            ),
+        );
     }
 
     /// CSS px on the canvas → canvas px.

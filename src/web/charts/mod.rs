@@ -19,21 +19,29 @@ use plotters::prelude::*;
 use plotters_canvas::CanvasBackend;
 use web_sys::HtmlCanvasElement;
 
-/// Ink for text and axes.
-pub const INK: RGBColor = RGBColor(25, 28, 36);
+use crate::ui::classroom::Palette;
+
+/// An sRGB triple of a [`Palette`] as a plotters colour.
+pub const fn rgb(c: [u8; 3]) -> RGBColor {
+    RGBColor(c[0], c[1], c[2])
+}
+
+/// Ink for text and axes (standard view; the live charts read [`Metrics::palette`]).
+pub const INK: RGBColor = rgb(Palette::STANDARD.ink);
 /// Grid lines.
-pub const GRID: RGBColor = RGBColor(222, 226, 232);
-pub const GRID_LIGHT: RGBColor = RGBColor(240, 242, 245);
+pub const GRID: RGBColor = rgb(Palette::STANDARD.grid);
+pub const GRID_LIGHT: RGBColor = rgb(Palette::STANDARD.grid_light);
 /// Trajectory line.
-pub const LINE: RGBColor = RGBColor(31, 78, 153);
+pub const LINE: RGBColor = rgb(Palette::STANDARD.line);
 /// Poincaré points.
-pub const POINT: RGBColor = RGBColor(214, 60, 30);
+pub const POINT: RGBColor = rgb(Palette::STANDARD.point);
 /// Reference lines (±b, mesh multiples).
-pub const REF: RGBColor = RGBColor(120, 128, 140);
+pub const REF: RGBColor = rgb(Palette::STANDARD.reference);
 pub const FONT: &str = "system-ui, 'Segoe UI', 'DejaVu Sans', sans-serif";
 
-/// How thick the live charts draw, as multiples of the standard view's sizes: the one place
-/// line widths, dot radii and chart text sizes are scaled (projector mode, issue 12).
+/// How the live charts draw, as multiples of the standard view's sizes and a palette: the one
+/// place line widths, dot radii, chart text sizes and colours are chosen (projector mode,
+/// issue 12).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Style {
     /// Line widths.
@@ -42,6 +50,10 @@ pub struct Style {
     pub dot: f64,
     /// Tick and axis text.
     pub text: f64,
+    /// Smallest tick text, CSS px (the axis names are 12 % larger).
+    pub text_min: f64,
+    /// Colours.
+    pub palette: Palette,
 }
 
 impl Style {
@@ -50,13 +62,17 @@ impl Style {
         line: 1.0,
         dot: 1.0,
         text: 1.0,
+        text_min: 0.0,
+        palette: Palette::STANDARD,
     };
     /// Projector mode: lines ≥ 3 px, dots ≥ 6 px radius, tick text ≥ 18 px (read from the back
-    /// of a room at 1280×720).
+    /// of a room at 1280×720, and in a chart's cell at 125 % zoom), the high-contrast palette.
     pub const PROJECTOR: Style = Style {
         line: 2.0,
         dot: 1.6,
-        text: 1.4,
+        text: 1.2,
+        text_min: 18.0,
+        palette: Palette::PROJECTOR,
     };
 
     /// The style of a view.
@@ -125,11 +141,32 @@ impl Metrics {
     }
     /// Tick labels, axis names.
     pub fn tick_font(&self) -> f64 {
-        self.font(if self.width as f64 / self.scale > 420.0 {
+        let base = if self.width as f64 / self.scale > 420.0 {
             15.0
         } else {
             13.0
-        }) * self.style.text
+        };
+        self.font((base * self.style.text).max(self.style.text_min))
+    }
+    /// The view's colours.
+    pub fn palette(&self) -> &Palette {
+        &self.style.palette
+    }
+    /// Trajectory line colour.
+    pub fn line_colour(&self) -> RGBColor {
+        rgb(self.style.palette.line)
+    }
+    /// Section point colour.
+    pub fn point_colour(&self) -> RGBColor {
+        rgb(self.style.palette.point)
+    }
+    /// Reference line colour.
+    pub fn ref_colour(&self) -> RGBColor {
+        rgb(self.style.palette.reference)
+    }
+    /// Axis and text colour.
+    pub fn ink(&self) -> RGBColor {
+        rgb(self.style.palette.ink)
     }
     pub fn desc_font(&self) -> f64 {
         self.tick_font() * 1.12
@@ -185,7 +222,7 @@ pub fn area(canvas: &HtmlCanvasElement) -> Result<(Area, Metrics), String> {
     let backend = CanvasBackend::with_canvas_object(canvas.clone())
         .ok_or_else(|| "canvas has no 2d context".to_string())?;
     let root = backend.into_drawing_area();
-    root.fill(&WHITE).map_err(err)?;
+    root.fill(&rgb(m.style.palette.background)).map_err(err)?;
     Ok((root, m))
 }
 
@@ -246,8 +283,9 @@ pub use crate::ui::controls::u_label;
 
 /// A message centred on an empty chart.
 pub fn empty(root: &Area, m: &Metrics, message: &str) -> Result<(), String> {
+    let colour = m.ref_colour();
     let style = TextStyle::from((FONT, m.desc_font()).into_font())
-        .color(&REF)
+        .color(&colour)
         .pos(plotters::style::text_anchor::Pos::new(
             plotters::style::text_anchor::HPos::Center,
             plotters::style::text_anchor::VPos::Center,
@@ -295,12 +333,34 @@ pub fn frame_with_y_area<'a>(
     y_area: u32,
 ) -> Result<Chart<'a>, String> {
     let tick = m.tick_font();
+    // Room under the plot for the tick labels and the axis name at their sizes.
+    let x_area = m
+        .px(50.0)
+        .max((tick + m.desc_font()).ceil() as u32 + m.px(12.0));
+    let (top, right, left, bottom) = (m.px(12.0), m.px(18.0), m.px(6.0), m.px(4.0));
+    // Axis names too long for the plot's sides are shortened, never clipped.
+    let desc_style = TextStyle::from((FONT, m.desc_font()).into_font());
+    let fit = |name: &str, len: u32| {
+        let all = crate::ui::classroom::label_candidates(name);
+        all.iter()
+            .find(|s| {
+                root.estimate_text_size(s, &desc_style)
+                    .map(|(w, _)| w <= len)
+                    .unwrap_or(true)
+            })
+            .or(all.last())
+            .cloned()
+            .unwrap_or_default()
+    };
+    let plot_h = m.height.saturating_sub(top + bottom + x_area);
+    let plot_w = m.width.saturating_sub(left + right + y_area);
+    let (x_desc, y_desc) = (fit(x_desc, plot_w), fit(y_desc, plot_h));
     let mut chart = ChartBuilder::on(root)
-        .margin_top(m.px(12.0))
-        .margin_right(m.px(18.0))
-        .margin_left(m.px(6.0))
-        .margin_bottom(m.px(4.0))
-        .x_label_area_size(m.px(50.0))
+        .margin_top(top)
+        .margin_right(right)
+        .margin_left(left)
+        .margin_bottom(bottom)
+        .x_label_area_size(x_area)
         .y_label_area_size(y_area)
         .build_cartesian_2d(x.0..x.1, y.0..y.1)
         .map_err(err)?;
@@ -319,13 +379,13 @@ pub fn frame_with_y_area<'a>(
         .y_labels(Y_LABELS)
         .x_label_formatter(&x_fmt)
         .y_label_formatter(&y_fmt)
-        .label_style((FONT, tick).into_font().color(&INK))
-        .axis_desc_style((FONT, m.desc_font()).into_font().color(&INK))
+        .label_style((FONT, tick).into_font().color(&m.ink()))
+        .axis_desc_style((FONT, m.desc_font()).into_font().color(&m.ink()))
         .x_desc(x_desc)
         .y_desc(y_desc)
-        .bold_line_style(GRID.stroke_width(m.px(1.0)))
-        .light_line_style(GRID_LIGHT.stroke_width(m.px(1.0)))
-        .axis_style(INK.stroke_width(m.line(1.0)))
+        .bold_line_style(rgb(m.palette().grid).stroke_width(m.px(1.0)))
+        .light_line_style(rgb(m.palette().grid_light).stroke_width(m.px(1.0)))
+        .axis_style(m.ink().stroke_width(m.line(1.0)))
         .draw()
         .map_err(err)?;
     Ok(chart)

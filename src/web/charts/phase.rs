@@ -4,7 +4,7 @@
 use plotters::prelude::*;
 use web_sys::HtmlCanvasElement;
 
-use super::{area, empty, err, extent, frame, tick, Metrics, LINE, POINT, REF};
+use super::{area, empty, err, extent, frame, tick, Metrics};
 
 /// Draw the trajectory (u, du) and the section points (pu, pdu), and the confirmed orbit's
 /// own section points `orbit` if any; `backlash` marks u = ±b.
@@ -18,12 +18,12 @@ pub fn draw(
     backlash: f64,
 ) -> Result<Metrics, String> {
     let k = orbit.0.len().min(orbit.1.len());
-    let fade = if k > 0 {
-        super::poincare::APPROACH_ALPHA
-    } else {
-        1.0
-    };
     let (root, m) = area(canvas)?;
+    let (fade, line_fade) = if k > 0 {
+        (m.palette().approach_alpha, m.palette().line_fade)
+    } else {
+        (1.0, 1.0)
+    };
     let n = u.len().min(du.len());
     if n < 2 {
         empty(&root, &m, "no trajectory")?;
@@ -48,7 +48,7 @@ pub fn draw(
                     [(r, y.0), (r, y.1)],
                     m.px(6.0),
                     m.px(5.0),
-                    REF.stroke_width(m.line(1.5)),
+                    m.ref_colour().stroke_width(m.line(1.5)),
                 ))
                 .map_err(err)?;
         }
@@ -61,7 +61,9 @@ pub fn draw(
                 .zip(&du[..n])
                 .step_by(step)
                 .map(|(a, b)| (*a, *b)),
-            LINE.mix(0.85 * fade.max(0.5)).stroke_width(m.line(1.5)),
+            m.line_colour()
+                .mix(m.palette().line_alpha * line_fade)
+                .stroke_width(m.line(1.5)),
         ))
         .map_err(err)?;
     let r = m.dot(4.5);
@@ -69,7 +71,7 @@ pub fn draw(
         .draw_series(
             pu.iter()
                 .zip(pdu)
-                .map(|(a, b)| Circle::new((*a, *b), r, POINT.mix(fade).filled())),
+                .map(|(a, b)| Circle::new((*a, *b), r, m.point_colour().mix(fade).filled())),
         )
         .map_err(err)?;
     super::poincare::orbit_points(&mut chart, &m, &orbit.0[..k], &orbit.1[..k])?;

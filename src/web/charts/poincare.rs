@@ -5,10 +5,11 @@
 use plotters::prelude::*;
 use web_sys::HtmlCanvasElement;
 
-use super::{area, empty, err, extent, frame, tick, Metrics, INK, POINT};
+use super::{area, empty, err, extent, frame, tick, Metrics};
 
-/// Opacity of the sampled approach when the orbit's own points are drawn over it.
-pub const APPROACH_ALPHA: f64 = 0.22;
+/// Opacity of the sampled approach when the orbit's own points are drawn over it (standard
+/// view; each view's is its palette's `approach_alpha`).
+pub const APPROACH_ALPHA: f64 = crate::ui::classroom::Palette::STANDARD.approach_alpha;
 
 /// Draw the section points and, if `orbit` (u, u′) is not empty, the confirmed orbit's own
 /// points over them. `min_span` keeps a period-1 point from being zoomed into noise (pass a
@@ -39,9 +40,9 @@ pub fn draw(
     let mut chart = frame(&root, &m, x, y, &super::u_label("u(kT)"), "u′(kT)", &y_fmt)?;
     let r = m.dot(if n > 400 { 2.5 } else { 4.0 });
     let approach = if k > 0 {
-        POINT.mix(APPROACH_ALPHA).filled()
+        m.point_colour().mix(m.palette().approach_alpha).filled()
     } else {
-        POINT.filled()
+        m.point_colour().filled()
     };
     chart
         .draw_series(
@@ -74,14 +75,14 @@ pub fn orbit_points<DB: DrawingBackend>(
         .draw_series(
             u.iter()
                 .zip(du)
-                .map(|(a, b)| Circle::new((*a, *b), r, POINT.filled())),
+                .map(|(a, b)| Circle::new((*a, *b), r, m.point_colour().filled())),
         )
         .map_err(err)?;
     chart
         .draw_series(
             u.iter()
                 .zip(du)
-                .map(|(a, b)| Circle::new((*a, *b), r, INK.stroke_width(m.px(1.5)))),
+                .map(|(a, b)| Circle::new((*a, *b), r, m.ink().stroke_width(m.px(1.5)))),
         )
         .map_err(err)?;
     Ok(())

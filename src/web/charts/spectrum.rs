@@ -5,7 +5,7 @@ use plotters::prelude::*;
 use plotters::style::text_anchor::{HPos, Pos, VPos};
 use web_sys::HtmlCanvasElement;
 
-use super::{area, empty, err, frame, tick, Metrics, LINE, REF};
+use super::{area, empty, err, frame, tick, Metrics};
 
 /// Options of the spectrum chart.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -88,8 +88,9 @@ pub fn draw(
         &y_fmt,
     )?;
     if options.mesh_marks && omega > 0.0 {
+        let ref_colour = m.ref_colour();
         let label_style = TextStyle::from((super::FONT, m.tick_font()).into_font())
-            .color(&REF)
+            .color(&ref_colour)
             .pos(Pos::new(HPos::Center, VPos::Top));
         let mut k = 1;
         while k as f64 * omega <= x.1 && k <= 12 {
@@ -99,7 +100,7 @@ pub fn draw(
                     [(f, y.0), (f, y.1)],
                     m.px(5.0),
                     m.px(5.0),
-                    REF.stroke_width(m.line(1.2)),
+                    m.ref_colour().stroke_width(m.line(1.2)),
                 ))
                 .map_err(err)?;
             let label = if k == 1 {
@@ -120,7 +121,7 @@ pub fn draw(
     chart
         .draw_series(LineSeries::new(
             freq.iter().zip(amp).map(|(f, a)| (*f, value(*a))),
-            LINE.stroke_width(m.line(1.8)),
+            m.line_colour().stroke_width(m.line(1.8)),
         ))
         .map_err(err)?;
     root.present().map_err(err)?;

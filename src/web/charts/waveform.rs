@@ -4,7 +4,7 @@ use plotters::prelude::*;
 use plotters::style::text_anchor::{HPos, Pos, VPos};
 use web_sys::HtmlCanvasElement;
 
-use super::{area, empty, err, extent, frame, tick, Metrics, LINE, REF};
+use super::{area, empty, err, extent, frame, tick, Metrics};
 
 /// Mesh periods of the waveform shown (the most recent ones).
 pub const PERIODS_SHOWN: f64 = 10.0;
@@ -49,7 +49,8 @@ pub fn draw(
     )?;
     let (plot_w, plot_h) = chart.plotting_area().dim_in_pixel();
     let (x0, x1) = (tau[0], tau[tau.len() - 1]);
-    let style = TextStyle::from((super::FONT, m.tick_font()).into_font()).color(&REF);
+    let ref_colour = m.ref_colour();
+    let style = TextStyle::from((super::FONT, m.tick_font()).into_font()).color(&ref_colour);
     let mut labels = Vec::new();
     for (r, label) in [(backlash, "u = b"), (-backlash, "u = −b")] {
         if r > lo && r < hi {
@@ -58,7 +59,7 @@ pub fn draw(
                     [(x0, r), (x1, r)],
                     m.px(6.0),
                     m.px(5.0),
-                    REF.stroke_width(m.line(1.5)),
+                    m.ref_colour().stroke_width(m.line(1.5)),
                 ))
                 .map_err(err)?;
             // The label goes into a clear spot next to the line: left or right end, above or
@@ -102,7 +103,7 @@ pub fn draw(
     chart
         .draw_series(LineSeries::new(
             tau.iter().zip(u).step_by(step).map(|(t, v)| (*t, *v)),
-            LINE.stroke_width(m.line(1.8)),
+            m.line_colour().stroke_width(m.line(1.8)),
         ))
         .map_err(err)?;
     // Labels last: where the signal crosses every spot, the patch keeps the label legible.
@@ -110,7 +111,7 @@ pub fn draw(
         chart
             .draw_series(std::iter::once(Rectangle::new(
                 [(a, c), (b, d)],
-                WHITE.mix(0.85).filled(),
+                super::rgb(m.palette().background).mix(0.85).filled(),
             )))
             .map_err(err)?;
         chart
