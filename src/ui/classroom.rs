@@ -204,9 +204,12 @@ pub fn label_candidates(name: &str) -> Vec<String> {
         _ => (name, None),
     };
     let words: Vec<&str> = head.split(' ').filter(|w| !w.is_empty()).collect();
-    // Tails of the head that start at a word other than "=" (a tail "= du/dτ" says nothing).
-    let tails: Vec<String> = (0..words.len())
-        .filter(|&k| words[k] != "=")
+    // A definition "u′ = du/dτ": the tails end their cutting at the symbol before " = ".
+    let eq = words.iter().position(|w| *w == "=");
+    // Tails of the head, starting at a word that is not a parenthesis ("(log)") nor past the
+    // symbol of a definition.
+    let tails: Vec<String> = (0..eq.unwrap_or(words.len()))
+        .filter(|&k| !words[k].starts_with('('))
         .map(|k| words[k..].join(" "))
         .collect();
     let mut out = vec![name.to_string()];
@@ -221,10 +224,8 @@ pub fn label_candidates(name: &str) -> Vec<String> {
     for t in &tails {
         push(t.clone());
     }
-    if let Some(last) = tails.last() {
-        if let Some((sym, _)) = last.split_once(" = ") {
-            push(sym.to_string());
-        }
+    if let Some(k) = eq.filter(|&k| k > 0) {
+        push(words[k - 1].to_string());
     }
     out
 }

@@ -60,7 +60,7 @@ fn window_around(centre: f64, width: f64, limits: (f64, f64)) -> (f64, f64) {
     let width = width.min(limits.1 - limits.0);
     let lo = (centre - 0.5 * width).max(limits.0);
     let hi = (lo + width).min(limits.1);
-    (hi - width, hi)
+    ((hi - width).max(limits.0), hi)
 }
 
 /// The values `param` may be swept over: its control's range, an open end stepped in by 0.1 %
@@ -83,7 +83,9 @@ pub fn sweep_limits(param: SweepParam) -> (f64, f64) {
 
 /// What `key` (a `KeyboardEvent.key`, `shift` held) does with the cursor at `cursor` over the
 /// sweep's column values `values` (sorted, distinct), the diagram showing `x` of a sweep of
-/// `param`. The first arrow press puts the cursor on the middle column.
+/// `param`. The first arrow press puts the cursor on the middle column. + narrows the view
+/// [`ZOOM_FACTOR`] times around the cursor (inside the view), − widens it as much (inside
+/// [`sweep_limits`]).
 pub fn on_key(
     key: &str,
     shift: bool,
@@ -122,15 +124,16 @@ pub fn on_key(
         },
         "+" | "=" | "-" | "_" => {
             let centre = at.map_or(0.5 * (x.0 + x.1), |i| values[i]);
-            let width = x.1 - x.0;
-            let width = if matches!(key, "+" | "=") {
-                width / ZOOM_FACTOR
+            let zoom_in = matches!(key, "+" | "=");
+            // In: inside the view shown; out: inside the range the parameter may be swept.
+            let (width, limits) = if zoom_in {
+                ((x.1 - x.0) / ZOOM_FACTOR, x)
             } else {
-                width * ZOOM_FACTOR
+                ((x.1 - x.0) * ZOOM_FACTOR, sweep_limits(param))
             };
-            let limits = sweep_limits(param);
             let (lo, hi) = window_around(centre, width, limits);
-            if hi <= lo || (lo, hi) == x {
+            let same = |a: f64, b: f64| (a - b).abs() <= 1e-9 * (x.1 - x.0).abs().max(1e-12);
+            if hi <= lo || (same(lo, x.0) && same(hi, x.1)) {
                 return none(cursor);
             }
             KeyResult {

@@ -5,12 +5,14 @@
 // naming a branch change, projector mode, hold axes (part of item 3); an axe-core audit (npm,
 // zero serious / critical violations on the default page, projector mode and the phone), a
 // focus ring >= 3:1, the motion band told apart by pattern (item 7); phone 390 × 844 and
-// tablet 820 × 1180 layouts (item 5).
+// tablet 820 × 1180 layouts (item 5); projector mode on one screen at 1280×720 and at 125 %
+// zoom with the high-contrast palette (item 2), the charts' accessible summaries following the
+// motion, the sweep chart by keyboard (item 7), the phone's chart tabs (item 5).
 // Usage: node classroom.mjs [dist-dir]
 import fs from 'node:fs';
 import path from 'node:path';
 import { fileURLToPath } from 'node:url';
-import { waitUpdate, waitOmega, setSlider, tally, openPage } from './lib.mjs';
+import { waitUpdate, waitOmega, setSlider, tally, openPage, drawnFraction } from './lib.mjs';
 
 const here = path.dirname(fileURLToPath(import.meta.url));
 const dist = process.argv[2] || path.join(here, '..', '..', 'dist');
@@ -211,6 +213,122 @@ try {
   const cut = await page.evaluate(() => [...document.querySelectorAll('.readout .key, .readout .value')].filter((e) => e.scrollWidth > e.clientWidth + 1).map((e) => e.id || e.textContent.trim()));
   check('projector: every read-out whole (none cut)', cut.length === 0, cut.join(', '));
   await shot('classroom-3-projector-1280x720');
+  // ---- 6. Projector mode on one screen (issue 12 item 2): at 1280×720 and at 125 % zoom
+  // (a 1024×576 CSS viewport at devicePixelRatio 1.25), the live panel — every control, the
+  // read-out — and its four charts are on the first screen, nothing of the live view below
+  // it or needing a scroll (the sections below it, sweeps and map, follow as in the standard
+  // view), no text cut, text >= 18 px, axis ticks >= 18 px, the high-contrast palette drawn.
+  const cdp = await page.context().newCDPSession(page);
+  const oneScreen = () => page.evaluate(() => {
+    const r = (e) => e.getBoundingClientRect();
+    const out = { ih: innerHeight, iw: innerWidth, sy: scrollY, sw: document.scrollingElement.scrollWidth, outside: [], cut: [], clipped: [] };
+    const inside = (b) => b.top >= 0 && b.left >= 0 && b.bottom <= innerHeight + 0.5 && b.right <= innerWidth + 0.5 && b.width > 0 && b.height > 0;
+    const live = [...document.querySelectorAll('.layout input, .layout .check, .readout .cell, .layout canvas, .layout figcaption, .top button, .top h1')]
+      .filter((e) => getComputedStyle(e).display !== 'none' && e.closest('.cell, .control, .chart, .top, .options') && e.checkVisibility());
+    for (const e of live) if (!inside(r(e))) out.outside.push(`${e.id || e.className || e.tagName} ${JSON.stringify(r(e)).slice(0, 80)}`);
+    for (const e of document.querySelectorAll('.top *, .layout *')) {
+      if (!e.checkVisibility() || e.closest('.sr-only')) continue;
+      if (e.scrollWidth > e.clientWidth + 1 && getComputedStyle(e).overflowX !== 'visible') out.cut.push(`${e.id || e.className || e.tagName}: “${e.textContent.slice(0, 30)}”`);
+    }
+    // Nothing sticks out of its chart's frame or the parameters column (exports, captions).
+    for (const fig of document.querySelectorAll('.layout .chart, .layout > .panel')) {
+      const f = r(fig);
+      for (const e of fig.querySelectorAll('*')) {
+        if (!e.checkVisibility() || e.closest('.sr-only')) continue;
+        const b = r(e);
+        if (b.width && (b.right > f.right + 0.5 || b.bottom > f.bottom + 0.5)) out.clipped.push(`${e.id || e.className || e.tagName}: “${e.textContent.slice(0, 24)}”`);
+      }
+    }
+    const p = document.querySelector('.layout > .panel');
+    out.panel = [p.scrollHeight, p.clientHeight];
+    out.layoutBottom = r(document.querySelector('.layout')).bottom;
+    out.canvases = ['waveform', 'phase', 'poincare', 'spectrum'].map((id) => { const b = r(document.getElementById(id)); return [id, Math.round(b.width), Math.round(b.height)]; });
+    return out;
+  });
+  for (const [label, w, h, dsf, file] of [['1280×720', 1280, 720, 1, 'classroom-6-projector-1280x720'], ['125 % (1024×576 CSS px)', 1024, 576, 1.25, 'classroom-6-projector-125pct']]) {
+    await page.setViewportSize({ width: w, height: h });
+    await cdp.send('Emulation.setDeviceMetricsOverride', { width: w, height: h, deviceScaleFactor: dsf, mobile: false });
+    await page.goto('about:blank');
+    await page.goto(`${server.url}#omega=1.05&view=projector`);
+    await waitUpdate(page, 0);
+    await waitOmega(page, 1.05);
+    await page.waitForTimeout(300);
+    const o = await oneScreen();
+    check(`projector ${label}: every control, read-out cell, caption and the four charts inside the first screen`, o.outside.length === 0 && o.sy === 0 && o.layoutBottom <= o.ih + 0.5, o.outside.slice(0, 6).join(' | ') || `layout bottom ${o.layoutBottom} > ${o.ih}`);
+    check(`projector ${label}: the parameters need no scroll of their own, no sideways scroll`, o.panel[0] <= o.panel[1] + 1 && o.sw <= o.iw, `panel ${o.panel} · scrollWidth ${o.sw}`);
+    check(`projector ${label}: no text cut, nothing sticks out of its chart or column`, o.cut.length === 0 && o.clipped.length === 0, [...o.cut, ...o.clipped].slice(0, 6).join(' | '));
+    check(`projector ${label}: each chart canvas is a usable size (>= 280×140 CSS px)`, o.canvases.every(([, cw, ch]) => cw >= 280 && ch >= 140), JSON.stringify(o.canvases));
+    const small = await smallText();
+    const ink = liveInk(await inkOf());
+    check(`projector ${label}: page text >= 18 px, chart ticks >= 18 px, lines >= 3 px`, small.length === 0 && ink.font >= 18 && ink.line >= 3, `${small.slice(0, 4).join(', ')} · font ${ink.font} line ${ink.line}`);
+    const av = await axeViolations();
+    check(`axe: no serious / critical violations in projector mode at ${label}`, av.list.filter((x) => x.impact === 'serious' || x.impact === 'critical').length === 0, JSON.stringify(av.list));
+    await shot(file);
+  }
+  await cdp.send('Emulation.clearDeviceMetricsOverride');
+  await page.setViewportSize({ width: 1280, height: 720 });
+
+  // The projector palette, from the canvas pixels: the most frequent colour of each line chart
+  // other than the background and the grid is the palette's series colour, >= 4.5:1 on white
+  // (the standard view's is its lighter blue); the section points are the palette's dark red.
+  const chartColours = () => page.evaluate(() => {
+    const out = {};
+    for (const id of ['waveform', 'phase', 'spectrum', 'poincare']) {
+      const c = document.getElementById(id);
+      const d = c.getContext('2d').getImageData(0, 0, c.width, c.height).data;
+      const n = new Map();
+      for (let i = 0; i < d.length; i += 4) {
+        const [r, g, b] = [d[i], d[i + 1], d[i + 2]];
+        if (Math.max(r, g, b) - Math.min(r, g, b) < 20) continue; // white, greys (grid, axes, text)
+        const k = `${r},${g},${b}`;
+        n.set(k, (n.get(k) || 0) + 1);
+      }
+      const top = [...n.entries()].sort((a, b) => b[1] - a[1]);
+      out[id] = { mode: top[0]?.[0], keys: top.slice(0, 6).map((e) => e[0]), point: n.get('192,0,0') || 0 };
+    }
+    return out;
+  });
+  const projColours = await chartColours();
+  await page.click('#projector');
+  await page.waitForTimeout(400);
+  const stdColours = await chartColours();
+  await page.click('#projector');
+  await page.waitForTimeout(300);
+  const rgbOf = (k) => `rgb(${k})`;
+  for (const id of ['waveform', 'phase', 'spectrum']) {
+    const m = projColours[id].mode;
+    const cr = m ? contrast(rgbOf(m), 'rgb(255,255,255)') : 0;
+    check(`projector palette: ${id}'s series colour is ${m} (${cr.toFixed(2)}:1 on white, >= 4.5), not the standard ${stdColours[id].mode}`, cr >= 4.5 && m !== stdColours[id].mode, JSON.stringify(projColours[id].keys));
+  }
+  // (The sampled approach is faded on purpose under a confirmed orbit's own points.)
+  check('projector palette: the Poincaré orbit point is drawn in its dark red (192, 0, 0), >= 4.5:1', projColours.poincare.point > 30 && stdColours.poincare.point === 0 && contrast('rgb(192,0,0)', 'rgb(255,255,255)') >= 4.5, `${projColours.poincare.point} px · standard ${stdColours.poincare.point}`);
+
+  // ---- 7. Each live chart's accessible summary says what it shows now: Ω = 1.0 and 1.2
+  // differ in motion and ranges, and so in their descriptions (ui::summary, native-tested).
+  const descs = () => page.evaluate(() => Object.fromEntries(['waveform', 'phase', 'poincare', 'spectrum'].map((id) => {
+    const c = document.getElementById(id);
+    const d = document.getElementById(c.getAttribute('aria-describedby'));
+    return [id, d ? d.textContent : ''];
+  })));
+  const descAt = async (w) => {
+    await page.goto('about:blank');
+    await page.goto(`${server.url}#omega=${w}`);
+    await waitUpdate(page, 0);
+    await waitOmega(page, w);
+    const motion = (await page.textContent('#motion')).split(' ')[0].replace(/stable.*/, '');
+    return { d: await descs(), motion, urange: await urange() };
+  };
+  const d10 = await descAt(1.0);
+  const d12 = await descAt(1.2);
+  for (const id of ['waveform', 'phase', 'poincare', 'spectrum']) {
+    check(`${id}: its accessible summary changes with the motion (Ω 1.0 → 1.2)`, d10.d[id].length > 40 && d12.d[id].length > 40 && d10.d[id] !== d12.d[id], `${d10.d[id].slice(0, 90)} · ${d12.d[id].slice(0, 90)}`);
+  }
+  check('the waveform summary names the motion shown and its Ω', d10.d.waveform.includes(d10.motion) && d12.d.waveform.includes(d12.motion) && d12.d.waveform.includes('Ω = 1.2'), `${d10.motion} / ${d12.motion}: ${d12.d.waveform}`);
+  check('the spectrum summary names a dominant frequency in terms of Ω', /dominant frequency [\d.]+ (= \d*Ω|, not a multiple)/.test(d12.d.spectrum), d12.d.spectrum);
+  await page.goto('about:blank');
+  await page.goto(`${server.url}#omega=1.05&view=projector`);
+  await waitUpdate(page, 0);
+
   await page.click('#projector');
   await page.waitForFunction(() => !location.hash.includes('view='), null, { timeout: 2000 }).catch(() => {});
   check('the toggle turns it off, and the link forgets it', !(await page.evaluate(() => document.documentElement.classList.contains('projector'))) && !(await page.evaluate(() => location.hash)).includes('view='));
@@ -362,6 +480,65 @@ try {
   const legendSw = await page.evaluate(() => ['p1', 'pn', 'qp', 'ch', 'dv'].map((k) => getComputedStyle(document.querySelector(`.legend .sw.${k}`)).backgroundImage));
   check('the legend swatches show the same patterns (period-1 plain)', legendSw[0] === 'none' && legendSw.slice(1).every((b) => b !== 'none') && new Set(legendSw.slice(1)).size === 4, legendSw.join(' | '));
 
+  // ---- 8. The sweep chart by keyboard (ui::sweep_keys): the canvas takes focus; ← / → move
+  // a drawn column cursor, Enter sets the live panel to its column (as a click), + zooms in
+  // around it (a new sweep over half the range, as a dragged box), Escape goes back, − zooms
+  // out; its accessible summary names the range, the columns' motions and the events.
+  const bifAttr = async (a) => Number(await page.getAttribute('#bifurcation', a));
+  const sweepDone = () => page.waitForFunction(() => document.querySelector('#sweep-status').dataset.state === 'done', null, { timeout: 120000 });
+  const drawnRange = async () => [await bifAttr('data-x0'), await bifAttr('data-x1')];
+  const bifDesc = await page.textContent('#bifurcation-desc');
+  const nEvents = await page.getAttribute('#sweep-events', 'data-count');
+  check('the sweep chart\'s summary names the range, the motions found and the events', /swept from 0\.2 to 3: 60 columns; motions found/.test(bifDesc) && bifDesc.includes(`; ${nEvents} bifurcation event`) && /period-1 \(\d+\)/.test(bifDesc), bifDesc);
+  const tabbable = await page.evaluate(() => document.querySelector('#bifurcation').tabIndex);
+  await page.focus('#bifurcation');
+  await page.keyboard.press('ArrowRight');
+  const c1 = await bifAttr('data-cursor');
+  for (let k = 0; k < 3; k++) await page.keyboard.press('ArrowRight');
+  await page.waitForTimeout(200);
+  const c2 = await bifAttr('data-cursor');
+  const step = 2.8 / 59;
+  check('keyboard: the diagram is focusable; → puts a cursor on the middle column, then moves it a column a press', tabbable === 0 && Math.abs(c1 - (0.2 + 29 * step)) < 1e-6 && Math.abs(c2 - c1 - 3 * step) < 1e-6, `tabIndex ${tabbable}, cursor ${c1} → ${c2}`);
+  const cursorText = await page.textContent('#bifurcation-cursor');
+  check('… and the cursor\'s column is said in words (a polite live region)', cursorText.includes(`Ω = ${Number(c2.toPrecision(6))}`.slice(0, 8)) && (await page.getAttribute('#bifurcation-cursor', 'aria-live')) === 'polite', cursorText);
+  const cursorInk = await page.evaluate((v) => {
+    const c = document.querySelector('#bifurcation');
+    const ds = c.dataset; const s = c.width / c.clientWidth;
+    const x = Math.round((Number(ds.left) + (v - Number(ds.x0)) / (Number(ds.x1) - Number(ds.x0)) * Number(ds.width)) * s);
+    const top = Math.round(Number(ds.top) * s), h = Math.round(Number(ds.height) * s);
+    const d = c.getContext('2d').getImageData(x - 2, top, 5, h).data;
+    let black = 0; for (let i = 0; i < d.length; i += 4) if (d[i] === 0 && d[i + 1] === 0 && d[i + 2] === 0) black++;
+    return black / h;
+  }, c2);
+  check('… the cursor is drawn (a black dashed line at its column)', cursorInk > 0.3, `black px per row ${cursorInk.toFixed(2)}`);
+  await page.locator('#bifurcation').scrollIntoViewIfNeeded();
+  await page.locator('.chart-bif').screenshot({ path: path.join(shots, 'classroom-6-sweep-keyboard.png') });
+  await page.keyboard.press('Enter');
+  await page.waitForFunction((v) => Math.abs(Number(document.querySelector('#motion').dataset.omega) - v) < 0.02, c2, { timeout: 20000 });
+  const picked = Number(await page.getAttribute('#motion', 'data-omega'));
+  check('keyboard: Enter sets the live panel to the cursor\'s column (as a click)', Math.abs(picked - c2) <= step / 2 && Number(await page.inputValue('#omega-num')) === picked && /live panel set to Ω/.test(await page.textContent('#sweep-picked')), `cursor ${c2}, live Ω ${picked}`);
+  await page.focus('#bifurcation');
+  await page.keyboard.press('+');
+  await sweepDone();
+  await page.waitForTimeout(300);
+  const zin = await drawnRange();
+  check('keyboard: + zooms in around the cursor (a new sweep over half the range)', Math.abs((zin[1] - zin[0]) - 1.4) < 0.05 && Math.abs((zin[0] + zin[1]) / 2 - c2) < 0.05 && Number(await page.inputValue('#sweep-from')) === zin[0], JSON.stringify(zin));
+  await page.focus('#bifurcation');
+  await page.keyboard.press('Escape');
+  await sweepDone();
+  await page.waitForTimeout(300);
+  const zback = await drawnRange();
+  check('keyboard: Escape goes back to the previous range', Math.abs(zback[0] - 0.2) < 1e-9 && Math.abs(zback[1] - 3) < 1e-9, JSON.stringify(zback));
+  await page.focus('#bifurcation');
+  await page.keyboard.press('-');
+  await sweepDone();
+  await page.waitForTimeout(300);
+  const zout = await drawnRange();
+  check('keyboard: − zooms out (a wider sweep, inside the range Ω may take)', zout[1] - zout[0] > 2.8 + 0.1 && zout[0] > 0, JSON.stringify(zout));
+  await page.focus('#bifurcation');
+  await page.keyboard.press('Backspace');
+  await sweepDone();
+
   // ---- 5. Phone (390 × 844) and tablet (820 × 1180): no horizontal overflow, nothing cut,
   // touch targets >= 44 px on the phone, one chart and its slider on the same screen.
   const layoutFacts = () => page.evaluate(() => {
@@ -389,26 +566,43 @@ try {
   check('phone: no read-out, caption, legend or button text cut', lf.cut.length === 0, lf.cut.join(' | '));
   check('phone: every button, slider, number box and select is >= 44 px both ways', lf.small.length === 0, lf.small.slice(0, 8).join(' | '));
   await shot('classroom-5-phone-390x844');
-  // Scroll to the waveform: the sticky parameter strip keeps Ω's slider on the same screen.
-  await page.evaluate(() => {
-    const fig = document.querySelector('#waveform').closest('figure');
-    const strip = document.querySelector('.layout > .panel');
-    window.scrollTo(0, fig.getBoundingClientRect().top + window.scrollY - strip.getBoundingClientRect().height - 8);
-  });
-  await page.waitForTimeout(300);
-  const sc = await page.evaluate(() => {
+  // The first screen, unscrolled: the parameter strip with Ω's slider, the chart tabs and
+  // one whole chart; the read-out follows the chart.
+  const phoneScreen = () => page.evaluate(() => {
     const r = (s) => document.querySelector(s).getBoundingClientRect();
-    return { y: window.scrollY, strip: r('.layout > .panel').bottom, omega: [r('#omega').top, r('#omega').bottom], wave: [r('#waveform').top, r('#waveform').bottom] };
+    const shown = ['waveform', 'phase', 'poincare', 'spectrum'].filter((id) => document.getElementById(id).checkVisibility());
+    const c = shown.length === 1 ? r(`#${shown[0]}`) : null;
+    return { y: scrollY, strip: r('.layout > .panel').bottom, omega: [r('#omega').top, r('#omega').bottom], tabs: [r('.chart-tabs').top, r('.chart-tabs').bottom], shown, chart: c && [c.top, c.bottom, c.width], ih: innerHeight };
   });
-  check('phone: scrolled to a chart, Ω\'s slider stays on screen above it (sticky strip)',
-    sc.y > 300 && sc.omega[0] >= 0 && sc.omega[1] <= sc.strip && sc.wave[0] >= sc.strip && sc.wave[1] <= 844, JSON.stringify(sc));
+  let ps = await phoneScreen();
+  check('phone: unscrolled, Ω\'s slider (sticky strip), the chart tabs and one whole chart are on the first screen', ps.y === 0 && ps.omega[0] >= 0 && ps.omega[1] <= ps.strip && ps.tabs[0] >= ps.strip && ps.shown.join() === 'waveform' && ps.chart[0] >= ps.tabs[1] && ps.chart[1] <= ps.ih && ps.chart[2] > 300, JSON.stringify(ps));
   const phoneUpdates = await page.getAttribute('#motion', 'data-updates');
   await page.focus('#omega');
   await page.keyboard.press('ArrowUp');
   await waitUpdate(page, Number(phoneUpdates));
   const moved = await page.evaluate(() => ({ y: window.scrollY, wave: document.querySelector('#waveform').getBoundingClientRect().top }));
-  check('phone: moving the slider there redraws the chart without scrolling away', Math.abs(moved.y - sc.y) < 2 && moved.wave >= sc.strip, JSON.stringify(moved));
+  check('phone: moving the slider redraws the chart without scrolling away', Math.abs(moved.y - ps.y) < 2 && moved.wave >= ps.strip, JSON.stringify(moved));
   await shot('classroom-5-phone-slider-and-chart');
+  // Each tab shows its chart alone, drawn at its size, in the same place.
+  for (const id of ['phase', 'poincare', 'spectrum', 'waveform']) {
+    await page.click(`#tab-${id}`);
+    await page.waitForTimeout(250);
+    ps = await phoneScreen();
+    const ink = await drawnFraction(page, `#${id}`);
+    const sel = await page.evaluate(() => [...document.querySelectorAll('.chart-tabs [role=tab]')].map((t) => `${t.id}=${t.getAttribute('aria-selected')}`));
+    const tb = await page.evaluate((i) => { const b = document.querySelector(`#tab-${i}`).getBoundingClientRect(); return [b.width, b.height]; }, id);
+    check(`phone: the ${id} tab shows that chart alone, drawn, whole on the first screen, its tab selected and >= 44 px`, ps.shown.join() === id && ink > 0.01 && ps.chart[1] <= ps.ih && ps.y === 0 && sel.includes(`tab-${id}=true`) && sel.filter((x) => x.endsWith('=true')).length === 1 && tb[0] >= 44 && tb[1] >= 44, `${JSON.stringify(ps)} ink ${ink.toFixed(3)} ${sel} ${tb}`);
+    await shot(`classroom-6-phone-tab-${id}`);
+  }
+  await page.click('#tab-spectrum');
+  const spUpdates = await page.getAttribute('#motion', 'data-updates');
+  const before5 = await page.evaluate(() => document.querySelector('#spectrum').toDataURL());
+  await page.focus('#omega');
+  await page.keyboard.press('ArrowUp');
+  await waitUpdate(page, Number(spUpdates));
+  await page.waitForTimeout(100);
+  check('phone: on the spectrum tab a slider move redraws the spectrum', (await page.evaluate(() => document.querySelector('#spectrum').toDataURL())) !== before5);
+  await page.click('#tab-waveform');
   const pv = await axeViolations();
   check('axe: no serious / critical violations on the phone', pv.list.filter((x) => x.impact === 'serious' || x.impact === 'critical').length === 0, JSON.stringify(pv.list));
 

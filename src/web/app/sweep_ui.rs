@@ -807,6 +807,9 @@ impl App {
             return;
         };
         set_attr("bifurcation", "data-cursor", &v.to_string());
+        // As a pick writes it: relative to the sweep's step (1.719, not 1.718644068).
+        let step = self.sw.panel.x_range().map(|(_, s)| s).unwrap_or(0.0);
+        let shown = crate::ui::controls::round_to_step(v, step);
         let motions: Vec<String> = run
             .columns()
             .filter(|c| c.value == v)
@@ -817,7 +820,7 @@ impl App {
             &format!(
                 "cursor at {} = {}: {}; Enter sets the live panel there",
                 crate::ui::controls::plain(run.spec.param.symbol()),
-                fmt_value(v),
+                fmt_value(shown),
                 motions.join(", ")
             ),
         );
