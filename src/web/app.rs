@@ -961,6 +961,10 @@ impl App {
             if let Some(cv) = dom::canvas(chart.name()).filter(|c| c.client_width() > 0) {
                 draw_live(chart, &cv, r, self.spectrum_options())?;
             }
+        }
+        // The summaries after every drawing: a text change between two charts would make the
+        // next chart's size read force a layout of the page.
+        for chart in Chart::ALL.into_iter().filter(|c| !c.is_sweep()) {
             dom::set_text(&format!("{}-desc", chart.name()), &describe_live(chart, r));
         }
         Ok(())

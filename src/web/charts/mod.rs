@@ -113,6 +113,35 @@ pub fn held(key: &'static str, computed: (f64, f64)) -> (f64, f64) {
     })
 }
 
+thread_local! {
+    /// Text sizes measured so far, by (text, font size bits): plotters measures a text by
+    /// adding a span to the page and reading its size, a forced layout of the whole page per
+    /// call; axis names and tick labels repeat from one redraw to the next.
+    static TEXT_SIZES: std::cell::RefCell<std::collections::HashMap<(String, u64), (u32, u32)>> =
+        std::cell::RefCell::new(std::collections::HashMap::new());
+}
+
+/// Entries kept in the text-size cache before it starts over.
+const TEXT_SIZE_CACHE: usize = 2048;
+
+/// The size of `text` in the charts' font at `size` canvas px (measured once, then cached).
+pub fn text_size(root: &Area, text: &str, size: f64) -> Option<(u32, u32)> {
+    let key = (text.to_string(), size.to_bits());
+    if let Some(s) = TEXT_SIZES.with(|c| c.borrow().get(&key).copied()) {
+        return Some(s);
+    }
+    let style = TextStyle::from((FONT, size).into_font());
+    let s = root.estimate_text_size(text, &style).ok()?;
+    TEXT_SIZES.with(|c| {
+        let mut c = c.borrow_mut();
+        if c.len() >= TEXT_SIZE_CACHE {
+            c.clear();
+        }
+        c.insert(key, s);
+    });
+    Some(s)
+}
+
 /// Sizes of one drawing, in canvas pixels.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Metrics {
@@ -339,15 +368,10 @@ pub fn frame_with_y_area<'a>(
         .max((tick + m.desc_font()).ceil() as u32 + m.px(12.0));
     let (top, right, left, bottom) = (m.px(12.0), m.px(18.0), m.px(6.0), m.px(4.0));
     // Axis names too long for the plot's sides are shortened, never clipped.
-    let desc_style = TextStyle::from((FONT, m.desc_font()).into_font());
     let fit = |name: &str, len: u32| {
         let all = crate::ui::classroom::label_candidates(name);
         all.iter()
-            .find(|s| {
-                root.estimate_text_size(s, &desc_style)
-                    .map(|(w, _)| w <= len)
-                    .unwrap_or(true)
-            })
+            .find(|s| text_size(root, s, m.desc_font()).is_none_or(|(w, _)| w <= len))
             .or(all.last())
             .cloned()
             .unwrap_or_default()
@@ -400,11 +424,10 @@ fn y_label_area(root: &Area, m: &Metrics, y: (f64, f64), y_fmt: &dyn Fn(&f64) ->
         return base;
     }
     let range: RangedCoordf64 = (y.0..y.1).into();
-    let style = TextStyle::from((FONT, m.tick_font()).into_font());
     let widest = range
         .key_points(Y_LABELS)
         .iter()
-        .filter_map(|v| root.estimate_text_size(&y_fmt(v), &style).ok())
+        .filter_map(|v| text_size(root, &y_fmt(v), m.tick_font()))
         .map(|(w, _)| w)
         .max()
         .unwrap_or(0);

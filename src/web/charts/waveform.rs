@@ -64,9 +64,8 @@ pub fn draw(
                 .map_err(err)?;
             // The label goes into a clear spot next to the line: left or right end, above or
             // below, whichever the signal does not cross; on a white patch in any case.
-            let (tw, th) = root
-                .estimate_text_size(label, &style)
-                .unwrap_or((m.px(40.0), m.px(15.0)));
+            let (tw, th) =
+                super::text_size(&root, label, m.tick_font()).unwrap_or((m.px(40.0), m.px(15.0)));
             let pad = m.px(4.0) as f64;
             let dx = (tw as f64 + 2.0 * pad) * (x1 - x0) / plot_w.max(1) as f64;
             let dy = (th as f64 + 2.0 * pad) * (hi - lo) / plot_h.max(1) as f64;
