@@ -499,3 +499,42 @@ fn reset_keeps_the_papers_jump_at_0906() {
         assert_eq!(u.poincare, d.poincare, "Ω = {}", u.value);
     }
 }
+
+/// A rest-start chunk runs its values' transients side by side on SIMD lanes: each value is
+/// still exactly the scalar solve from rest (`continuation::solve_value` from `Carry::REST`),
+/// periodic, quasi-periodic and chaotic values alike, in a chunk that fills more than one
+/// vector of the widest backend.
+#[test]
+fn rest_start_chunk_on_lanes_equals_the_scalar_solve_of_each_value() {
+    use hcrg::analysis::continuation::{solve_chunk, solve_value, Carry};
+    use hcrg::analysis::sweep::ChunkPlan;
+    let params = paper();
+    let f = family(&params, Controls::default(), SweepParam::Omega, 256);
+    let window = Window::default();
+    let values = vec![0.5, 0.9, 0.95, 1.1, 1.2, 1.25, 1.6, 2.0, 2.5];
+    for direction in BOTH {
+        let plan = ChunkPlan {
+            param: SweepParam::Omega,
+            direction,
+            index: 1,
+            lead_in: Vec::new(),
+            values: values.clone(),
+            reset: true,
+        };
+        let chunk = solve_chunk(&f, &plan, &window, None).unwrap();
+        let mut motions = Vec::new();
+        for (bp, &v) in chunk.points.iter().zip(&values) {
+            let sys = f.system_at(v).unwrap();
+            let scalar = solve_value(&sys, v, direction, &window, &Carry::REST);
+            // Debug text: every f64 in shortest round-trip form (NaN and -0 included)
+            assert_eq!(format!("{bp:?}"), format!("{scalar:?}"), "Ω = {v}");
+            motions.push(bp.point.motion);
+        }
+        assert_eq!(chunk.points.len(), values.len());
+        assert!(motions.contains(&Motion::Chaotic), "{motions:?}");
+        assert!(motions.contains(&Motion::Periodic(1)), "{motions:?}");
+        assert!(motions
+            .iter()
+            .any(|m| matches!(m, Motion::Periodic(n) if *n > 1)));
+    }
+}

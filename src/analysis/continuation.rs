@@ -473,6 +473,11 @@ pub fn solve_chunk(
         }
     };
     let entry = carry.clone();
+    if plan.reset && plan.values.len() > 1 {
+        if let Some(points) = solve_from_rest_on_lanes(family, plan, window)? {
+            return Ok(ChunkResult { entry, points });
+        }
+    }
     let mut points = Vec::with_capacity(plan.values.len());
     for &v in &plan.values {
         let sys = family.system_at(v)?;
@@ -484,6 +489,96 @@ pub fn solve_chunk(
         points.push(bp);
     }
     Ok(ChunkResult { entry, points })
+}
+
+/// A rest-start chunk (`plan.reset`): every value is [`solve_value`] from [`Carry::REST`],
+/// whose transients from the same start run side by side on SIMD lanes ([`LaneSet`], each
+/// lane the scalar RK4 bit for bit), then each value's sampled window, observed for K_v, and
+/// its analysis as the scalar solve does them. `None` when the values cannot share lanes
+/// (then the scalar loop runs).
+fn solve_from_rest_on_lanes(
+    family: &impl Family,
+    plan: &ChunkPlan,
+    window: &Window,
+) -> Result<Option<Vec<BranchPoint>>, SweepRunError> {
+    use super::lyapunov::{initial_tangent, renormalise};
+    use super::steady::{empty_run, sampled_window, sane, Record};
+    use crate::integrate::lanes::LaneSet;
+
+    let systems = plan
+        .values
+        .iter()
+        .map(|&v| family.system_at(v))
+        .collect::<Result<Vec<GearSystem>, SweepRunError>>()?;
+    let refs: Vec<&GearSystem> = systems.iter().collect();
+    let Ok(set) = LaneSet::new(&refs) else {
+        return Ok(None);
+    };
+    let (transient, sampled) = (
+        window.transient_periods as usize,
+        window.sampled_periods as usize,
+    );
+    let record = Record {
+        series: false,
+        lyapunov: true,
+    };
+    // The transient of `steady::run_observed`, every lane at once.
+    let lanes = systems.len();
+    let mut x = vec![REST; lanes];
+    let mut w = vec![initial_tangent(); lanes];
+    let mut diverged: Vec<Option<State>> = vec![None; lanes];
+    let warmup = transient.min(20);
+    let lane_error = |_| SweepRunError::Unfinished(plan.direction);
+    for p in 0..transient {
+        if p + warmup >= transient {
+            set.period_with_tangent(&mut x, &mut w, None)
+                .map_err(lane_error)?;
+            w.iter_mut().for_each(|w| {
+                renormalise(w);
+            });
+        } else {
+            set.period(&mut x, None).map_err(lane_error)?;
+        }
+        for l in 0..lanes {
+            if diverged[l].is_none() && !sane(&x[l]) {
+                diverged[l] = Some(x[l]);
+            }
+        }
+    }
+    let mut points = Vec::with_capacity(lanes);
+    for (l, (sys, &v)) in systems.iter().zip(&plan.values).enumerate() {
+        let mut peaks = MeshForcePeaks::of_system(sys);
+        let mut out = empty_run(sys, REST, sampled, record);
+        let run0 = match diverged[l] {
+            Some(at) => {
+                out.diverged = true;
+                out.final_state = at;
+                out
+            }
+            None => {
+                let mut map = PeriodMap::new(sys, Integrator::Rk4);
+                match sampled_window(&mut map, x[l], w[l], sampled, record, &mut peaks, out) {
+                    Ok(r) => r,
+                    Err(_) => unreachable!("RK4 never fails"),
+                }
+            }
+        };
+        let a = super::point::analyse_run(sys, run0, window, true);
+        let fallback = Fallback {
+            lost: None,
+            branch_ended: false,
+        };
+        points.push(solve_integrated(
+            sys,
+            v,
+            plan.direction,
+            window,
+            a,
+            fallback,
+            Some(&peaks),
+        ));
+    }
+    Ok(Some(points))
 }
 
 /// Whether `next` (solved from any entry) is what the sequential continuation gives after

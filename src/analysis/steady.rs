@@ -194,18 +194,7 @@ pub fn run_observed<O: SampleObserver>(
     integrator: Integrator,
     observer: &mut O,
 ) -> Result<SteadyRun, DopriError> {
-    let n = sys.steps_per_period();
-    let mut out = SteadyRun {
-        final_state: x0,
-        poincare: Vec::with_capacity(sampled),
-        u: Vec::with_capacity(if record.series { sampled * n } else { 0 }),
-        du: Vec::with_capacity(if record.series { sampled * n } else { 0 }),
-        u_min: f64::INFINITY,
-        u_max: f64::NEG_INFINITY,
-        exponent: ExponentSum::EMPTY,
-        diverged: false,
-        period: sys.constants.mesh_period(),
-    };
+    let mut out = empty_run(sys, x0, sampled, record);
     let mut map = PeriodMap::new(sys, integrator);
     let mut x = x0;
     let warmup = if record.lyapunov {
@@ -227,6 +216,40 @@ pub fn run_observed<O: SampleObserver>(
             return Ok(out);
         }
     }
+    sampled_window(&mut map, x, w, sampled, record, observer, out)
+}
+
+/// A run that has not started: at `x0`, nothing sampled yet (what a run diverged in its
+/// transient returns, with `diverged` set).
+pub(crate) fn empty_run(sys: &GearSystem, x0: State, sampled: usize, record: Record) -> SteadyRun {
+    let n = sys.steps_per_period();
+    SteadyRun {
+        final_state: x0,
+        poincare: Vec::with_capacity(sampled),
+        u: Vec::with_capacity(if record.series { sampled * n } else { 0 }),
+        du: Vec::with_capacity(if record.series { sampled * n } else { 0 }),
+        u_min: f64::INFINITY,
+        u_max: f64::NEG_INFINITY,
+        exponent: ExponentSum::EMPTY,
+        diverged: false,
+        period: sys.constants.mesh_period(),
+    }
+}
+
+/// The sampled window of [`run_observed`] from the state `x` and the (aligned) tangent `w`
+/// its transient ended with, into `out` ([`empty_run`]). Split out so a transient integrated
+/// elsewhere (several values at once on SIMD lanes, `continuation::solve_chunk` with a rest
+/// start at every value) continues with the same operations.
+pub(crate) fn sampled_window<O: SampleObserver>(
+    map: &mut PeriodMap<'_>,
+    mut x: State,
+    mut w: State,
+    sampled: usize,
+    record: Record,
+    observer: &mut O,
+    mut out: SteadyRun,
+) -> Result<SteadyRun, DopriError> {
+    let n = map.sys.steps_per_period();
     let mut u_min = f64::INFINITY;
     let mut u_max = f64::NEG_INFINITY;
     if sampled > 0 {
