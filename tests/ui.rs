@@ -609,6 +609,7 @@ fn the_form_names_the_field_that_is_wrong() {
         to: "2".into(),
         points: points.into(),
         dir: "both".into(),
+        reset: false,
     };
     let ok = form("0,5", "300")
         .spec(&c)
@@ -777,17 +778,17 @@ fn page_spec_checks_points_then_the_library_ranges() {
     use hcrg::ui::sweep::page_spec;
     let base = hcrg::model::Controls::default();
     let up = || vec![Direction::Up];
-    let spec = page_spec(SweepParam::Omega, (0.5, 1.5), 200.0, up(), &base).unwrap();
+    let spec = page_spec(SweepParam::Omega, (0.5, 1.5), 200.0, up(), false, &base).unwrap();
     assert_eq!((spec.from, spec.to, spec.points), (0.5, 1.5, 200));
     assert!(!spec.reset);
     let too_many = PAGE_SWEEP_POINTS.high + 1.0;
     for bad in [0.0, 2.5, too_many, f64::NAN] {
-        let e = page_spec(SweepParam::Omega, (0.5, 1.5), bad, up(), &base).unwrap_err();
+        let e = page_spec(SweepParam::Omega, (0.5, 1.5), bad, up(), false, &base).unwrap_err();
         assert_eq!(e.field, "points", "{bad}");
         assert!(e.message.contains("whole number"), "{}", e.message);
     }
     // Within the library's limit but above the page's: refused by the page's bound.
     assert!(too_many <= hcrg::analysis::sweep::MAX_POINTS as f64);
-    let e = page_spec(SweepParam::Omega, (0.5, 99.0), 200.0, up(), &base).unwrap_err();
+    let e = page_spec(SweepParam::Omega, (0.5, 99.0), 200.0, up(), false, &base).unwrap_err();
     assert_eq!(e.field, "to");
 }

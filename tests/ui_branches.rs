@@ -223,3 +223,40 @@ fn write_parity_reference() {
     .unwrap();
     std::fs::write(dir.join("cli-events.csv"), to_csv(&events)).unwrap();
 }
+
+/// Issue 9 item 2: the protocol travels with the sweep. A figure preset's form shows its
+/// protocol (`#sweep-reset` checked for Figs. 4, 5, 17, not for the b sweep of Fig. 7), the
+/// form's spec keeps it, and the link records it (`sr=1`) and reads it back; a broken `sr`
+/// drops the sweep with one notice.
+#[test]
+fn the_sweep_protocol_travels_through_the_form_and_the_link() {
+    use hcrg::ui::sweep_panel::Form;
+    use hcrg::ui::url_state::Link;
+    for (id, reset) in [
+        ("fig4", true),
+        ("fig5", true),
+        ("fig17b", true),
+        ("fig7b", false),
+    ] {
+        let spec = hcrg::presets::preset(id).unwrap().sweep_spec().unwrap();
+        assert_eq!(spec.reset, reset, "{id}");
+        let form = Form::of(&spec);
+        assert_eq!(form.reset, reset, "{id}");
+        let p = hcrg::presets::preset(id).unwrap();
+        assert_eq!(form.spec(&p.controls), Ok(spec), "{id}");
+    }
+    let link = |sr: &str| format!("#sp=omega&sf=0.85&st=1.05&sn=101&sd=both{sr}");
+    for (sr, want) in [("", false), ("&sr=0", false), ("&sr=1", true)] {
+        let (l, n) = Link::parse(&link(sr));
+        assert!(n.is_empty(), "{n:?}");
+        let s = l.extras.sweep.as_ref().expect("a sweep");
+        assert_eq!(s.spec.reset, want, "{sr}");
+        // written back only when on, and read back equal
+        assert_eq!(l.to_hash().contains("sr=1"), want, "{}", l.to_hash());
+        assert_eq!(Link::parse(&l.to_hash()).0, l);
+    }
+    let (l, n) = Link::parse(&link("&sr=yes"));
+    assert!(l.extras.sweep.is_none());
+    assert_eq!(n.len(), 1, "{n:?}");
+    assert!(n[0].contains("sr"), "{n:?}");
+}

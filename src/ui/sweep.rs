@@ -643,12 +643,14 @@ pub fn coexistence_attr(ranges: &[[f64; 2]]) -> String {
 
 /// The sweep a page form or link asks for over `base`: `points` a whole number in
 /// [`PAGE_SWEEP_POINTS`](crate::model::limits::PAGE_SWEEP_POINTS) (field "points"), then
-/// [`SweepSpec::validate`] (fields "from", "to", "points").
+/// [`SweepSpec::validate`] (fields "from", "to", "points"). `reset`: every value from rest
+/// (the paper's protocol, `hcrg bifurcation --reset`) instead of the continuation.
 pub fn page_spec(
     param: SweepParam,
     (from, to): (f64, f64),
     points: f64,
     directions: Vec<Direction>,
+    reset: bool,
     base: &Controls,
 ) -> Result<SweepSpec, SweepError> {
     let page = crate::model::limits::PAGE_SWEEP_POINTS;
@@ -664,7 +666,7 @@ pub fn page_spec(
         to,
         points: points as usize,
         directions,
-        reset: false,
+        reset,
     };
     spec.validate(base)?;
     Ok(spec)

@@ -647,6 +647,8 @@ pub struct Form {
     pub points: String,
     /// `#sweep-dir`.
     pub dir: String,
+    /// `#sweep-reset` checked: every value starts from rest, as the paper (`SweepSpec::reset`).
+    pub reset: bool,
 }
 
 impl Form {
@@ -658,6 +660,7 @@ impl Form {
             to: fmt_value(spec.to),
             points: spec.points.to_string(),
             dir: super::sweep::directions_name(&spec.directions).to_string(),
+            reset: spec.reset,
         }
     }
 
@@ -675,7 +678,7 @@ impl Form {
         let to = num("to", &self.to)?;
         let points = num("points", &self.points)?;
         let directions = parse_directions(&self.dir).unwrap_or_else(|| vec![Direction::Up]);
-        super::sweep::page_spec(param, (from, to), points, directions, base)
+        super::sweep::page_spec(param, (from, to), points, directions, self.reset, base)
             .map_err(|e| (e.field, e.message))
     }
 }

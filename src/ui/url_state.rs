@@ -258,7 +258,7 @@ pub fn notice(notices: &[String]) -> String {
 }
 
 /// Hash keys of the sweep and the preset ([`extras_from_hash`]); [`from_hash`] skips them.
-pub const EXTRA_KEYS: [&str; 8] = ["sp", "sf", "st", "sn", "sd", "tr", "pe", "preset"];
+pub const EXTRA_KEYS: [&str; 9] = ["sp", "sf", "st", "sn", "sd", "sr", "tr", "pe", "preset"];
 
 /// A sweep in the link: `sp=omega&sf=0.2&st=3&sn=1400&sd=up` plus, when not the defaults,
 /// the window `tr=300&pe=100` (transient and sampled mesh periods).
@@ -312,6 +312,9 @@ pub fn to_hash_with(s: &PageState, extras: &Extras) -> String {
             l.spec.points,
             crate::ui::sweep::directions_name(&l.spec.directions)
         );
+        if l.spec.reset {
+            h += "&sr=1";
+        }
         if l.transient != d.transient_periods || l.periods != d.sampled_periods {
             h += &format!("&tr={}&pe={}", l.transient, l.periods);
         }
@@ -372,6 +375,17 @@ pub fn extras_from_hash(hash: &str, base: &Controls) -> (Extras, Vec<String>) {
             return (extras, notices);
         }
     };
+    let reset = match get("sr").as_deref() {
+        None | Some("0") => false,
+        Some("1") => true,
+        Some(other) => {
+            notices.push(format!(
+                "sr (rest start at every value) must be 0 or 1, got “{}”",
+                shown(other)
+            ));
+            return (extras, notices);
+        }
+    };
     let whole = |x: f64, r: Range| x.fract() == 0.0 && r.contains(x);
     if !whole(points, PAGE_SWEEP_POINTS) {
         notices.push(format!(
@@ -385,7 +399,8 @@ pub fn extras_from_hash(hash: &str, base: &Controls) -> (Extras, Vec<String>) {
         ));
         return (extras, notices);
     }
-    let spec = match crate::ui::sweep::page_spec(param, (from, to), points, directions, base) {
+    let spec = match crate::ui::sweep::page_spec(param, (from, to), points, directions, reset, base)
+    {
         Ok(spec) => spec,
         Err(e) => {
             notices.push(format!("sweep {}: {}", e.field, e.message));

@@ -84,6 +84,9 @@ try {
   check('Fig. 4: columns stream in while running', midState === 'running' && midCols > 0 && midCols < 1400, `${midCols} columns, ${midState}`);
   const caption = (await page.textContent('#sweep-caption')).trim();
   check('Fig. 4: caption shown', /^Fig\. 4: Ω sweep/.test(caption), caption);
+  const presetReset = await page.$eval('#sweep-reset', (c) => c.checked);
+  const presetHash = await page.evaluate(() => location.hash);
+  check('Fig. 4: the preset applies its protocol: "start every value from rest" checked, sr=1 in the link', presetReset && /[#&]sr=1(&|$)/.test(presetHash), `checked ${presetReset}, ${presetHash}`);
   await waitState('done', 90000);
   const elapsed = Number(await page.getAttribute('#sweep-status', 'data-elapsed-ms'));
   const first = Number(await page.getAttribute('#sweep-status', 'data-first-ms'));
@@ -149,9 +152,9 @@ try {
   const cliHasEvents = (() => {
     try { return execFileSync(cli, ['bifurcation', '--help'], { encoding: 'utf8' }).includes('--events'); } catch { return false; }
   })();
-  function reference(from, to, points, tr, pe) {
-    if (cliHasEvents) {
-      const args = ['bifurcation', '--param', 'omega', '--from', String(from), '--to', String(to), '--points', String(points), '--direction', 'both', '--transient', String(tr), '--periods', String(pe), '--csv', path.join(tmp, 'cli.csv'), '--events', path.join(tmp, 'cli-events.csv')];
+  function reference(from, to, points, tr, pe, reset) {
+    if (cliHasEvents || reset) {
+      const args = ['bifurcation', '--param', 'omega', '--from', String(from), '--to', String(to), '--points', String(points), '--direction', 'both', '--transient', String(tr), '--periods', String(pe), '--csv', path.join(tmp, 'cli.csv'), '--events', path.join(tmp, 'cli-events.csv'), ...(reset ? ['--reset'] : [])];
       execFileSync(cli, args, { stdio: ['ignore', 'ignore', 'ignore'] });
     } else {
       execFileSync('cargo', ['test', '--locked', '--test', 'ui_branches', 'write_parity_reference', '--', '--ignored', '--exact'], { cwd: root, stdio: ['ignore', 'ignore', 'inherit'], env: { ...process.env, HCRG_PARITY: `${from},${to},${points},${tr},${pe},${tmp}` } });
@@ -163,18 +166,19 @@ try {
       eventRows,
     };
   }
-  async function parity(from, to, points = 44, tr = 150, pe = 40) {
-    const ref = reference(from, to, points, tr, pe);
+  async function parity(from, to, points = 44, tr = 150, pe = 40, reset = false) {
+    const ref = reference(from, to, points, tr, pe, reset);
     const cliRows = ref.rows;
     const cliSum = ref.sum;
-    await page.goto(`${server.url}#sp=omega&sf=${from}&st=${to}&sn=${points}&sd=both&tr=${tr}&pe=${pe}`);
+    await page.goto(`${server.url}#sp=omega&sf=${from}&st=${to}&sn=${points}&sd=both${reset ? '&sr=1' : ''}&tr=${tr}&pe=${pe}`);
     await waitState('done', 90000);
     const pageCsv = fs.readFileSync(await download('#export-bifurcation-csv'), 'utf8');
     const pageRows = parseCsv(pageCsv);
     const pageSum = parseCsv(fs.readFileSync(await download('#export-lle-csv'), 'utf8'));
     const pageEvents = pageCsv.split('\n').filter((l) => l.startsWith('# event = ')).map((l) => l.slice('# event = '.length));
     const eventsSame = pageEvents.length === ref.eventRows.length && pageEvents.every((e, i) => e === ref.eventRows[i]);
-    const protocol = /# protocol = continuation/.test(pageCsv);
+    const protocol = (reset ? /# protocol = reset\n/ : /# protocol = continuation\n/).test(pageCsv) &&
+      (await page.$eval('#sweep-reset', (c) => c.checked)) === reset;
     const key = (r) => `${r.direction} ${r.value}`;
     // Columns continued out of chaos: any earlier column of the same chunk (lead-in included)
     // chaotic in the CLI's run.
@@ -214,6 +218,12 @@ try {
     return { n: cliSum.length, keysSame, same, sameClean, afterChaos: afterChaos.size, rowsSame, exact, periodic, worst, worstAll, pageSum, eventsSame, pageEvents, refEvents: ref.eventRows, protocol };
   }
   const refName = cliHasEvents ? 'hcrg bifurcation --events' : 'run_continuation + events::detect (native; the CLI has no --events yet)';
+
+  // 5b. The paper's protocol (issue 9 item 2): a rest start at every value (`sr=1`, the form's
+  // #sweep-reset checked) equals `hcrg bifurcation --reset` bit for bit, columns and events,
+  // across the jump at the paper's Ω = 0.906.
+  const rest = await parity(0.85, 1.05, 41, 150, 40, true);
+  check('rest start at every value: columns bit for bit and the same events as hcrg bifurcation --reset', rest.exact && rest.eventsSame && rest.protocol && rest.keysSame, `${rest.n} columns, ${rest.pageEvents.length} events`);
   const calm = await parity(1.35, 1.66);
   check('parity with the CLI, Ω ∈ [1.35, 1.66] (periodic): same motion type in every column', calm.keysSame && calm.n === 88 && calm.same === 88 && calm.afterChaos === 0, `${calm.same} / ${calm.n}`);
   check('parity with the CLI, Ω ∈ [1.35, 1.66]: same Poincaré values to 1e-9', calm.rowsSame && calm.periodic >= 40 * 80 && calm.worst <= 1e-9, `${calm.periodic} samples, max |Δ| = ${calm.worst.toExponential(1)}`);

@@ -76,6 +76,7 @@ fn read_form() -> Form {
         to: value_of("sweep-to"),
         points: value_of("sweep-points"),
         dir: value_of("sweep-dir"),
+        reset: dom::input("sweep-reset").is_some_and(|i| i.checked()),
     }
 }
 
@@ -86,6 +87,9 @@ fn fill_form(spec: &SweepSpec) {
     set_value("sweep-to", &f.to);
     set_value("sweep-points", &f.points);
     set_value("sweep-dir", &f.dir);
+    if let Some(i) = dom::input("sweep-reset") {
+        i.set_checked(f.reset);
+    }
 }
 
 /// The diagram as drawn: its plot area and the event labels' boxes.
