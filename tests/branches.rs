@@ -111,16 +111,26 @@ fn coexistence_range_and_both_jumps_match_a_plain_sequential_run() {
         "{ranges:?}"
     );
 
-    // the folds, refined, lie inside the jumps' grid intervals
+    // each jump is one refined branch end inside its grid interval: going down a fold (a
+    // real multiplier near +1); going up the small orbit is lost with its multipliers a
+    // complex pair inside the unit circle (no +1 crossing: a non-smooth loss after the tooth
+    // separation's grazing), which is reported as the attractor's size jump, a crisis,
+    // unless the refined end shows a real multiplier near +1
     let f = family(&params, Controls::default(), SweepParam::Omega, 256);
     for (br, (a, z)) in b.iter().zip([up_ref, down_ref]) {
         let ev = events::detect(&f, br, &window).unwrap();
         let folds: Vec<f64> = ev
             .iter()
-            .filter(|e| e.kind == EventKind::Fold)
+            .filter(|e| {
+                e.kind == EventKind::Fold
+                    || (br.direction == Direction::Up && e.kind == EventKind::Crisis)
+            })
             .map(|e| e.value)
             .collect();
         assert_eq!(folds.len(), 1, "{:?}: {ev:?}", br.direction);
+        if br.direction == Direction::Down {
+            assert!(ev.iter().any(|e| e.kind == EventKind::Fold), "{ev:?}");
+        }
         assert!(
             folds[0] > a.min(z) && folds[0] < a.max(z),
             "fold {} in {a}..{z}",
@@ -537,4 +547,202 @@ fn rest_start_chunk_on_lanes_equals_the_scalar_solve_of_each_value() {
             .iter()
             .any(|m| matches!(m, Motion::Periodic(n) if *n > 1)));
     }
+}
+
+/// Issue 9 item 3d: coexistence needs the two directions on different attractors robustly.
+/// Chaotic and quasi-periodic values whose label or 100-point section differs at single values
+/// (sampling noise) give no range; a run of periodic values on two different orbits does, and
+/// so does a chaotic attractor against one of twice its width, over at least
+/// `COEXISTENCE_MIN_VALUES` values.
+#[test]
+fn coexistence_needs_a_robust_difference_over_several_values() {
+    use hcrg::analysis::continuation::{BranchPoint, Carry, OrbitSeed, Route};
+    use hcrg::analysis::events::{coexistence, COEXISTENCE_MIN_VALUES};
+    use hcrg::analysis::sweep::SweepPoint;
+    let point = |direction, value: f64, motion, u: [f64; 2], orbit: Option<f64>| BranchPoint {
+        point: SweepPoint {
+            direction,
+            value,
+            poincare: Vec::new(),
+            motion,
+            lle: 0.0,
+            dynamic_factor: 1.0,
+        },
+        route: Route::Integrated,
+        orbit: None,
+        lost: None,
+        branch_ended: false,
+        extrema: None,
+        section_size: u[1] - u[0],
+        u_range: u,
+        exit: Carry {
+            state: REST,
+            orbit: orbit.map(|x| OrbitSeed {
+                value,
+                period: 1,
+                state: [0.0, 0.0, x, 0.0, 0.0, 0.0],
+                previous: None,
+            }),
+        },
+    };
+    let values: Vec<f64> = (0..40).map(|i| 1.0 + 0.01 * i as f64).collect();
+    // up: chaotic everywhere; down: chaotic with noisy widths, one value labelled
+    // quasi-periodic, one 30 % wider: noise, no range
+    let noisy = |i: usize| {
+        if i == 7 {
+            1.3
+        } else {
+            1.0 + 0.05 * ((i % 3) as f64)
+        }
+    };
+    let up: Vec<BranchPoint> = values
+        .iter()
+        .map(|&v| point(Direction::Up, v, Motion::Chaotic, [1.0, 3.0], None))
+        .collect();
+    let down: Vec<BranchPoint> = values
+        .iter()
+        .enumerate()
+        .map(|(i, &v)| {
+            let m = if i == 12 {
+                Motion::QuasiPeriodic
+            } else {
+                Motion::Chaotic
+            };
+            point(Direction::Down, v, m, [1.0, 1.0 + 2.0 * noisy(i)], None)
+        })
+        .collect();
+    let branch = |direction, points: Vec<BranchPoint>| Branch {
+        direction,
+        points,
+        accepted_chunks: 0,
+    };
+    assert!(coexistence(
+        &branch(Direction::Up, up.clone()),
+        &branch(Direction::Down, down.clone())
+    )
+    .is_empty());
+    // a single value on another periodic orbit is not a range either
+    let mut single = down.clone();
+    let mut up_p = up.clone();
+    for (i, p) in up_p.iter_mut().enumerate() {
+        *p = point(
+            Direction::Up,
+            values[i],
+            Motion::Periodic(1),
+            [2.0, 2.0],
+            Some(2.0),
+        );
+    }
+    for (i, p) in single.iter_mut().enumerate() {
+        let x = if i == 20 { 2.5 } else { 2.0 };
+        *p = point(
+            Direction::Down,
+            values[i],
+            Motion::Periodic(1),
+            [x, x],
+            Some(x),
+        );
+    }
+    assert!(coexistence(
+        &branch(Direction::Up, up_p.clone()),
+        &branch(Direction::Down, single.clone())
+    )
+    .is_empty());
+    // values 20..=24 on another orbit (5 values), 30..=32 chaotic at twice the width (3)
+    let mut two = single;
+    for i in 20..=24 {
+        two[i] = point(
+            Direction::Down,
+            values[i],
+            Motion::Periodic(1),
+            [2.5, 2.5],
+            Some(2.5),
+        );
+    }
+    let mut up_c = up_p;
+    for i in 30..=32 {
+        up_c[i] = point(Direction::Up, values[i], Motion::Chaotic, [1.0, 2.0], None);
+        two[i] = point(
+            Direction::Down,
+            values[i],
+            Motion::QuasiPeriodic,
+            [1.0, 3.1],
+            None,
+        );
+    }
+    let r = coexistence(&branch(Direction::Up, up_c), &branch(Direction::Down, two));
+    assert_eq!(r, vec![[values[20], values[24]], [values[30], values[32]]]);
+    assert_eq!(COEXISTENCE_MIN_VALUES, 3);
+}
+
+/// Issue 9 item 3a/b: a branch end is a fold only with a real multiplier approaching +1 at the
+/// refined end. A stable period-1 stretch (every multiplier well inside the unit circle, by
+/// the variational monodromy and by finite differences of the period map) whose next value is
+/// marked as "branch ended" gives no fold: followed in steps the orbit does not end and has no
+/// multiplier near +1. The true jump going down (Ω ≈ 0.903) is a fold whose detail is the
+/// refined multipliers: a real one above `FOLD_MULTIPLIER`, found again by finite differences
+/// on the orbit just before the fold.
+#[test]
+fn a_fold_needs_a_real_multiplier_near_plus_one_at_the_refined_end() {
+    use hcrg::analysis::events::{events_at, FOLD_MULTIPLIER};
+    let params = paper();
+    let base = Controls::default();
+    let window = Window::default();
+    let f = family(&params, base, SweepParam::Omega, 256);
+    // constructed: a stable stretch with a false "branch ended" flag
+    let plans = plan_chunks(SweepParam::Omega, 0.5, 0.52, 5, &[Direction::Up], false);
+    let mut b = run_sequential(&f, &plans, &window).unwrap().remove(0);
+    let o = b.points[2].orbit.clone().expect("period-1 at Ω = 0.51");
+    assert!(o.floquet_moduli[0] < 0.9, "{:?}", o.floquet_moduli);
+    let sys = f.system_at(b.points[2].point.value).unwrap();
+    let fd = fd_multipliers(&sys, &o.state, 1);
+    assert!(fd.iter().all(|z| z[0].hypot(z[1]) < 0.9), "{fd:?}");
+    b.points[3].branch_ended = true;
+    let ev = events_at(&f, &b, &window, 2).unwrap();
+    assert!(ev.iter().all(|e| e.kind != EventKind::Fold), "{ev:?}");
+    // the true fold going down
+    let down = sweep(&params, 0.85, 1.05, 101, &[Direction::Down]).remove(0);
+    let ev = events::detect(&f, &down, &window).unwrap();
+    let fold = ev
+        .iter()
+        .find(|e| e.kind == EventKind::Fold)
+        .expect("a fold");
+    assert!((fold.value - 0.903).abs() < 0.003, "{}", fold.value);
+    let Detail::Multipliers(mu) = &fold.detail else {
+        panic!("{:?}", fold.detail)
+    };
+    let real = mu
+        .iter()
+        .filter(|z| z[1].abs() < 1e-9)
+        .fold(0.0f64, |m, z| m.max(z[0]));
+    assert!(real > FOLD_MULTIPLIER && real < 1.0, "{mu:?}");
+    // finite differences on the orbit 2e-4 before the fold (on the branch's side, above it),
+    // followed there from the last grid value in steps of 1e-4
+    let v = fold.value + 2e-4;
+    let i = down.points.iter().rposition(|p| p.point.value > v).unwrap();
+    let mut seed = down.points[i].exit.orbit.clone().unwrap();
+    let mut near = down.points[i].orbit.clone().unwrap();
+    let mut at = seed.value;
+    while at > v + 1e-12 {
+        let next = (at - 1e-4).max(v);
+        let sys = f.system_at(next).unwrap();
+        near = hcrg::analysis::continuation::continue_orbit(&sys, &seed, next).expect("orbit");
+        seed = hcrg::analysis::continuation::OrbitSeed {
+            value: next,
+            period: near.period,
+            state: near.state,
+            previous: Some((seed.value, seed.state)),
+        };
+        at = next;
+    }
+    let sys = f.system_at(v).unwrap();
+    let fd = fd_multipliers(&sys, &near.state, near.period);
+    let fd_real = fd
+        .iter()
+        .filter(|z| z[1].abs() < 1e-6)
+        .fold(0.0f64, |m, z| m.max(z[0]));
+    assert!(
+        fd_real > 0.85 && (fd_real - real).abs() < 0.1,
+        "{fd:?} vs {mu:?}"
+    );
 }

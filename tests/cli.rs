@@ -790,10 +790,12 @@ fn bifurcation_events_name_both_folds_and_the_coexistence() {
             (f[0].to_string(), f[1].to_string(), f[2].parse().unwrap())
         })
         .collect();
+    // going up the small orbit is lost without a multiplier near +1 (events::FOLD_MULTIPLIER):
+    // a fold or, where the refined end has no real multiplier near +1, the size jump (crisis)
     let folds = |dir: &str| -> Vec<f64> {
         events
             .iter()
-            .filter(|e| e.0 == dir && e.1 == "fold")
+            .filter(|e| e.0 == dir && (e.1 == "fold" || (dir == "up" && e.1 == "crisis")))
             .map(|e| e.2)
             .collect()
     };

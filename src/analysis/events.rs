@@ -1,8 +1,9 @@
 //! Bifurcation events along a continued branch (issue 9 item 4), each refined by bisection in
 //! the swept parameter to [`REFINE_TOLERANCE`]:
 //!
-//! - `fold`: the followed periodic orbit ends (Newton finds no orbit nearby, or a real
-//!   multiplier passes +1) and the sweep jumps to another attractor;
+//! - `fold`: the followed periodic orbit ends (a real multiplier passes +1, or Newton finds no
+//!   orbit nearby while, followed in steps to the end, a real multiplier is above
+//!   [`FOLD_MULTIPLIER`]) and the sweep jumps to another attractor;
 //! - `period-doubling`: a real multiplier passes −1;
 //! - `neimark-sacker`: a complex pair passes |μ| = 1 (the paper's "Hopf bifurcation");
 //! - `grazing`: the orbit touches a clearance boundary. The vector field is continuous there, so
@@ -195,6 +196,87 @@ fn critical(o: &PeriodicOrbit) -> Vec<[f64; 2]> {
         .collect()
 }
 
+/// A fold needs a real multiplier approaching +1: at the last orbit found before the branch
+/// ends (followed in steps down to [`REFINE_TOLERANCE`]) the largest positive real multiplier
+/// must exceed this. A branch whose Newton continuation fails with every |μ| well below 1 has
+/// not folded (it is a window's end, or a non-smooth loss of the orbit).
+pub const FOLD_MULTIPLIER: f64 = 0.9;
+
+/// The largest real, positive multiplier of an orbit (0 when it has none).
+fn leading_real(o: &PeriodicOrbit) -> f64 {
+    o.floquet_multipliers
+        .iter()
+        .filter(|z| z[1].abs() <= REAL * (1.0 + z[0].abs()) && z[0] > 0.0)
+        .fold(0.0f64, |m, z| m.max(z[0]))
+}
+
+/// Where a followed orbit ends between its seed's value and `to`.
+struct BranchEnd {
+    /// Last value with a stable continued orbit.
+    last: f64,
+    /// The nearest value beyond it (within [`REFINE_TOLERANCE`]) where continuation failed.
+    failed: f64,
+    /// The orbit at `last` (None when the first step already failed).
+    orbit: Option<PeriodicOrbit>,
+}
+
+/// Follow `seed`'s orbit towards `to` in steps, each continued from the last orbit found,
+/// halving the step where Newton finds no stable orbit, down to [`REFINE_TOLERANCE`]: the
+/// refined end of the branch and the multipliers there (a single Newton jump from the seed
+/// fails early near a fold, where Newton's basin shrinks).
+fn follow_to_end(
+    family: &impl Family,
+    seed: &OrbitSeed,
+    to: f64,
+) -> Result<BranchEnd, SweepRunError> {
+    let mut s = seed.clone();
+    let mut step = 0.5 * (to - seed.value);
+    let mut end = BranchEnd {
+        last: seed.value,
+        failed: to,
+        orbit: None,
+    };
+    // Every trial lies strictly between `last` and `failed`; the gap shrinks each time.
+    while (end.failed - end.last).abs() > REFINE_TOLERANCE {
+        let gap = end.failed - end.last;
+        let v = if step.abs() < 0.5 * gap.abs() {
+            end.last + step
+        } else {
+            end.last + 0.5 * gap
+        };
+        let sys = family.system_at(v)?;
+        match continue_orbit(&sys, &s, v) {
+            Some(o) if o.is_stable() && o.period == s.period => {
+                s = OrbitSeed {
+                    value: v,
+                    period: o.period,
+                    state: o.state,
+                    previous: Some((s.value, s.state)),
+                };
+                end.last = v;
+                end.orbit = Some(o);
+            }
+            _ => {
+                end.failed = v;
+                step = 0.5 * (v - end.last);
+            }
+        }
+    }
+    Ok(end)
+}
+
+/// The attractor's extent in u over the window changes by [`CRISIS_RATIO`] between two
+/// neighbouring values.
+fn size_jump(p: &BranchPoint, q: &BranchPoint) -> bool {
+    let (a, b) = (width(p), width(q));
+    a.max(b) > CRISIS_RATIO * a.min(b)
+}
+
+/// The extent of u over a value's orbit or window.
+fn width(p: &BranchPoint) -> f64 {
+    p.u_range[1] - p.u_range[0]
+}
+
 /// Which crossing an unstable continued orbit went through.
 fn crossing(o: &PeriodicOrbit) -> EventKind {
     let z = o.floquet_multipliers[0];
@@ -281,17 +363,27 @@ fn orbit_events(
             detail: Detail::Multipliers(detail),
         });
     } else if q.branch_ended {
-        let (last, value) = bisect(vp, vq, stable_at);
-        let detail = match orbit_at(last)? {
-            (_, Some(o)) => critical(&o),
-            _ => p.orbit.as_ref().map(critical).unwrap_or_default(),
-        };
-        out.push(Event {
-            direction,
-            kind: EventKind::Fold,
-            value,
-            detail: Detail::Multipliers(detail),
-        });
+        let end = follow_to_end(family, seed, vq)?;
+        let last = end.orbit.as_ref().or(p.orbit.as_ref());
+        let value = 0.5 * (end.last + end.failed);
+        match last {
+            Some(o) if leading_real(o) > FOLD_MULTIPLIER => out.push(Event {
+                direction,
+                kind: EventKind::Fold,
+                value,
+                detail: Detail::Multipliers(critical(o)),
+            }),
+            // The orbit ends with no real multiplier near +1: no fold. Where the sweep lands on
+            // an attractor of another size that is the attractor's size jump (a crisis); a
+            // window closing into chaos of the same size is told by its chaos onset.
+            _ if size_jump(p, q) => out.push(Event {
+                direction,
+                kind: EventKind::Crisis,
+                value,
+                detail: Detail::Sizes([width(p), width(q)]),
+            }),
+            _ => {}
+        }
     } else if let (Some(ep), Some(eq), Some(oq)) = (&p.extrema, &q.extrema, &q.orbit) {
         if q.route != super::continuation::Route::Newton {
             return Ok(());
@@ -406,10 +498,22 @@ fn persistent_jump(pts: &[BranchPoint], i: usize) -> bool {
 /// attractors.
 pub const COEXISTENCE_TOLERANCE: f64 = 1e-3;
 
-/// Whether two points at the same value are on different attractors: different motion, or,
-/// both periodic, section points apart by more than [`COEXISTENCE_TOLERANCE`]; both
-/// non-periodic, section sizes apart by more than [`CRISIS_RATIO`].
+/// Shared values a coexistence range must span: a single value where the two directions
+/// differ is the sampling noise of a chaotic or quasi-periodic attractor (its 100-point
+/// section, its exponent's zero band), not two attractors.
+pub const COEXISTENCE_MIN_VALUES: usize = 3;
+
+/// Whether two points at the same value are on different attractors, robustly: different
+/// periods, or periodic against non-periodic; both periodic of one period, section points
+/// apart by more than [`COEXISTENCE_TOLERANCE`]; both quasi-periodic or chaotic (the two are
+/// not told apart: the exponent's zero band flips between them), u ranges over the window
+/// whose widths differ by more than [`CRISIS_RATIO`].
 fn differ(a: &BranchPoint, b: &BranchPoint) -> bool {
+    let irregular = |m: Motion| matches!(m, Motion::QuasiPeriodic | Motion::Chaotic);
+    if irregular(a.point.motion) && irregular(b.point.motion) {
+        let (s, t) = (a.u_range[1] - a.u_range[0], b.u_range[1] - b.u_range[0]);
+        return s.max(t) > CRISIS_RATIO * s.min(t);
+    }
     if a.point.motion != b.point.motion {
         return true;
     }
@@ -429,7 +533,8 @@ fn differ(a: &BranchPoint, b: &BranchPoint) -> bool {
 }
 
 /// The ranges [lo, hi] of the swept parameter where the up and down branches are on different
-/// attractors (coexistence), from the values both share.
+/// attractors (coexistence), from the values both share: runs of at least
+/// [`COEXISTENCE_MIN_VALUES`] consecutive shared values that differ.
 pub fn coexistence(up: &Branch, down: &Branch) -> Vec<[f64; 2]> {
     let mut pairs: Vec<(&BranchPoint, &BranchPoint)> = up
         .points
@@ -443,16 +548,23 @@ pub fn coexistence(up: &Branch, down: &Branch) -> Vec<[f64; 2]> {
         .collect();
     pairs.sort_by(|x, y| x.0.point.value.total_cmp(&y.0.point.value));
     let mut out: Vec<[f64; 2]> = Vec::new();
-    let mut open: Option<[f64; 2]> = None;
+    let mut open: Option<([f64; 2], usize)> = None;
+    let mut close = |open: Option<([f64; 2], usize)>| {
+        if let Some((r, n)) = open {
+            if n >= COEXISTENCE_MIN_VALUES {
+                out.push(r);
+            }
+        }
+    };
     for (a, b) in pairs {
         let v = a.point.value;
         if differ(a, b) {
-            open = Some(open.map_or([v, v], |[lo, _]| [lo, v]));
-        } else if let Some(r) = open.take() {
-            out.push(r);
+            open = Some(open.map_or(([v, v], 1), |([lo, _], n)| ([lo, v], n + 1)));
+        } else {
+            close(open.take());
         }
     }
-    out.extend(open);
+    close(open);
     out
 }
 
