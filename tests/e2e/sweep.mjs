@@ -97,7 +97,7 @@ try {
   const inkL = await inkFraction(page, '#lle');
   check('Fig. 4: diagram and LLE chart drawn', inkB > 0.05 && inkL > 0.03, `ink ${inkB.toFixed(3)} / ${inkL.toFixed(3)}`);
   const hash4 = await page.evaluate(() => location.hash);
-  check('Fig. 4: the URL holds the sweep', /sp=omega&sf=0\.2&st=3&sn=1400&sd=up&preset=fig4/.test(hash4), hash4);
+  check('Fig. 4: the URL holds the sweep', /sp=omega&sf=0\.2&st=3&sn=1400&sd=up&sr=1&preset=fig4/.test(hash4), hash4);
   await sectionShot(path.join(docs, 'fig4-page.png'));
 
   // 2. Click a column → the live panel shows that Ω.
