@@ -115,10 +115,12 @@ fn the_panels_sweep_is_the_continuation_with_its_events_for_any_worker_count_and
     let base = Controls::default();
     let cli = run_continuation(&params, &base, &window(), &spec.plan(), |_| {}).unwrap();
     let (events, coexist) = native_events(&spec);
-    // the native reference itself: the two jumps (folds) and the range between them
+    // the native reference itself: the two jumps and the range between them (going up the
+    // small orbit is lost without a multiplier near +1: a crisis unless the refined end has one)
     assert!(events
         .iter()
-        .any(|e| e.kind == EventKind::Fold && e.direction == Direction::Up));
+        .any(|e| matches!(e.kind, EventKind::Fold | EventKind::Crisis)
+            && e.direction == Direction::Up));
     assert!(events
         .iter()
         .any(|e| e.kind == EventKind::Fold && e.direction == Direction::Down));
@@ -223,4 +225,41 @@ fn write_parity_reference() {
     )
     .unwrap();
     std::fs::write(dir.join("cli-events.csv"), to_csv(&events)).unwrap();
+}
+
+/// Issue 9 item 2: the protocol travels with the sweep. A figure preset's form shows its
+/// protocol (`#sweep-reset` checked for Figs. 4, 5, 17, not for the b sweep of Fig. 7), the
+/// form's spec keeps it, and the link records it (`sr=1`) and reads it back; a broken `sr`
+/// drops the sweep with one notice.
+#[test]
+fn the_sweep_protocol_travels_through_the_form_and_the_link() {
+    use hcrg::ui::sweep_panel::Form;
+    use hcrg::ui::url_state::Link;
+    for (id, reset) in [
+        ("fig4", true),
+        ("fig5", true),
+        ("fig17b", true),
+        ("fig7b", false),
+    ] {
+        let spec = hcrg::presets::preset(id).unwrap().sweep_spec().unwrap();
+        assert_eq!(spec.reset, reset, "{id}");
+        let form = Form::of(&spec);
+        assert_eq!(form.reset, reset, "{id}");
+        let p = hcrg::presets::preset(id).unwrap();
+        assert_eq!(form.spec(&p.controls), Ok(spec), "{id}");
+    }
+    let link = |sr: &str| format!("#sp=omega&sf=0.85&st=1.05&sn=101&sd=both{sr}");
+    for (sr, want) in [("", false), ("&sr=0", false), ("&sr=1", true)] {
+        let (l, n) = Link::parse(&link(sr));
+        assert!(n.is_empty(), "{n:?}");
+        let s = l.extras.sweep.as_ref().expect("a sweep");
+        assert_eq!(s.spec.reset, want, "{sr}");
+        // written back only when on, and read back equal
+        assert_eq!(l.to_hash().contains("sr=1"), want, "{}", l.to_hash());
+        assert_eq!(Link::parse(&l.to_hash()).0, l);
+    }
+    let (l, n) = Link::parse(&link("&sr=yes"));
+    assert!(l.extras.sweep.is_none());
+    assert_eq!(n.len(), 1, "{n:?}");
+    assert!(n[0].contains("sr"), "{n:?}");
 }
