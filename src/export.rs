@@ -3,7 +3,69 @@
 
 use crate::analysis::sweep::{SweepParam, SweepPoint};
 use crate::analysis::Window;
-use crate::model::Controls;
+use crate::model::units::{column_name, label, PhysicalScales, Quantity, Units};
+use crate::model::{Control, Controls};
+
+pub use crate::model::units::units_line;
+
+/// The physical quantity a swept parameter stands for ([`Quantity::of_control`]; b̄ = b̄_1 =
+/// b̄_2 a clearance in µm).
+pub fn param_quantity(param: SweepParam) -> Option<Quantity> {
+    match param {
+        SweepParam::Control(c) => Quantity::of_control(c),
+        SweepParam::BothBearings => Some(Quantity::Deflection),
+    }
+}
+
+/// The axis title of a swept parameter: its symbol (`Ω`, `b`), or in physical units the
+/// quantity with its unit (`n₁ (rpm)` for Ω, `b (µm)`, `F_e (µm)`; ζ_m stays `ζ_m`).
+pub fn param_title(param: SweepParam, units: Units) -> String {
+    match (units, param_quantity(param)) {
+        (Units::Physical, Some(Quantity::Speed)) => label(Quantity::Speed, units).to_string(),
+        (Units::Physical, Some(q)) => format!("{} ({})", param.symbol(), q.unit()),
+        _ => param.symbol().to_string(),
+    }
+}
+
+/// The CSV column of a swept parameter's value: `value`, or in physical units the quantity's
+/// name with its unit (`n1_rpm` for Ω, `b_n_um` for b, `e_a_um` for F_e, `b1_um`, `b2_um`,
+/// `b_bearing_um`; ζ_m, a ratio in both, stays `value`).
+pub fn value_column(param: SweepParam, units: Units) -> String {
+    let stem = match param {
+        SweepParam::Control(Control::Omega) => "n1",
+        SweepParam::Control(Control::B) => "b_n",
+        SweepParam::Control(Control::Fe) => "e_a",
+        SweepParam::Control(Control::Bearing1) => "b1",
+        SweepParam::Control(Control::Bearing2) => "b2",
+        SweepParam::BothBearings => "b_bearing",
+        SweepParam::Control(Control::Zeta) => "zeta",
+    };
+    column_name(param_quantity(param), units, "value", stem)
+}
+
+/// How a sweep's CSV writes its numbers: the units and the pair's scales.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct CsvUnits {
+    /// Dimensionless (the files as they always were) or physical.
+    pub units: Units,
+    /// b_c, ω_n, z_1 of the pair.
+    pub scales: PhysicalScales,
+}
+
+impl CsvUnits {
+    /// The paper's dimensionless units (the scales are then never used).
+    pub fn dimensionless(params: &crate::model::GearPairParams) -> Self {
+        Self {
+            units: Units::Dimensionless,
+            scales: PhysicalScales::of(params),
+        }
+    }
+
+    /// A dimensionless value of `q` in these units.
+    pub fn to(&self, q: Option<Quantity>, v: f64) -> f64 {
+        self.scales.to_units_of(q, self.units, v)
+    }
+}
 
 /// `# key = value` lines recording the tool, the controls, the window and any extras.
 pub fn settings_header(
@@ -33,10 +95,63 @@ pub fn bifurcation_rows(pts: &[SweepPoint]) -> String {
     s
 }
 
+/// [`bifurcation_rows`] in `units`: in physical units the parameter in its unit
+/// ([`value_column`]) and `delta_um,ddelta_mm_s` (the file's header carries the
+/// [`units_line`]).
+pub fn bifurcation_rows_in(pts: &[SweepPoint], param: SweepParam, u: &CsvUnits) -> String {
+    if u.units == Units::Dimensionless {
+        return bifurcation_rows(pts);
+    }
+    let (d, v, p) = (
+        Some(Quantity::Deflection),
+        Some(Quantity::Velocity),
+        param_quantity(param),
+    );
+    let mut s = format!(
+        "direction,{},{},{}\n",
+        value_column(param, u.units),
+        column_name(d, u.units, "u", "delta"),
+        column_name(v, u.units, "du", "ddelta")
+    );
+    for pt in pts {
+        let x = u.to(p, pt.value);
+        for [a, b] in &pt.poincare {
+            s += &format!(
+                "{},{x},{},{}\n",
+                pt.direction.name(),
+                u.to(d, *a),
+                u.to(v, *b)
+            );
+        }
+    }
+    s
+}
+
 /// One row per parameter value:
 /// `direction,value,motion,period,lle,lle_per_period,dynamic_factor`.
 pub fn summary_rows(pts: &[SweepPoint], base: &Controls, param: SweepParam) -> String {
-    let mut s = String::from("direction,value,motion,period,lle,lle_per_period,dynamic_factor\n");
+    summary_rows_in(pts, base, param, None)
+}
+
+/// [`summary_rows`] in `units` (`None`: dimensionless): in physical units the parameter in
+/// its unit ([`value_column`]) and the exponent per second (`lle_per_s`; the file's header
+/// carries the [`units_line`]); `lle_per_period` and `dynamic_factor` are ratios in both.
+pub fn summary_rows_in(
+    pts: &[SweepPoint],
+    base: &Controls,
+    param: SweepParam,
+    units: Option<&CsvUnits>,
+) -> String {
+    let physical = units.filter(|u| u.units == Units::Physical);
+    let mut s = match physical {
+        None => String::from("direction,value,motion,period,lle,lle_per_period,dynamic_factor\n"),
+        Some(u) => format!(
+            "direction,{},motion,period,{},lle_per_period,dynamic_factor\n",
+            value_column(param, u.units),
+            column_name(Some(Quantity::Rate), u.units, "lle", "lle")
+        ),
+    };
+    let (p, rate) = (param_quantity(param), Some(Quantity::Rate));
     for pt in pts {
         let period_tau = std::f64::consts::TAU / param.apply(base, pt.value).omega;
         let n = pt
@@ -44,12 +159,14 @@ pub fn summary_rows(pts: &[SweepPoint], base: &Controls, param: SweepParam) -> S
             .period()
             .map(|n| n.to_string())
             .unwrap_or_default();
+        let (x, lle) = match physical {
+            None => (pt.value, pt.lle),
+            Some(u) => (u.to(p, pt.value), u.to(rate, pt.lle)),
+        };
         s += &format!(
-            "{},{},{},{n},{},{},{}\n",
+            "{},{x},{},{n},{lle},{},{}\n",
             pt.direction.name(),
-            pt.value,
             pt.motion.label(),
-            pt.lle,
             pt.lle * period_tau,
             pt.dynamic_factor
         );

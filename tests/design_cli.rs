@@ -392,3 +392,131 @@ fn units_physical_names_the_units_and_converts_simulate_and_spectrum_csvs() {
     assert_eq!(bad.status.code(), Some(2));
     assert!(String::from_utf8_lossy(&bad.stderr).contains("--units"));
 }
+
+/// Header and rows of a CSV as text (the summary has text columns).
+fn text_table(text: &str) -> (Vec<String>, Vec<Vec<String>>) {
+    let mut lines = text
+        .lines()
+        .filter(|l| !l.starts_with('#') && !l.is_empty());
+    let split = |l: &str| l.split(',').map(String::from).collect::<Vec<_>>();
+    let head = split(lines.next().expect("a header"));
+    (head, lines.map(split).collect())
+}
+
+#[test]
+fn units_physical_converts_the_bifurcation_csv_summary_and_svg() {
+    let p = GearPairParams::paper();
+    // Independent scales: b_c, ω_n = sqrt(k_0 / m_e), z_1 of the paper's pair.
+    let bc = p.nominal_dimension_m;
+    let wn = (p.stiffness.k0_n_per_m / p.equivalent_mass_kg()).sqrt();
+    let z1 = p.teeth[0] as f64;
+    let rpm = |omega: f64| omega * wn / z1 * 60.0 / (2.0 * std::f64::consts::PI);
+    let close = |a: f64, b: f64| (a - b).abs() <= 1e-12 * a.abs().max(b.abs()).max(1e-300);
+    let sweep = |param: &str, from: &str, to: &str, units: &str| {
+        let tag = format!("{param}-{units}");
+        let (csv, summary, svg) = (
+            tmp(&format!("{tag}.csv")),
+            tmp(&format!("{tag}-summary.csv")),
+            tmp(&format!("{tag}.svg")),
+        );
+        stdout(&hcrg(&[
+            "bifurcation",
+            "--param",
+            param,
+            "--from",
+            from,
+            "--to",
+            to,
+            "--points",
+            "4",
+            "--transient",
+            "20",
+            "--periods",
+            "8",
+            "--steps",
+            "64",
+            "--units",
+            units,
+            "--csv",
+            csv.to_str().unwrap(),
+            "--summary",
+            summary.to_str().unwrap(),
+            "--svg",
+            svg.to_str().unwrap(),
+        ]));
+        let read = |p: &PathBuf| std::fs::read_to_string(p).unwrap();
+        (read(&csv), read(&summary), read(&svg))
+    };
+
+    let (dc, ds, dsvg) = sweep("omega", "0.8", "1.2", "dimensionless");
+    let (pc, ps, psvg) = sweep("omega", "0.8", "1.2", "physical");
+    for text in [&pc, &ps] {
+        assert!(text.lines().any(|l| l.starts_with("# units = physical")));
+    }
+    assert!(!dc.contains("# units") && !ds.contains("# units"));
+    let (dh, dr) = text_table(&dc);
+    let (ph, pr) = text_table(&pc);
+    assert_eq!(dh, ["direction", "value", "u", "du"]);
+    assert_eq!(ph, ["direction", "n1_rpm", "delta_um", "ddelta_mm_s"]);
+    assert_eq!(dr.len(), 4 * 8);
+    assert_eq!(dr.len(), pr.len());
+    let num = |s: &String| s.parse::<f64>().unwrap();
+    for (d, q) in dr.iter().zip(&pr) {
+        assert_eq!(d[0], q[0]);
+        assert!(close(num(&q[1]), rpm(num(&d[1]))), "{q:?} vs {d:?}");
+        assert!(close(num(&q[2]), num(&d[2]) * bc * 1e6), "{q:?} vs {d:?}");
+        assert!(
+            close(num(&q[3]), num(&d[3]) * wn * bc * 1e3),
+            "{q:?} vs {d:?}"
+        );
+    }
+    let (dh, dr) = text_table(&ds);
+    let (ph, pr) = text_table(&ps);
+    assert_eq!(dh[1], "value");
+    assert_eq!(dh[4], "lle");
+    assert_eq!(ph[1], "n1_rpm");
+    assert_eq!(ph[4], "lle_per_s");
+    assert_eq!(dh[5..], ph[5..]);
+    assert_eq!(dr.len(), 4);
+    for (d, q) in dr.iter().zip(&pr) {
+        assert!(close(num(&q[1]), rpm(num(&d[1]))));
+        assert_eq!(d[2..4], q[2..4], "motion and period");
+        assert!(close(num(&q[4]), num(&d[4]) * wn), "{q:?} vs {d:?}");
+        // the per-period exponent and K_v are ratios: the same numbers
+        assert_eq!(d[5..], q[5..]);
+    }
+    // plotters writes each text on its own line
+    assert!(dsvg.lines().any(|l| l == "Ω") && !dsvg.contains("rpm"));
+    assert!(dsvg.contains("λ (per τ)"));
+    assert!(psvg.contains("n₁ (rpm)"), "x axis title");
+    assert!(psvg.contains("δ (µm)"), "u axis title");
+    assert!(psvg.contains("λ (1/s)"), "LLE axis title");
+
+    // A sweep of b: the swept value in µm.
+    let (dc, _, _) = sweep("b", "3", "4", "dimensionless");
+    let (pc, _, psvg) = sweep("b", "3", "4", "physical");
+    let (_, dr) = text_table(&dc);
+    let (ph, pr) = text_table(&pc);
+    assert_eq!(ph[1], "b_n_um");
+    for (d, q) in dr.iter().zip(&pr) {
+        assert!(close(num(&q[1]), num(&d[1]) * bc * 1e6));
+    }
+    assert!(psvg.contains("b (µm)"));
+
+    let bad = hcrg(&[
+        "bifurcation",
+        "--param",
+        "omega",
+        "--from",
+        "1",
+        "--to",
+        "2",
+        "--points",
+        "2",
+        "--units",
+        "si",
+    ]);
+    assert_eq!(bad.status.code(), Some(2));
+    let err = String::from_utf8_lossy(&bad.stderr);
+    assert!(err.contains("--units"), "{err}");
+}

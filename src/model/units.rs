@@ -10,6 +10,7 @@ use std::f64::consts::TAU;
 
 use serde::{Deserialize, Serialize};
 
+use super::controls::Control;
 use super::params::{ForceModel, GearPairParams};
 
 /// Which quantities charts, read-outs and CSV files show: the paper's dimensionless ones
@@ -56,17 +57,84 @@ pub enum Quantity {
     Frequency,
     /// Operating speed: Ω, or the pinion speed n_1 in rpm.
     Speed,
+    /// A rate per unit time (the largest Lyapunov exponent): per τ, or λ ω_n per second.
+    Rate,
 }
 
 impl Quantity {
     /// Every quantity.
-    pub const ALL: [Quantity; 5] = [
+    pub const ALL: [Quantity; 6] = [
         Quantity::Deflection,
         Quantity::Velocity,
         Quantity::Time,
         Quantity::Frequency,
         Quantity::Speed,
+        Quantity::Rate,
     ];
+
+    /// The physical unit as a label shows it (`µm`, `mm/s`, `ms`, `Hz`, `rpm`, `1/s`).
+    pub fn unit(self) -> &'static str {
+        match self {
+            Quantity::Deflection => "µm",
+            Quantity::Velocity => "mm/s",
+            Quantity::Time => "ms",
+            Quantity::Frequency => "Hz",
+            Quantity::Speed => "rpm",
+            Quantity::Rate => "1/s",
+        }
+    }
+
+    /// The ASCII unit suffix of a physical CSV column (`delta_um`, `t_ms`, `n1_rpm`).
+    pub fn column_unit(self) -> &'static str {
+        match self {
+            Quantity::Deflection => "um",
+            Quantity::Velocity => "mm_s",
+            Quantity::Time => "ms",
+            Quantity::Frequency => "hz",
+            Quantity::Speed => "rpm",
+            Quantity::Rate => "per_s",
+        }
+    }
+
+    /// The physical quantity a control of Eq. (8) stands for: Ω a pinion speed, b, F_e and
+    /// the bearing clearances lengths in units of b_c (µm); ζ_m has none (a damping ratio).
+    pub fn of_control(control: Control) -> Option<Quantity> {
+        match control {
+            Control::Omega => Some(Quantity::Speed),
+            Control::B | Control::Fe | Control::Bearing1 | Control::Bearing2 => {
+                Some(Quantity::Deflection)
+            }
+            Control::Zeta => None,
+        }
+    }
+}
+
+/// The `# units = …` header line of a CSV file in physical units (empty in the paper's own
+/// units, so those files read as they always have).
+pub fn units_line(units: Units) -> String {
+    match units {
+        Units::Dimensionless => String::new(),
+        Units::Physical => format!(
+            "# units = {} (t in ms, displacements in µm, velocities in mm/s, frequencies in Hz, \
+             speeds in pinion rpm, rates in 1/s, forces in N)\n",
+            units.key()
+        ),
+    }
+}
+
+/// A CSV column name of `quantity` in `units`: the dimensionless name as it always was, or
+/// the physical name with its unit (`t_ms`, `delta_um`, `f_hz`); a quantity without a
+/// physical unit (`None`) keeps its dimensionless name.
+pub fn column_name(
+    quantity: Option<Quantity>,
+    units: Units,
+    dimensionless: &str,
+    physical: &str,
+) -> String {
+    match (units, quantity) {
+        (Units::Physical, Some(q)) => format!("{physical}_{}", q.column_unit()),
+        _ => dimensionless.to_string(),
+    }
 }
 
 /// Axis title / CSV header of a quantity in the chosen units, e.g. `"u"` or `"δ (µm)"`.
@@ -82,6 +150,8 @@ pub fn label(quantity: Quantity, units: Units) -> &'static str {
         (Units::Physical, Quantity::Time) => "t (ms)",
         (Units::Physical, Quantity::Frequency) => "f (Hz)",
         (Units::Physical, Quantity::Speed) => "n₁ (rpm)",
+        (Units::Dimensionless, Quantity::Rate) => "λ (per τ)",
+        (Units::Physical, Quantity::Rate) => "λ (1/s)",
     }
 }
 
@@ -168,6 +238,16 @@ impl PhysicalScales {
         rpm / RPM_PER_RAD_S * self.pinion_teeth as f64 / self.natural_frequency_rad_s
     }
 
+    /// A rate per second from a rate per unit τ: `λ ω_n`.
+    pub fn rate_per_s(&self, per_tau: f64) -> f64 {
+        per_tau * self.natural_frequency_rad_s
+    }
+
+    /// A rate per unit τ from a rate per second.
+    pub fn rate_from_per_s(&self, per_s: f64) -> f64 {
+        per_s / self.natural_frequency_rad_s
+    }
+
     /// A value of `quantity` given in the dimensionless form, in `units`.
     pub fn to_units(&self, quantity: Quantity, units: Units, value: f64) -> f64 {
         match units {
@@ -178,8 +258,24 @@ impl PhysicalScales {
                 Quantity::Time => self.time_ms(value),
                 Quantity::Frequency => self.frequency_hz(value),
                 Quantity::Speed => self.pinion_rpm(value),
+                Quantity::Rate => self.rate_per_s(value),
             },
         }
+    }
+
+    /// [`Self::to_units`] of an optional quantity: a quantity without a physical unit (`None`,
+    /// as ζ_m) is the same number in both.
+    pub fn to_units_of(&self, quantity: Option<Quantity>, units: Units, value: f64) -> f64 {
+        match quantity {
+            Some(q) => self.to_units(q, units, value),
+            None => value,
+        }
+    }
+
+    /// The factor `to_units(quantity, units, ·)` multiplies by (every conversion is linear
+    /// through 0, so a chart may draw dimensionless data on an axis scaled by this factor).
+    pub fn factor(&self, quantity: Option<Quantity>, units: Units) -> f64 {
+        self.to_units_of(quantity, units, 1.0)
     }
 }
 
@@ -325,7 +421,7 @@ mod tests {
         assert_eq!(label(Quantity::Speed, Units::Physical), "n₁ (rpm)");
         for q in Quantity::ALL {
             assert_ne!(label(q, Units::Dimensionless), label(q, Units::Physical));
-            assert!(label(q, Units::Physical).ends_with(')'));
+            assert!(label(q, Units::Physical).ends_with(&format!("({})", q.unit())));
         }
     }
 
@@ -387,6 +483,12 @@ mod tests {
             prop_assert!((s.time_from_ms(s.time_ms(x)) - x).abs() <= tol);
             prop_assert!((s.frequency_from_hz(s.frequency_hz(x)) - x).abs() <= tol);
             prop_assert!((s.omega_from_rpm(s.pinion_rpm(x)) - x).abs() <= tol);
+            prop_assert!((s.rate_from_per_s(s.rate_per_s(x)) - x).abs() <= tol);
+            // to_units is linear through 0: its factor times x (the charts' axis scaling)
+            for q in Quantity::ALL {
+                let v = s.to_units(q, Units::Physical, x);
+                prop_assert!((s.factor(Some(q), Units::Physical) * x - v).abs() <= 1e-12 * v.abs().max(1e-300));
+            }
             // δ = u b_c exactly as the paper scales it
             prop_assert!((s.deflection_um(x) - x * bc_um).abs() <= 1e-12 * (x * bc_um).abs().max(1e-300));
         }

@@ -55,6 +55,13 @@ pub enum Command {
         /// the up and down branches differ.
         #[arg(long)]
         events: Option<PathBuf>,
+        /// Units of the CSV, the summary and the SVG: the paper's dimensionless values, or
+        /// physical ones (a `# units = physical` line; the swept value in its unit — Ω as
+        /// n1_rpm, b as b_n_um, F_e as e_a_um, clearances in µm, ζ_m a ratio in both — u as
+        /// delta_um, u′ as ddelta_mm_s, the exponent as lle_per_s). The events file stays
+        /// dimensionless.
+        #[arg(long, default_value = "dimensionless", value_parser = units_parser())]
+        units: Units,
     },
     /// Regime map: the motion over a grid of two controls (rows continued in x), whole or one shard.
     Map(crate::map::MapArgs),

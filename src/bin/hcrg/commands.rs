@@ -16,8 +16,10 @@ use hcrg::analysis::spectrum::SpectrumPlan;
 use hcrg::analysis::steady::{run, run_observed, Record, SampleObserver};
 use hcrg::analysis::sweep::{family, run_branches, Direction, SweepParam, SweepPoint, SweepSpec};
 use hcrg::analysis::Window;
-use hcrg::export::{bifurcation_rows, settings_header, summary_rows, tvms_rows};
-use hcrg::model::units::{PhysicalScales, Quantity, Units};
+use hcrg::export::{
+    bifurcation_rows, bifurcation_rows_in, settings_header, summary_rows_in, tvms_rows, CsvUnits,
+};
+use hcrg::model::units::{column_name, units_line, PhysicalScales, Quantity, Units};
 use hcrg::model::{Controls, GearPairParams, GearSystem, REST};
 use hcrg::presets::presets;
 
@@ -168,36 +170,6 @@ impl SampleObserver for SimulateRows {
     }
 }
 
-/// CSV column names of `quantity` in `units`: the dimensionless name as it always was, or
-/// the physical quantity's name with its unit (`t_ms`, `delta_um`, `dy1_mm_s`, `f_hz`).
-fn column(quantity: Quantity, units: Units, dimensionless: &str, physical: &str) -> String {
-    match units {
-        Units::Dimensionless => dimensionless.to_string(),
-        Units::Physical => {
-            let unit = match quantity {
-                Quantity::Deflection => "um",
-                Quantity::Velocity => "mm_s",
-                Quantity::Time => "ms",
-                Quantity::Frequency => "hz",
-                Quantity::Speed => "rpm",
-            };
-            format!("{physical}_{unit}")
-        }
-    }
-}
-
-/// The `# units = …` header line of a physical CSV (nothing in the paper's units, so those
-/// files are as they always were).
-fn units_line(units: Units) -> String {
-    match units {
-        Units::Dimensionless => String::new(),
-        Units::Physical => format!(
-            "# units = {} (t in ms, displacements in µm, velocities in mm/s, frequencies in Hz)\n",
-            units.key()
-        ),
-    }
-}
-
 pub fn simulate(
     model: &ModelArgs,
     csv: &Option<PathBuf>,
@@ -223,13 +195,13 @@ pub fn simulate(
     rows.rows += &units_line(units);
     let (d, v) = (Quantity::Deflection, Quantity::Velocity);
     let names = [
-        column(Quantity::Time, units, "tau", "t"),
-        column(d, units, "y1", "y1"),
-        column(d, units, "y2", "y2"),
-        column(d, units, "u", "delta"),
-        column(v, units, "dy1", "dy1"),
-        column(v, units, "dy2", "dy2"),
-        column(v, units, "du", "ddelta"),
+        column_name(Some(Quantity::Time), units, "tau", "t"),
+        column_name(Some(d), units, "y1", "y1"),
+        column_name(Some(d), units, "y2", "y2"),
+        column_name(Some(d), units, "u", "delta"),
+        column_name(Some(v), units, "dy1", "dy1"),
+        column_name(Some(v), units, "dy2", "dy2"),
+        column_name(Some(v), units, "du", "ddelta"),
     ];
     rows.rows += &(names.join(",") + "\n");
     let nothing = Record {
@@ -292,8 +264,8 @@ pub fn spectrum(
     let scales = PhysicalScales::of(&model.params()?);
     s += &format!(
         "{},mesh_multiple,{}\n",
-        column(Quantity::Frequency, units, "omega_over_omega_n", "f"),
-        column(Quantity::Deflection, units, "amplitude", "amplitude")
+        column_name(Some(Quantity::Frequency), units, "omega_over_omega_n", "f"),
+        column_name(Some(Quantity::Deflection), units, "amplitude", "amplitude")
     );
     for (w, a) in f.iter().zip(&amp) {
         s += &format!(
@@ -391,8 +363,13 @@ fn columns(branches: &[Branch]) -> Vec<SweepPoint> {
 /// (`floquet`: exact, ln|μ_max|/(nT) of the confirmed orbit; `window`: the finite-window
 /// estimate), the orbit's largest |μ|, and how the value was solved (`newton`: the previous
 /// value's orbit continued, no time integration; `integrated`).
-fn summary_with_sources(branches: &[Branch], base: &Controls, p: SweepParam) -> String {
-    let rows = summary_rows(&columns(branches), base, p);
+fn summary_with_sources(
+    branches: &[Branch],
+    base: &Controls,
+    p: SweepParam,
+    units: &CsvUnits,
+) -> String {
+    let rows = summary_rows_in(&columns(branches), base, p, Some(units));
     let mut lines = rows.lines();
     let mut s = lines.next().unwrap_or_default().to_string();
     s += ",lle_source,floquet_max_modulus,route\n";
@@ -460,6 +437,7 @@ pub fn bifurcation(
     summary: &Option<PathBuf>,
     svg: &Option<PathBuf>,
     events_path: &Option<PathBuf>,
+    units: Units,
 ) -> Result<()> {
     // With --csv alone the summary goes beside it, as it always has.
     let summary = summary
@@ -498,18 +476,27 @@ pub fn bifurcation(
         extra.push(("coexistence", line));
     }
     let header = settings_header("bifurcation", &base, &window, &extra);
+    let in_units = CsvUnits {
+        units,
+        scales: PhysicalScales::of(&params),
+    };
+    let units_header = header.clone() + &units_line(units);
     if let Some(csv) = csv {
-        write_file(csv, &(header.clone() + &bifurcation_rows(&pts)))?;
+        write_file(
+            csv,
+            &(units_header.clone() + &bifurcation_rows_in(&pts, p, &in_units)),
+        )?;
     }
     if let Some(path) = &summary {
         write_file(
             path,
-            &(header.clone() + &summary_with_sources(&branches, &base, p)),
+            &(units_header + &summary_with_sources(&branches, &base, p, &in_units)),
         )?;
     }
     if let Some(svg) = svg {
         let title = format!("bifurcation over {} ∈ [{}, {}]", p.symbol(), s.from, s.to);
-        write_file(svg, &plot::bifurcation_svg(&pts, p.symbol(), &title))?;
+        let axes = plot::SweepAxes::new(p, &in_units);
+        write_file(svg, &plot::bifurcation_svg(&pts, &axes, &title))?;
     }
     if let Some(path) = events_path {
         let f = family(&params, base, p, window.steps_per_period);
@@ -628,7 +615,8 @@ pub fn figures(out: &Path, only: &[String], density: f64, png: bool, w: &WindowA
                     &spec,
                     &preset.id,
                 )?);
-                let svg = plot::bifurcation_svg(&pts, param.symbol(), &preset.caption);
+                let axes = plot::SweepAxes::new(param, &CsvUnits::dimensionless(&params));
+                let svg = plot::bifurcation_svg(&pts, &axes, &preset.caption);
                 write_figure(&path, &svg, png)?;
                 let header = settings_header(
                     "figures",
@@ -677,7 +665,8 @@ pub fn dispatch(cli: Cli) -> Result<()> {
             summary,
             svg,
             events,
-        } => bifurcation(&model, &sweep, &csv, &summary, &svg, &events),
+            units,
+        } => bifurcation(&model, &sweep, &csv, &summary, &svg, &events, units),
         Command::Map(a) => crate::map::run(&a),
         Command::Merge(a) => crate::map::merge(&a),
         Command::Simulate {

@@ -6,8 +6,10 @@ use std::collections::HashSet;
 use plotters::prelude::*;
 
 use hcrg::analysis::point::PointAnalysis;
-use hcrg::analysis::sweep::{Direction, SweepPoint};
+use hcrg::analysis::sweep::{Direction, SweepParam, SweepPoint};
+use hcrg::export::{param_quantity, param_title, CsvUnits};
 use hcrg::gear::TvmsReport;
+use hcrg::model::units::{label, Quantity};
 use hcrg::model::GearSystem;
 
 const UP: RGBColor = RGBColor(20, 70, 160);
@@ -37,19 +39,57 @@ fn range(values: impl Iterator<Item = f64>) -> (f64, f64) {
     (lo - pad, hi + pad)
 }
 
+/// The axes of a sweep figure in the chosen units: titles from `model::units::label`, and the
+/// factor each axis multiplies its dimensionless values by (every conversion is linear).
+pub struct SweepAxes {
+    /// The swept parameter's title (its symbol, or its physical quantity with the unit).
+    pub x_title: String,
+    /// Physical units per dimensionless unit of the parameter (1 in the paper's units).
+    pub x_scale: f64,
+    /// The Poincaré section's title.
+    pub u_title: String,
+    /// µm per u, or 1.
+    pub u_scale: f64,
+    /// The exponent's title.
+    pub lle_title: String,
+    /// 1/s per 1/τ, or 1.
+    pub lle_scale: f64,
+}
+
+impl SweepAxes {
+    /// The axes of a sweep of `param` in `units`.
+    pub fn new(param: SweepParam, units: &CsvUnits) -> Self {
+        let u = units.units;
+        let q = param_quantity(param);
+        Self {
+            x_title: param_title(param, u),
+            x_scale: units.scales.factor(q, u),
+            u_title: format!(
+                "{} (Poincaré section, τ = kT)",
+                label(Quantity::Deflection, u)
+            ),
+            u_scale: units.scales.factor(Some(Quantity::Deflection), u),
+            lle_title: format!("LLE {}", label(Quantity::Rate, u)),
+            lle_scale: units.scales.factor(Some(Quantity::Rate), u),
+        }
+    }
+}
+
 /// Bifurcation diagram (Poincaré u over the parameter) above its LLE chart, one x axis.
-pub fn bifurcation_svg(pts: &[SweepPoint], symbol: &str, title: &str) -> String {
+pub fn bifurcation_svg(pts: &[SweepPoint], axes: &SweepAxes, title: &str) -> String {
     let mut s = String::new();
+    let (sx, su, sl) = (axes.x_scale, axes.u_scale, axes.lle_scale);
     {
         let root = SVGBackend::with_string(&mut s, (1200, 900)).into_drawing_area();
         let _ = root.fill(&WHITE);
         let (top, bottom) = root.split_vertically(560);
-        let (x0, x1) = range(pts.iter().map(|p| p.value));
+        let (x0, x1) = range(pts.iter().map(|p| p.value * sx));
         let (u0, u1) = range_at_least(
-            pts.iter().flat_map(|p| p.poincare.iter().map(|q| q[0])),
-            1.0,
+            pts.iter()
+                .flat_map(|p| p.poincare.iter().map(|q| q[0] * su)),
+            su,
         );
-        let (l0, l1) = range(pts.iter().map(|p| p.lle).chain([0.0]));
+        let (l0, l1) = range(pts.iter().map(|p| p.lle * sl).chain([0.0]));
         if let Ok(mut chart) = ChartBuilder::on(&top)
             .caption(title, ("sans-serif", 24))
             .margin(12)
@@ -59,8 +99,8 @@ pub fn bifurcation_svg(pts: &[SweepPoint], symbol: &str, title: &str) -> String 
         {
             let _ = chart
                 .configure_mesh()
-                .x_desc(symbol)
-                .y_desc("u (Poincaré section, τ = kT)")
+                .x_desc(&axes.x_title)
+                .y_desc(&axes.u_title)
                 .label_style(("sans-serif", 16))
                 .draw();
             for (dir, color) in [(Direction::Up, UP), (Direction::Down, DOWN)] {
@@ -68,7 +108,7 @@ pub fn bifurcation_svg(pts: &[SweepPoint], symbol: &str, title: &str) -> String 
                 let marks: Vec<(f64, f64)> = pts
                     .iter()
                     .filter(|p| p.direction == dir)
-                    .flat_map(|p| p.poincare.iter().map(move |q| (p.value, q[0])))
+                    .flat_map(|p| p.poincare.iter().map(move |q| (p.value * sx, q[0] * su)))
                     .filter(|(x, y)| {
                         let px = ((x - x0) / (x1 - x0) * 1100.0) as i64;
                         let py = ((y - u0) / (u1 - u0) * 500.0) as i64;
@@ -90,8 +130,8 @@ pub fn bifurcation_svg(pts: &[SweepPoint], symbol: &str, title: &str) -> String 
         {
             let _ = chart
                 .configure_mesh()
-                .x_desc(symbol)
-                .y_desc("LLE λ (per unit τ)")
+                .x_desc(&axes.x_title)
+                .y_desc(&axes.lle_title)
                 .label_style(("sans-serif", 16))
                 .draw();
             let _ = chart.draw_series(LineSeries::new(
@@ -102,7 +142,7 @@ pub fn bifurcation_svg(pts: &[SweepPoint], symbol: &str, title: &str) -> String 
                 let line: Vec<(f64, f64)> = pts
                     .iter()
                     .filter(|p| p.direction == dir && p.lle.is_finite())
-                    .map(|p| (p.value, p.lle))
+                    .map(|p| (p.value * sx, p.lle * sl))
                     .collect();
                 let _ = chart.draw_series(LineSeries::new(line, color.stroke_width(2)));
             }
