@@ -89,17 +89,50 @@ fn sample_result() -> LiveResult {
             spectrum_amp: (0..100).map(|i| if i == 20 { 2.0 } else { 0.0 }).collect(),
             orbit_u: vec![4.05],
             orbit_du: vec![1.95],
+            waveform_force_n: vec![3503.0; 512],
+            scales: None,
         },
     }
 }
 
 // ---- drawing ----
 
+/// The waveform's paper axes at Ω = 1.
+fn wave_axes() -> waveform::Axes<'static> {
+    waveform::Axes {
+        x: "τ",
+        y: "u",
+        period: std::f64::consts::TAU,
+        min_span: 0.5,
+        hold_key: "waveform.u",
+    }
+}
+
+/// The lines u = ±4.
+fn wave_refs() -> Vec<hcrg::ui::units::RefLine> {
+    [(4.0, "u = b"), (-4.0, "u = −b")]
+        .map(|(value, l)| hcrg::ui::units::RefLine {
+            value,
+            label: l.into(),
+        })
+        .to_vec()
+}
+
+const SPECTRUM_TITLES: spectrum::Titles<'static> = spectrum::Titles {
+    x: "ω/ω_n",
+    y: "|U|",
+    y_log: "|U| (log)",
+};
+
+fn omega_axes() -> hcrg::ui::units::SweepAxes {
+    hcrg::ui::units::SweepAxes::dimensionless(hcrg::analysis::sweep::SweepParam::Omega)
+}
+
 #[wasm_bindgen_test]
 fn waveform_draws_ink() {
     let c = canvas(600, 300);
     let (t, u, _) = sine(2560, 10.0);
-    waveform::draw(&c, &t, &u, 4.0, 1.0).unwrap();
+    waveform::draw(&c, &t, &u, &wave_refs(), &wave_axes()).unwrap();
     assert!(ink(&c) > 0.02, "ink {}", ink(&c));
 }
 
@@ -107,14 +140,33 @@ fn waveform_draws_ink() {
 fn phase_portrait_draws_ink() {
     let c = canvas(600, 300);
     let (_, u, du) = sine(2560, 10.0);
-    phase::draw(&c, &u, &du, &[4.0], &[2.0], (&[4.05], &[1.95]), 4.0).unwrap();
+    phase::draw(
+        &c,
+        &u,
+        &du,
+        &[4.0],
+        &[2.0],
+        (&[4.05], &[1.95]),
+        4.0,
+        ("u", "u′"),
+        (0.5, 0.5),
+    )
+    .unwrap();
     assert!(ink(&c) > 0.02);
 }
 
 #[wasm_bindgen_test]
 fn poincare_map_draws_a_single_point_without_zooming_into_nothing() {
     let c = canvas(600, 300);
-    poincare::draw(&c, &[4.0; 50], &[2.0; 50], (&[4.05], &[1.95]), (0.2, 0.2)).unwrap();
+    poincare::draw(
+        &c,
+        &[4.0; 50],
+        &[2.0; 50],
+        (&[4.05], &[1.95]),
+        (0.2, 0.2),
+        ("u", "u′"),
+    )
+    .unwrap();
     assert!(ink(&c) > 0.01);
 }
 
@@ -130,6 +182,7 @@ fn spectrum_draws_linear_and_log_with_zeros() {
                 &r.spectrum_amp,
                 1.0,
                 SpectrumOptions { log, mesh_marks },
+                &SPECTRUM_TITLES,
             )
             .unwrap();
             assert!(ink(&c) > 0.02, "log {log} marks {mesh_marks}");
@@ -140,9 +193,20 @@ fn spectrum_draws_linear_and_log_with_zeros() {
 #[wasm_bindgen_test]
 fn charts_survive_empty_and_non_finite_data() {
     let c = canvas(400, 200);
-    waveform::draw(&c, &[], &[], 4.0, 1.0).unwrap();
-    phase::draw(&c, &[1.0], &[f64::NAN], &[], &[], (&[], &[]), 4.0).unwrap();
-    poincare::draw(&c, &[], &[], (&[], &[]), (0.1, 0.1)).unwrap();
+    waveform::draw(&c, &[], &[], &wave_refs(), &wave_axes()).unwrap();
+    phase::draw(
+        &c,
+        &[1.0],
+        &[f64::NAN],
+        &[],
+        &[],
+        (&[], &[]),
+        4.0,
+        ("u", "u′"),
+        (0.5, 0.5),
+    )
+    .unwrap();
+    poincare::draw(&c, &[], &[], (&[], &[]), (0.1, 0.1), ("u", "u′")).unwrap();
     spectrum::draw(
         &c,
         &[0.0],
@@ -152,11 +216,12 @@ fn charts_survive_empty_and_non_finite_data() {
             log: true,
             mesh_marks: true,
         },
+        &SPECTRUM_TITLES,
     )
     .unwrap();
     let (t, mut u, _) = sine(100, 2.0);
     u[10] = f64::INFINITY;
-    waveform::draw(&c, &t, &u, 4.0, 1.0).unwrap();
+    waveform::draw(&c, &t, &u, &wave_refs(), &wave_axes()).unwrap();
 }
 
 // ---- the protocol on the wire ----
@@ -442,14 +507,19 @@ fn readout_reports_motion_and_divergence() {
     }
     let motion = doc.get_element_by_id("motion").unwrap();
     let mut s = sample_result().snapshot.summary;
-    readout::show(&s, 7, 1.0);
+    let texts = hcrg::ui::units::readout_texts(
+        &s,
+        &hcrg::model::units::PhysicalScales::of(&hcrg::model::GearPairParams::paper()),
+        hcrg::model::units::Units::Dimensionless,
+    );
+    readout::show(&s, 7, 1.0, &texts);
     assert!(motion.text_content().unwrap().starts_with("period-1"));
     assert_eq!(motion.get_attribute("data-updates").as_deref(), Some("7"));
     assert_eq!(motion.get_attribute("data-lle").as_deref(), Some("-0.01"));
     s.motion = Motion::Diverged;
     s.period = None;
     s.floquet_max_modulus = None;
-    readout::show(&s, 8, 1.0);
+    readout::show(&s, 8, 1.0, &texts);
     assert!(motion.text_content().unwrap().starts_with("diverged"));
     assert!(motion.class_name().contains("bad"));
     let urange = doc.get_element_by_id("urange").unwrap();
@@ -614,7 +684,8 @@ mod sweeps {
             spacing: 0.5,
             selected: None,
         };
-        let (g, _) = bifurcation::draw(&c, &refs, "Ω", &view, &Default::default()).unwrap();
+        let (g, _) =
+            bifurcation::draw(&c, &refs, &omega_axes(), &view, &Default::default()).unwrap();
         assert!(g.width > 500 && g.height > 200, "{g:?}");
         for (v, u, rgb) in [
             (1.0, 2.0, bifurcation::UP),
@@ -661,7 +732,7 @@ mod sweeps {
         assert!((v - 1.7).abs() < 1e-9 && (u - 2.2).abs() < 1e-9);
         // The LLE chart shares the x mapping.
         let l = canvas(800, 250);
-        let gl = bifurcation::draw_lle(&l, &refs, "Ω", &view).unwrap();
+        let gl = bifurcation::draw_lle(&l, &refs, &omega_axes(), &view).unwrap();
         assert_eq!((gl.left, gl.width), (g.left, g.width));
         assert!(ink(&l) > 0.01);
     }
@@ -679,7 +750,7 @@ mod sweeps {
         };
         let perf = web_sys::window().unwrap().performance().unwrap();
         let t0 = perf.now();
-        bifurcation::draw(&c, &refs, "Ω", &view, &Default::default()).unwrap();
+        bifurcation::draw(&c, &refs, &omega_axes(), &view, &Default::default()).unwrap();
         let ms = perf.now() - t0;
         assert!(ink(&c) > 0.1, "ink {}", ink(&c));
         assert!(ms < 500.0, "{ms} ms");

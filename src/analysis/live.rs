@@ -3,6 +3,7 @@
 
 use serde::{Deserialize, Serialize};
 
+use crate::model::units::PhysicalScales;
 use crate::model::{Controls, GearPairParams, GearSystem, State, REST};
 
 use super::classify::Motion;
@@ -97,6 +98,15 @@ pub struct Snapshot {
     /// u' at the orbit's section points.
     #[serde(default)]
     pub orbit_du: Vec<f64>,
+    /// The dynamic mesh force F_d(τ) in N at the waveform samples (issue 11 item 4):
+    /// [`DesignAccumulator::mesh_force_n`], the same force whose maximum over the window is
+    /// the summary's `dynamic_factor` × F_m.
+    #[serde(default)]
+    pub waveform_force_n: Vec<f64>,
+    /// The physical scales of the pair solved (b_c, ω_n, z_1), for the page's units switch:
+    /// the worker's pair may be a geometry's, not the page's Table 1.
+    #[serde(default)]
+    pub scales: Option<PhysicalScales>,
 }
 
 /// Highest frequency returned in the spectrum: max(6 Ω, 4) in ω/ω_n.
@@ -200,6 +210,16 @@ impl LiveSolver {
         let wave_steps = (window.waveform_periods as usize * n).min(len);
         let start = len - wave_steps;
         let tau0 = (window.transient_periods as usize * n + start + 1) as f64 * h;
+        // Sample j of the window is the state after step j of it: step j mod N of its period
+        // (the accumulator's own indexing), and F_d needs only u and u' of the state.
+        let waveform_force_n = (start..len)
+            .map(|j| {
+                let mut x = REST;
+                x[2] = a.run.u[j];
+                x[5] = a.run.du[j];
+                design.mesh_force_n(j % n, &x)
+            })
+            .collect();
         Ok(Snapshot {
             summary: Summary::of(&a, &sys.constants, design.finish()),
             waveform_tau: (0..wave_steps).map(|i| tau0 + i as f64 * h).collect(),
@@ -211,6 +231,8 @@ impl LiveSolver {
             spectrum_amp,
             orbit_u,
             orbit_du,
+            waveform_force_n,
+            scales: Some(PhysicalScales::of(&self.params)),
         })
     }
 }

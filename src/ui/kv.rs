@@ -132,3 +132,41 @@ pub fn iso_series(
     }
     Ok(out)
 }
+
+/// The K_v chart's data as CSV rows (the file's header carries the settings, and in rpm the
+/// `# units` line): `direction,omega|n1_rpm,dynamic_factor,iso_kv`, one row per column in
+/// column order, `iso_kv` the ISO 6336-1 K_v of the same pair at the column's Ω and `grade`
+/// (empty where the standard's inputs leave its range, or the grade is outside it).
+pub fn csv_rows(
+    columns: &[&Column],
+    axis: KvAxis,
+    params: &GearPairParams,
+    pair: &PairGeometry,
+    grade: u8,
+) -> String {
+    let scales = PhysicalScales::of(params);
+    let options = IsoOptions {
+        deviations: Deviations::Grade { grade },
+        ..IsoOptions::default()
+    };
+    let x = crate::model::units::column_name(Some(Quantity::Speed), axis.units(), "omega", "n1");
+    let mut s = format!("direction,{x},dynamic_factor,iso_kv\n");
+    for c in columns {
+        let iso = match iso_dynamic_factor(params, pair, c.value, &options) {
+            Ok(d) if d.kv.is_finite() && GRADES.contains(&grade) => d.kv.to_string(),
+            _ => String::new(),
+        };
+        s += &format!(
+            "{},{},{},{iso}\n",
+            c.direction.name(),
+            axis.x(&scales, c.value),
+            c.dynamic_factor
+        );
+    }
+    s
+}
+
+/// The units a K_v file's x column is in (rpm is physical: its header gets the units line).
+pub fn csv_units(axis: KvAxis) -> Units {
+    axis.units()
+}

@@ -24,6 +24,7 @@ pub mod queue;
 pub mod stiffness;
 pub mod sweep;
 pub mod sweep_panel;
+pub mod units;
 pub mod url_state;
 
 use crate::protocol::ErrorField;

@@ -12,7 +12,10 @@ use crate::model::Range;
 use crate::model::{Control, Controls};
 use crate::protocol::StiffnessSource;
 
+use crate::model::units::Units;
 use crate::ui::controls::{fmt_value, percent_decode, quoted, range_message, SPECS};
+use crate::ui::kv::KvAxis;
+use crate::ui::units::WaveQuantity;
 
 /// Everything the page shows, apart from results.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -27,6 +30,15 @@ pub struct PageState {
     pub mesh_marks: bool,
     /// Standard view or projector mode (`view=projector`, issue 12).
     pub view: View,
+    /// The paper's dimensionless quantities or physical ones on every chart, the read-out
+    /// and the CSV files (`units=physical`; the default is not written).
+    pub units: Units,
+    /// The waveform shows u(τ) or F_d(t) (`waveform=force`; the default is not written).
+    pub wave: WaveQuantity,
+    /// The K_v chart's x axis (`kvx=rpm`; the default Ω is not written).
+    pub kv_axis: KvAxis,
+    /// The ISO accuracy grade of the K_v chart's curve (`grade=9`; the default is not written).
+    pub iso_grade: u8,
 }
 
 /// How the page is drawn: for a screen at arm's length, or for a projector (high contrast,
@@ -66,6 +78,10 @@ impl Default for PageState {
             log_spectrum: false,
             mesh_marks: true,
             view: View::Standard,
+            units: Units::Dimensionless,
+            wave: WaveQuantity::Deflection,
+            kv_axis: KvAxis::Omega,
+            iso_grade: crate::gear::iso6336::DEFAULT_GRADE,
         }
     }
 }
@@ -135,6 +151,18 @@ pub fn to_hash(s: &PageState) -> String {
     parts.push(format!("marks={}", u8::from(s.mesh_marks)));
     if s.view != View::Standard {
         parts.push(format!("view={}", s.view.key()));
+    }
+    if s.units != Units::Dimensionless {
+        parts.push(format!("units={}", s.units.key()));
+    }
+    if s.wave != WaveQuantity::Deflection {
+        parts.push(format!("waveform={}", s.wave.key()));
+    }
+    if s.kv_axis != KvAxis::Omega {
+        parts.push(format!("kvx={}", s.kv_axis.key()));
+    }
+    if s.iso_grade != crate::gear::iso6336::DEFAULT_GRADE {
+        parts.push(format!("grade={}", s.iso_grade));
     }
     format!("#{}", parts.join("&"))
 }
@@ -227,6 +255,29 @@ pub fn from_hash(hash: &str) -> (PageState, Vec<String>) {
                     "view = “{}” is not standard or projector",
                     shown(v)
                 )),
+            }
+        } else if k == "units" {
+            match Units::from_key(v) {
+                Some(u) => state.units = u,
+                None => notices.push(format!(
+                    "units = “{}” is not dimensionless or physical",
+                    shown(v)
+                )),
+            }
+        } else if k == "waveform" {
+            match WaveQuantity::from_key(v) {
+                Some(w) => state.wave = w,
+                None => notices.push(format!("waveform = “{}” is not u or force", shown(v))),
+            }
+        } else if k == "kvx" {
+            match KvAxis::from_key(v) {
+                Some(a) => state.kv_axis = a,
+                None => notices.push(format!("kvx = “{}” is not omega or rpm", shown(v))),
+            }
+        } else if k == "grade" {
+            match super::kv::parse_grade(v) {
+                Ok(g) => state.iso_grade = g,
+                Err(e) => notices.push(format!("grade = “{}”: {e}", shown(v))),
             }
         } else if !EXTRA_KEYS.contains(&k)
             && !STIFF_KEYS.contains(&k)

@@ -32,6 +32,7 @@ use crate::ui::url_state::{self, Link, PageState, View};
 mod map_ui;
 mod stiffness_ui;
 mod sweep_ui;
+mod units_ui;
 pub use sweep_ui::synthetic_columns;
 
 /// Crash restarts allowed within [`RESTART_WINDOW_MS`] before the page gives up.
@@ -232,50 +233,81 @@ fn after_ms(ms: f64, f: impl FnOnce() + 'static) {
     }
 }
 
-/// Draw a live chart of `r` on `canvas`: on screen and, at print resolution, for export.
+/// Draw a live chart of `v` (a result in the page's units, `ui::units::live_view`) on
+/// `canvas`: on screen and, at print resolution, for export.
 fn draw_live(
     chart: Chart,
     canvas: &web_sys::HtmlCanvasElement,
-    r: &LiveResult,
+    v: &crate::ui::units::LiveView,
     spectrum_options: SpectrumOptions,
 ) -> Result<(), String> {
-    let c = &r.controls;
-    match chart {
+    let (x, y) = match chart {
         Chart::Waveform => {
-            waveform::draw(canvas, &r.waveform_tau, &r.waveform_u, c.b, c.omega).map(|_| ())
+            let axes = waveform::Axes {
+                x: &v.wave_x_title,
+                y: &v.wave_y_title,
+                period: v.period,
+                min_span: v.wave_min_span,
+                hold_key: v.wave_hold_key,
+            };
+            waveform::draw(canvas, &v.wave_t, &v.wave_y, &v.wave_refs, &axes)?;
+            units_ui::mark_waveform(canvas, v);
+            (&v.wave_x_title, &v.wave_y_title)
         }
-        Chart::Phase => phase::draw(
-            canvas,
-            &r.waveform_u,
-            &r.waveform_du,
-            &r.poincare_u,
-            &r.poincare_du,
-            (&r.orbit_u, &r.orbit_du),
-            c.b,
-        )
-        .map(|_| ()),
+        Chart::Phase => {
+            phase::draw(
+                canvas,
+                &v.u,
+                &v.du,
+                &v.poincare_u,
+                &v.poincare_du,
+                (&v.orbit_u, &v.orbit_du),
+                v.backlash,
+                (&v.u_title, &v.du_title),
+                v.phase_min_span,
+            )?;
+            (&v.u_title, &v.du_title)
+        }
         Chart::Poincare => {
-            let (u0, u1) = charts::extent(&r.waveform_u, 0.0);
-            let (v0, v1) = charts::extent(&r.waveform_du, 0.0);
+            let (u0, u1) = charts::extent(&v.u, 0.0);
+            let (v0, v1) = charts::extent(&v.du, 0.0);
             poincare::draw(
                 canvas,
-                &r.poincare_u,
-                &r.poincare_du,
-                (&r.orbit_u, &r.orbit_du),
+                &v.poincare_u,
+                &v.poincare_du,
+                (&v.orbit_u, &v.orbit_du),
                 (0.05 * (u1 - u0), 0.05 * (v1 - v0)),
-            )
-            .map(|_| ())
+                (&v.section_u_title, &v.section_du_title),
+            )?;
+            (&v.section_u_title, &v.section_du_title)
         }
-        Chart::Spectrum => spectrum::draw(
-            canvas,
-            &r.spectrum_freq,
-            &r.spectrum_amp,
-            c.omega,
-            spectrum_options,
-        )
-        .map(|_| ()),
-        Chart::Bifurcation | Chart::Lle => Err(format!("{} is not a live chart", chart.name())),
-    }
+        Chart::Spectrum => {
+            let titles = spectrum::Titles {
+                x: &v.freq_title,
+                y: &v.amp_title,
+                y_log: &v.amp_log_title,
+            };
+            spectrum::draw(
+                canvas,
+                &v.freq,
+                &v.amp,
+                v.mesh_freq,
+                spectrum_options,
+                &titles,
+            )?;
+            let y = if spectrum_options.log {
+                &v.amp_log_title
+            } else {
+                &v.amp_title
+            };
+            (&v.freq_title, y)
+        }
+        Chart::Bifurcation | Chart::Lle | Chart::Kv => {
+            return Err(format!("{} is not a live chart", chart.name()))
+        }
+    };
+    units_ui::mark_titles(canvas, x, y, v.units);
+    Ok(())
 }
 
 /// Start the page (the UI binary's `main`).
@@ -316,6 +348,7 @@ pub fn start() {
         }
     }
     sweep_ui::build();
+    units_ui::build();
     map_ui::build();
     APP.with(|slot| *slot.borrow_mut() = Some(app));
     with_app(move |app| {
@@ -427,6 +460,8 @@ fn wire_page_events() {
                 // The view is how the lecturer shows the page, not a setting of the model.
                 app.state = PageState {
                     view: app.state.view,
+                    units: app.state.units,
+                    wave: app.state.wave,
                     ..PageState::default()
                 };
                 app.sync_all_inputs();
@@ -509,6 +544,7 @@ impl App {
         }
         self.sync_apart();
         self.apply_view();
+        self.sync_units();
     }
 
     /// Projector mode on or off: the page's class (CSS: palette, text sizes), the toggle's
@@ -846,7 +882,12 @@ impl App {
             }
         }
         self.updates += 1;
-        readout::show(&result.summary, self.updates, result.controls.omega);
+        readout::show(
+            &result.summary,
+            self.updates,
+            result.controls.omega,
+            &self.readout_texts(&result),
+        );
         if !diverged {
             self.name_jump(&result);
         }
@@ -897,9 +938,10 @@ impl App {
     }
 
     fn draw_all(&self, r: &LiveResult) -> Result<(), String> {
+        let v = self.live_view(r);
         for chart in Chart::ALL.into_iter().filter(|c| !c.is_sweep()) {
             if let Some(cv) = dom::canvas(chart.name()) {
-                draw_live(chart, &cv, r, self.spectrum_options())?;
+                draw_live(chart, &cv, &v, self.spectrum_options())?;
             }
         }
         Ok(())
@@ -907,7 +949,12 @@ impl App {
 
     fn draw_spectrum_of(&self, r: &LiveResult) -> Result<(), String> {
         match dom::canvas(Chart::Spectrum.name()) {
-            Some(cv) => draw_live(Chart::Spectrum, &cv, r, self.spectrum_options()),
+            Some(cv) => draw_live(
+                Chart::Spectrum,
+                &cv,
+                &self.live_view(r),
+                self.spectrum_options(),
+            ),
             None => Ok(()),
         }
     }

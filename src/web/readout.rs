@@ -17,8 +17,9 @@ pub fn qualifier(s: &Summary) -> String {
     }
 }
 
-/// Fill the read-out from a summary.
-pub fn show(s: &Summary, updates: u64, omega: f64) {
+/// Fill the read-out from a summary; `texts` are its unit-dependent cells in the page's units
+/// ([`crate::ui::units::readout_texts`]).
+pub fn show(s: &Summary, updates: u64, omega: f64, texts: &crate::ui::units::ReadoutTexts) {
     let diverged = s.motion == Motion::Diverged;
     if let Some(m) = by_id("motion") {
         m.set_text_content(Some(&s.motion.label()));
@@ -28,6 +29,7 @@ pub fn show(s: &Summary, updates: u64, omega: f64) {
         }
     }
     set_attr("motion", "data-lle", &format!("{}", s.lle));
+    set_text("urange-key", &texts.range_key);
     set_attr("motion", "data-omega", &format!("{omega}"));
     set_attr("motion", "data-updates", &updates.to_string());
     set_attr(
@@ -44,22 +46,8 @@ pub fn show(s: &Summary, updates: u64, omega: f64) {
         set_text("urange", "the solution diverged");
         set_text("contact", "—");
     } else {
-        set_text(
-            "lle-value",
-            &format!(
-                "{} /τ  ·  {} /T",
-                super::charts::tick(s.lle),
-                super::charts::tick(s.lle_per_period)
-            ),
-        );
-        set_text(
-            "urange",
-            &format!(
-                "{} … {}",
-                super::charts::tick(s.u_min),
-                super::charts::tick(s.u_max)
-            ),
-        );
+        set_text("lle-value", &texts.lle);
+        set_text("urange", &texts.range);
         set_text("contact", s.impact.label());
     }
     set_text(

@@ -11,7 +11,7 @@ use wasm_bindgen::{JsCast, JsValue};
 use crate::protocol::{LiveResult, Request, Response};
 
 /// The bulk fields of a [`LiveResult`], in wire order.
-pub const BULK_FIELDS: [&str; 9] = [
+pub const BULK_FIELDS: [&str; 10] = [
     "waveform_tau",
     "waveform_u",
     "waveform_du",
@@ -21,6 +21,7 @@ pub const BULK_FIELDS: [&str; 9] = [
     "spectrum_amp",
     "orbit_u",
     "orbit_du",
+    "waveform_force_n",
 ];
 
 /// The `kind` of a test-only message that makes the worker panic (exercises the crash path).
@@ -63,7 +64,7 @@ pub fn decode_request(message: &JsValue) -> Result<Request, String> {
     serde_wasm_bindgen::from_value(message.clone()).map_err(|e| format!("bad request: {e}"))
 }
 
-fn live_fields(result: &LiveResult) -> [&[f64]; 9] {
+fn live_fields(result: &LiveResult) -> [&[f64]; 10] {
     [
         &result.waveform_tau,
         &result.waveform_u,
@@ -74,6 +75,7 @@ fn live_fields(result: &LiveResult) -> [&[f64]; 9] {
         &result.spectrum_amp,
         &result.orbit_u,
         &result.orbit_du,
+        &result.waveform_force_n,
     ]
 }
 
@@ -88,6 +90,7 @@ pub fn encode_response(response: &Response) -> Result<(JsValue, Array), String> 
     set(&obj, "id", &JsValue::from_f64(result.id as f64));
     set(&obj, "controls", &to_js(&result.controls)?);
     set(&obj, "summary", &to_js(&result.summary)?);
+    set(&obj, "scales", &to_js(&result.scales)?);
     for (name, data) in BULK_FIELDS.iter().zip(live_fields(result)) {
         let array = f64_array(data);
         transfer.push(&array.buffer());
@@ -130,6 +133,9 @@ pub fn decode_response(message: &JsValue) -> Result<Response, String> {
             spectrum_amp: bulk(message, BULK_FIELDS[6])?,
             orbit_u: bulk(message, BULK_FIELDS[7])?,
             orbit_du: bulk(message, BULK_FIELDS[8])?,
+            waveform_force_n: bulk(message, BULK_FIELDS[9])?,
+            scales: serde_wasm_bindgen::from_value(get(message, "scales"))
+                .map_err(|e| format!("bad response scales: {e}"))?,
         },
     }))
 }

@@ -13,7 +13,9 @@
 //! the elements with data-preset; export buttons #export-{chart}-{png|csv}. The K_v chart
 //! (Ω sweeps only): #sweep-kv-figure[hidden], canvas #sweep-kv[data-axis = omega | rpm]
 //! [data-x-title][data-model-points][data-iso-points][data-grade], switch #sweep-kv-x,
-//! grade input #iso-grade with its message #iso-grade-msg.
+//! grade input #iso-grade with its message #iso-grade-msg; the axis and the grade are in the
+//! link (`kvx=rpm`, `grade=9`). The diagram and the LLE chart are labelled in the page's
+//! units (`ui::units::SweepAxes`; `data-x-title`, `data-y-title`, `data-units`).
 
 use std::rc::Rc;
 
@@ -28,10 +30,11 @@ use crate::model::units::PhysicalScales;
 use crate::presets::{presets, Preset, PresetKind};
 use crate::protocol::{Column, Request, Response};
 use crate::ui::controls::fmt_value;
-use crate::ui::export::{live_csv, Chart, Format};
+use crate::ui::export::{kv_csv, live_csv_in, sweep_csv, Chart, Format, LiveUnits};
 use crate::ui::kv::{self, KvAxis};
-use crate::ui::sweep::{axis_label, coexistence_attr, event_text};
+use crate::ui::sweep::{coexistence_attr, event_text};
 use crate::ui::sweep_panel::{default_range, figure_number, Effect, Form, Msg, Status, SweepPanel};
+use crate::ui::units::SweepAxes;
 use crate::ui::url_state::Extras;
 
 use super::super::charts::bifurcation::{self, Geom, LabelBox, Marks, View};
@@ -57,8 +60,6 @@ pub struct SweepUi {
     drag: Option<(f64, f64)>,
     /// The status as last written to the DOM (only changes are written).
     shown: Option<Status>,
-    /// The ISO curve's accuracy grade as last typed validly (None: the library default).
-    kv_grade: Option<u8>,
 }
 
 impl SweepUi {
@@ -96,13 +97,13 @@ fn draw_sweep_chart(
     chart: Chart,
     canvas: &HtmlCanvasElement,
     cols: &[&Column],
-    label: &str,
+    axes: &SweepAxes,
     view: &View,
     marks: &Marks,
 ) -> Result<Option<Drawn>, String> {
     match chart {
-        Chart::Bifurcation => bifurcation::draw(canvas, cols, label, view, marks).map(Some),
-        _ => bifurcation::draw_lle(canvas, cols, label, view).map(|_| None),
+        Chart::Bifurcation => bifurcation::draw(canvas, cols, axes, view, marks).map(Some),
+        _ => bifurcation::draw_lle(canvas, cols, axes, view).map(|_| None),
     }
 }
 
@@ -275,13 +276,20 @@ pub fn build() {
     }
     set_value("iso-grade", &DEFAULT_GRADE.to_string());
     if let Some(s) = by_id("sweep-kv-x") {
-        listen(&s, "change", |_| with_app(|app| app.draw_kv()));
+        listen(&s, "change", |_| {
+            with_app(|app| {
+                app.state.kv_axis = KvAxis::from_key(&value_of("sweep-kv-x")).unwrap_or_default();
+                app.write_hash();
+                app.draw_kv();
+            })
+        });
     }
     if let Some(i) = by_id("iso-grade") {
         listen(&i, "input", |_| {
             with_app(|app| match kv::parse_grade(&value_of("iso-grade")) {
                 Ok(g) => {
-                    app.sw.kv_grade = Some(g);
+                    app.state.iso_grade = g;
+                    app.write_hash();
                     set_text("iso-grade-msg", "");
                     if let Some(i) = input("iso-grade") {
                         let _ = i.remove_attribute("aria-invalid");
@@ -627,14 +635,21 @@ impl App {
             events: &events,
             coexistence: run.coexistence().unwrap_or(&[]),
         };
-        let g = draw_sweep_chart(
-            chart,
-            canvas,
-            &cols,
-            &axis_label(run.spec.param),
-            &view,
-            &marks,
-        )?;
+        if chart == Chart::Kv {
+            return self.draw_kv_on(canvas).map(|n| (None, n));
+        }
+        let axes = SweepAxes::new(
+            run.spec.param,
+            self.state.units,
+            &PhysicalScales::of(&self.params),
+        );
+        let g = draw_sweep_chart(chart, canvas, &cols, &axes, &view, &marks)?;
+        let y = if chart == Chart::Lle {
+            &axes.lle_title
+        } else {
+            &axes.u_title
+        };
+        super::units_ui::mark_titles(canvas, &axes.x_title, y, self.state.units);
         Ok((g, cols.len()))
     }
 
@@ -696,7 +711,7 @@ impl App {
         let Some(fig) = by_id("sweep-kv-figure") else {
             return;
         };
-        let (Some(run), Some(view)) = (self.sw.panel.run(), self.view()) else {
+        let Some(run) = self.sw.panel.run() else {
             return;
         };
         if !kv::applies(run.spec.param) {
@@ -707,11 +722,24 @@ impl App {
         let Some(c) = dom::canvas("sweep-kv") else {
             return;
         };
-        let axis = KvAxis::from_key(&value_of("sweep-kv-x")).unwrap_or_default();
+        if let Err(e) = self.draw_kv_on(&c) {
+            show_banner(&e, true);
+        }
+    }
+
+    /// Draw the K_v chart on `c` (on screen or for export); the number of model points.
+    fn draw_kv_on(&self, c: &HtmlCanvasElement) -> Result<usize, String> {
+        let (Some(run), Some(view)) = (self.sw.panel.run(), self.view()) else {
+            return Err("no sweep to export yet".into());
+        };
+        if !kv::applies(run.spec.param) {
+            return Err("the dynamic factor chart needs a sweep of Ω".into());
+        }
+        let axis = self.state.kv_axis;
         let scales = PhysicalScales::of(&self.params);
         let cols: Vec<&Column> = run.columns().collect();
         let model = kv::model_series(&cols, axis, &scales);
-        let grade = self.sw.kv_grade.unwrap_or(DEFAULT_GRADE);
+        let grade = self.state.iso_grade;
         // The pair's geometry: Table 1 (the paper's gears, as `self.params`).
         let iso = GearPairGeometry::table1()
             .validate()
@@ -728,21 +756,18 @@ impl App {
             }
         };
         let x = (axis.x(&scales, view.x.0), axis.x(&scales, view.x.1));
-        match kv_chart::draw(&c, x, axis.title(), &model, &iso) {
-            Ok(_) => {
-                let n = model[0].len() + model[1].len();
-                for (k, v) in [
-                    ("data-axis", axis.key().to_string()),
-                    ("data-x-title", axis.title().to_string()),
-                    ("data-model-points", n.to_string()),
-                    ("data-iso-points", iso.len().to_string()),
-                    ("data-grade", grade.to_string()),
-                ] {
-                    let _ = c.set_attribute(k, &v);
-                }
-            }
-            Err(e) => show_banner(&e, true),
+        kv_chart::draw(c, x, axis.title(), &model, &iso)?;
+        let n = model[0].len() + model[1].len();
+        for (k, v) in [
+            ("data-axis", axis.key().to_string()),
+            ("data-x-title", axis.title().to_string()),
+            ("data-model-points", n.to_string()),
+            ("data-iso-points", iso.len().to_string()),
+            ("data-grade", grade.to_string()),
+        ] {
+            let _ = c.set_attribute(k, &v);
         }
+        Ok(n)
     }
 
     /// CSS px on the canvas → canvas px.
@@ -806,11 +831,35 @@ impl App {
         );
         let stiffness = &self.st.applied;
         if format == Format::Csv {
-            let text = if chart.is_sweep() {
-                self.sw.panel.csv(chart, stiffness)?
+            let text = if chart == Chart::Kv {
+                let run = self.sw.panel.run().ok_or("no sweep to export yet")?;
+                let pair = GearPairGeometry::table1()
+                    .validate()
+                    .map_err(|e| e.to_string())?;
+                let grade = self.state.iso_grade;
+                kv_csv(
+                    run,
+                    self.state.kv_axis,
+                    &self.params,
+                    &pair,
+                    grade,
+                    stiffness,
+                )
+            } else if chart.is_sweep() {
+                let run = self.sw.panel.run().ok_or("no sweep to export yet")?;
+                let units = crate::export::CsvUnits {
+                    units: self.state.units,
+                    scales: PhysicalScales::of(&self.params),
+                };
+                sweep_csv(chart, run, &units, stiffness)?
             } else {
                 let r = self.last.as_ref().ok_or("no live result to export yet")?;
-                live_csv(chart, r, &self.window, stiffness).ok_or("no data")?
+                let units = LiveUnits {
+                    units: self.state.units,
+                    scales: crate::ui::units::scales_of(r, &self.params),
+                    wave: self.state.wave,
+                };
+                live_csv_in(chart, r, &self.window, stiffness, &units).ok_or("no data")?
             };
             return download_text(&name, &text, "text/csv");
         }
@@ -820,7 +869,7 @@ impl App {
             self.draw_sweep_on(chart, &c)?;
         } else {
             let r = self.last.as_ref().ok_or("no live result to export yet")?;
-            draw_live(chart, &c, r, self.spectrum_options())?;
+            draw_live(chart, &c, &self.live_view(r), self.spectrum_options())?;
         }
         download_png(&c, &name)
     }
@@ -842,7 +891,8 @@ impl App {
         let mut times = Vec::new();
         for _ in 0..10 {
             let t0 = dom::now_ms();
-            if let Err(e) = bifurcation::draw(&c, &refs, "Ω", &view, &Marks::default()) {
+            let axes = SweepAxes::dimensionless(SweepParam::Omega);
+            if let Err(e) = bifurcation::draw(&c, &refs, &axes, &view, &Marks::default()) {
                 show_banner(&e, true);
                 return;
             }

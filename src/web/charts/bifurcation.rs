@@ -14,6 +14,7 @@ use crate::analysis::events::Event;
 use crate::analysis::sweep::Direction;
 use crate::protocol::Column;
 use crate::ui::sweep::{event_label, MotionClass};
+pub use crate::ui::units::SweepAxes;
 
 use super::{area, err, extent, frame_with_y_area, tick, Metrics, REF};
 
@@ -177,11 +178,12 @@ pub fn u_extent(columns: &[&Column]) -> (f64, f64) {
     )
 }
 
-/// Draw the diagram; returns the plot area's geometry.
+/// Draw the diagram; returns the plot area's geometry (in the columns' dimensionless values:
+/// the axes are labelled through `axes`' factors, the data and the geometry stay as they are).
 pub fn draw(
     canvas: &HtmlCanvasElement,
     columns: &[&Column],
-    x_desc: &str,
+    axes: &SweepAxes,
     view: &View,
     marks: &Marks,
 ) -> Result<(Geom, Vec<LabelBox>), String> {
@@ -196,13 +198,14 @@ pub fn draw(
     // Room for the band under the data, keeping the tick labels true.
     let y_lo = y0 - (y1 - y0) * BAND_FRACTION / (1.0 - BAND_FRACTION);
     let y_fmt = |v: &f64| tick(*v);
+    let (sx, su) = (axes.x_scale, axes.u_scale);
     let chart = frame_with_y_area(
         &root,
         &m,
-        view.x,
-        (y_lo, y1),
-        x_desc,
-        &super::u_label("u(kT)"),
+        (view.x.0 * sx, view.x.1 * sx),
+        (y_lo * su, y1 * su),
+        &axes.x_title,
+        &axes.u_title,
         &y_fmt,
         m.px(Y_AREA_CSS_PX),
     )?;
@@ -419,9 +422,10 @@ fn paint(
 pub fn draw_lle(
     canvas: &HtmlCanvasElement,
     columns: &[&Column],
-    x_desc: &str,
+    axes: &SweepAxes,
     view: &View,
 ) -> Result<Geom, String> {
+    let (sx, sl) = (axes.x_scale, axes.lle_scale);
     let (root, m) = area(canvas)?;
     let in_view: Vec<&&Column> = columns
         .iter()
@@ -438,16 +442,16 @@ pub fn draw_lle(
     let mut chart = frame_with_y_area(
         &root,
         &m,
-        view.x,
-        (y0, y1),
-        x_desc,
-        "λ (per τ)",
+        (view.x.0 * sx, view.x.1 * sx),
+        (y0 * sl, y1 * sl),
+        &axes.x_title,
+        &axes.lle_title,
         &y_fmt,
         m.px(Y_AREA_CSS_PX),
     )?;
     chart
         .draw_series(LineSeries::new(
-            [(view.x.0, 0.0), (view.x.1, 0.0)],
+            [(view.x.0 * sx, 0.0), (view.x.1 * sx, 0.0)],
             REF.stroke_width(m.px(1.5)),
         ))
         .map_err(err)?;
@@ -456,7 +460,7 @@ pub fn draw_lle(
         let mut pts: Vec<(f64, f64)> = in_view
             .iter()
             .filter(|c| c.direction == dir)
-            .map(|c| (c.value, c.lle))
+            .map(|c| (c.value * sx, c.lle * sl))
             .collect();
         pts.sort_by(|a, b| a.0.total_cmp(&b.0));
         if pts.is_empty() {
@@ -470,7 +474,7 @@ pub fn draw_lle(
         let c = RGBColor(SELECTED[0], SELECTED[1], SELECTED[2]);
         chart
             .draw_series(LineSeries::new(
-                [(v, y0), (v, y1)],
+                [(v * sx, y0 * sl), (v * sx, y1 * sl)],
                 c.stroke_width(m.px(1.5)),
             ))
             .map_err(err)?;

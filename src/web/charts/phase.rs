@@ -7,7 +7,9 @@ use web_sys::HtmlCanvasElement;
 use super::{area, empty, err, extent, frame, tick, Metrics, LINE, POINT, REF};
 
 /// Draw the trajectory (u, du) and the section points (pu, pdu), and the confirmed orbit's
-/// own section points `orbit` if any; `backlash` marks u = ±b.
+/// own section points `orbit` if any; `backlash` marks u = ±b. `titles` (x, y) and
+/// `min_span` (x, y) are in the units of the data (`ui::units::live_view`).
+#[allow(clippy::too_many_arguments)]
 pub fn draw(
     canvas: &HtmlCanvasElement,
     u: &[f64],
@@ -16,6 +18,8 @@ pub fn draw(
     pdu: &[f64],
     orbit: (&[f64], &[f64]),
     backlash: f64,
+    titles: (&str, &str),
+    min_span: (f64, f64),
 ) -> Result<Metrics, String> {
     let k = orbit.0.len().min(orbit.1.len());
     let fade = if k > 0 {
@@ -29,18 +33,10 @@ pub fn draw(
         empty(&root, &m, "no trajectory")?;
         return Ok(m);
     }
-    let x = super::held("phase.u", extent(u[..n].iter().chain(pu), 0.5));
-    let y = super::held("phase.du", extent(du[..n].iter().chain(pdu), 0.5));
+    let x = super::held("phase.u", extent(u[..n].iter().chain(pu), min_span.0));
+    let y = super::held("phase.du", extent(du[..n].iter().chain(pdu), min_span.1));
     let y_fmt = |v: &f64| tick(*v);
-    let mut chart = frame(
-        &root,
-        &m,
-        x,
-        y,
-        &super::u_label("deflection u"),
-        "velocity u′ = du/dτ",
-        &y_fmt,
-    )?;
+    let mut chart = frame(&root, &m, x, y, titles.0, titles.1, &y_fmt)?;
     for r in [backlash, -backlash] {
         if r > x.0 && r < x.1 {
             chart

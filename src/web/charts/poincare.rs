@@ -12,13 +12,14 @@ pub const APPROACH_ALPHA: f64 = 0.22;
 
 /// Draw the section points and, if `orbit` (u, u′) is not empty, the confirmed orbit's own
 /// points over them. `min_span` keeps a period-1 point from being zoomed into noise (pass a
-/// fraction of the phase portrait's range).
+/// fraction of the phase portrait's range). `titles` (x, y) name the data's units.
 pub fn draw(
     canvas: &HtmlCanvasElement,
     pu: &[f64],
     pdu: &[f64],
     orbit: (&[f64], &[f64]),
     min_span: (f64, f64),
+    titles: (&str, &str),
 ) -> Result<Metrics, String> {
     let (root, m) = area(canvas)?;
     let n = pu.len().min(pdu.len());
@@ -36,7 +37,7 @@ pub fn draw(
         extent(pdu[..n].iter().chain(&orbit.1[..k]), min_span.1),
     );
     let y_fmt = |v: &f64| tick(*v);
-    let mut chart = frame(&root, &m, x, y, &super::u_label("u(kT)"), "u′(kT)", &y_fmt)?;
+    let mut chart = frame(&root, &m, x, y, titles.0, titles.1, &y_fmt)?;
     let r = m.dot(if n > 400 { 2.5 } else { 4.0 });
     let approach = if k > 0 {
         POINT.mix(APPROACH_ALPHA).filled()

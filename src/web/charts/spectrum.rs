@@ -29,13 +29,26 @@ fn superscript(k: i32) -> String {
     s
 }
 
-/// Draw the single-sided amplitude `amp` at frequencies `freq` (ω/ω_n).
+/// The spectrum's axis titles: x, y on a linear scale, y on the log scale.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Titles<'a> {
+    /// Frequency.
+    pub x: &'a str,
+    /// Amplitude, linear.
+    pub y: &'a str,
+    /// Amplitude, log scale.
+    pub y_log: &'a str,
+}
+
+/// Draw the single-sided amplitude `amp` at frequencies `freq` (ω/ω_n or Hz); `omega` is the
+/// mesh frequency in the same units (the marks k Ω).
 pub fn draw(
     canvas: &HtmlCanvasElement,
     freq: &[f64],
     amp: &[f64],
     omega: f64,
     options: SpectrumOptions,
+    titles: &Titles,
 ) -> Result<Metrics, String> {
     let (root, m) = area(canvas)?;
     let n = freq.len().min(amp.len());
@@ -83,8 +96,8 @@ pub fn draw(
         &m,
         x,
         y,
-        "frequency ω/ωₙ",
-        &super::u_label(if options.log { "|U| (log)" } else { "|U|" }),
+        titles.x,
+        if options.log { titles.y_log } else { titles.y },
         &y_fmt,
     )?;
     if options.mesh_marks && omega > 0.0 {

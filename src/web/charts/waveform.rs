@@ -1,4 +1,6 @@
-//! Time waveform u(τ) over the last mesh periods, with the contact thresholds u = ±b.
+//! Time waveform over the last mesh periods: u(τ) with the contact thresholds u = ±b, or in
+//! physical units δ(t), or the dynamic mesh force F_d(t) with F_m and 0 marked — whatever
+//! [`crate::ui::units::live_view`] gives it, with its labelled lines.
 
 use plotters::prelude::*;
 use plotters::style::text_anchor::{HPos, Pos, VPos};
@@ -9,13 +11,28 @@ use super::{area, empty, err, extent, frame, tick, Metrics, LINE, REF};
 /// Mesh periods of the waveform shown (the most recent ones).
 pub const PERIODS_SHOWN: f64 = 10.0;
 
-/// Draw u against τ. `backlash` is b (the lines u = b, u = −b), `omega` sets the period.
+/// The waveform's axes: titles, one mesh period in x units, the smallest y span.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Axes<'a> {
+    /// x title.
+    pub x: &'a str,
+    /// y title.
+    pub y: &'a str,
+    /// One mesh period in x units.
+    pub period: f64,
+    /// The smallest y span drawn.
+    pub min_span: f64,
+    /// The key the y range is held under ("hold axes").
+    pub hold_key: &'static str,
+}
+
+/// Draw `u` (any y quantity) against `tau` (any time axis) with the labelled lines `refs`.
 pub fn draw(
     canvas: &HtmlCanvasElement,
     tau: &[f64],
     u: &[f64],
-    backlash: f64,
-    omega: f64,
+    refs: &[crate::ui::units::RefLine],
+    axes: &Axes,
 ) -> Result<Metrics, String> {
     let (root, m) = area(canvas)?;
     let n = tau.len().min(u.len());
@@ -23,35 +40,35 @@ pub fn draw(
         empty(&root, &m, "no waveform")?;
         return Ok(m);
     }
-    let period = std::f64::consts::TAU / omega;
+    let period = axes.period;
     let t_end = tau[n - 1];
     let t_start = (t_end - PERIODS_SHOWN * period).max(tau[0]);
     let first = tau.partition_point(|t| *t < t_start).min(n - 1);
     let (tau, u) = (&tau[first..n], &u[first..n]);
-    let (mut lo, mut hi) = extent(u, 0.5);
+    let (mut lo, mut hi) = extent(u, axes.min_span);
     // Keep the thresholds in view when they are near the motion.
-    for r in [backlash, -backlash] {
+    for r in refs.iter().map(|r| r.value) {
         if r > lo - 0.5 * (hi - lo) && r < hi + 0.5 * (hi - lo) {
             lo = lo.min(r - 0.05 * (hi - lo));
             hi = hi.max(r + 0.05 * (hi - lo));
         }
     }
-    let (lo, hi) = super::held("waveform.u", (lo, hi));
+    let (lo, hi) = super::held(axes.hold_key, (lo, hi));
     let y_fmt = |v: &f64| tick(*v);
     let mut chart = frame(
         &root,
         &m,
         (tau[0], tau[tau.len() - 1]),
         (lo, hi),
-        "dimensionless time τ = ωₙt",
-        &super::u_label("deflection u"),
+        axes.x,
+        axes.y,
         &y_fmt,
     )?;
     let (plot_w, plot_h) = chart.plotting_area().dim_in_pixel();
     let (x0, x1) = (tau[0], tau[tau.len() - 1]);
     let style = TextStyle::from((super::FONT, m.tick_font()).into_font()).color(&REF);
     let mut labels = Vec::new();
-    for (r, label) in [(backlash, "u = b"), (-backlash, "u = −b")] {
+    for (r, label) in refs.iter().map(|r| (r.value, r.label.as_str())) {
         if r > lo && r < hi {
             chart
                 .draw_series(DashedLineSeries::new(
@@ -95,7 +112,7 @@ pub fn draw(
             } else {
                 (r - gap - dy, r - gap)
             };
-            labels.push((label, (a, c), (b, d)));
+            labels.push((label.to_string(), (a, c), (b, d)));
         }
     }
     let step = super::stride(tau.len(), 4 * m.width as usize);

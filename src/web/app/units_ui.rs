@@ -1,0 +1,168 @@
+//! The units switch (`#units`) and the waveform's quantity (`#waveform-quantity`): both in
+//! the link, both redraw every chart from data converted by `ui::units` (nothing converted
+//! here).
+//!
+//! Test contract: every chart canvas carries `data-x-title` and `data-y-title`, the axis
+//! titles it was last drawn with, and `data-units`; `#waveform` carries `data-quantity` and,
+//! in the force view, `data-fd-max`, `data-fd-min` (N, the samples drawn) and `data-fm` (F_m).
+
+use wasm_bindgen::JsCast;
+use web_sys::HtmlCanvasElement;
+
+use crate::model::units::Units;
+use crate::protocol::LiveResult;
+use crate::ui::units::{live_view, scales_of, waveform_caption, LiveView, WaveQuantity};
+
+use super::super::charts;
+use super::super::dom::{by_id, set_attr, set_text};
+use super::{listen, with_app, App};
+
+/// The note under the parameters in each unit system.
+fn note(units: Units) -> &'static str {
+    match units {
+        Units::Dimensionless => {
+            "All quantities dimensionless as in Eq. (8): lengths in units of b_c, time τ = ω_n t."
+        }
+        Units::Physical => {
+            "Charts in physical units: δ in µm, δ̇ in mm/s, t in ms, f in Hz, speeds in pinion \
+             rpm (the controls stay the paper's dimensionless ones)."
+        }
+    }
+}
+
+fn select_value(id: &str) -> String {
+    by_id(id)
+        .and_then(|e| e.dyn_into::<web_sys::HtmlSelectElement>().ok())
+        .map(|s| s.value())
+        .unwrap_or_default()
+}
+
+fn set_select(id: &str, value: &str) {
+    if let Some(s) = by_id(id).and_then(|e| e.dyn_into::<web_sys::HtmlSelectElement>().ok()) {
+        s.set_value(value);
+    }
+}
+
+/// Wire the two selects.
+pub(super) fn build() {
+    if let Some(s) = by_id("units") {
+        listen(&s, "change", |_| {
+            if let Some(u) = Units::from_key(&select_value("units")) {
+                with_app(move |app| app.on_units(u));
+            }
+        });
+    }
+    if let Some(s) = by_id("waveform-quantity") {
+        listen(&s, "change", |_| {
+            if let Some(w) = WaveQuantity::from_key(&select_value("waveform-quantity")) {
+                with_app(move |app| app.on_wave(w));
+            }
+        });
+    }
+}
+
+/// The waveform's force-view attributes (test contract above).
+pub(super) fn mark_waveform(canvas: &HtmlCanvasElement, v: &LiveView) {
+    let _ = canvas.set_attribute("data-quantity", v.wave.key());
+    if v.wave == WaveQuantity::Force {
+        let max = v.wave_y.iter().copied().fold(f64::NEG_INFINITY, f64::max);
+        let min = v.wave_y.iter().copied().fold(f64::INFINITY, f64::min);
+        let _ = canvas.set_attribute("data-fd-max", &format!("{max}"));
+        let _ = canvas.set_attribute("data-fd-min", &format!("{min}"));
+        if let Some(fm) = v.wave_refs.first() {
+            let _ = canvas.set_attribute("data-fm", &format!("{}", fm.value));
+        }
+    }
+}
+
+/// Record the titles a chart was drawn with on its canvas (the test contract above).
+pub(super) fn mark_titles(canvas: &HtmlCanvasElement, x: &str, y: &str, units: Units) {
+    let _ = canvas.set_attribute("data-x-title", x);
+    let _ = canvas.set_attribute("data-y-title", y);
+    let _ = canvas.set_attribute("data-units", units.key());
+}
+
+impl App {
+    /// The live result `r` as the charts draw it in the page's units.
+    pub(super) fn live_view(&self, r: &LiveResult) -> LiveView {
+        live_view(
+            r,
+            &r.controls,
+            &scales_of(r, &self.params),
+            self.state.units,
+            self.state.wave,
+        )
+    }
+
+    /// Put the units and the waveform's quantity into the selects, captions and notes.
+    pub(super) fn sync_units(&self) {
+        set_select("units", self.state.units.key());
+        set_select("waveform-quantity", self.state.wave.key());
+        set_text(
+            "waveform-caption",
+            &waveform_caption(self.state.units, self.state.wave),
+        );
+        set_text(
+            "waveform-hint",
+            match self.state.wave {
+                WaveQuantity::Deflection => "dashed: ±b",
+                WaveQuantity::Force => "dashed: F_m and F_d = 0",
+            },
+        );
+        set_text("units-note", note(self.state.units));
+        set_select("sweep-kv-x", self.state.kv_axis.key());
+        super::super::dom::set_value("iso-grade", &self.state.iso_grade.to_string());
+        set_attr("units", "data-units", self.state.units.key());
+    }
+
+    fn on_units(&mut self, units: Units) {
+        if units == self.state.units {
+            return;
+        }
+        self.state.units = units;
+        // The K_v chart's x axis follows the switch (its own select can still change it).
+        self.state.kv_axis = match units {
+            Units::Dimensionless => crate::ui::kv::KvAxis::Omega,
+            Units::Physical => crate::ui::kv::KvAxis::Rpm,
+        };
+        set_select("sweep-kv-x", self.state.kv_axis.key());
+        self.units_changed();
+    }
+
+    fn on_wave(&mut self, wave: WaveQuantity) {
+        if wave == self.state.wave {
+            return;
+        }
+        self.state.wave = wave;
+        self.units_changed();
+    }
+
+    /// Held axis ranges belong to the old units: forget them; redraw everything.
+    fn units_changed(&mut self) {
+        if let Some(c) = super::checkbox("hold") {
+            charts::set_hold(c.checked());
+        }
+        self.sync_units();
+        self.write_hash();
+        self.schedule_redraw();
+        self.show_readout();
+        self.draw_sweep();
+    }
+
+    /// The read-out of the last result drawn, again (its unit-dependent cells).
+    fn show_readout(&self) {
+        if let Some(r) = self.last.as_ref() {
+            super::super::readout::show(
+                &r.summary,
+                self.updates,
+                r.controls.omega,
+                &self.readout_texts(r),
+            );
+        }
+    }
+
+    /// The read-out's unit-dependent texts of `r`.
+    pub(super) fn readout_texts(&self, r: &LiveResult) -> crate::ui::units::ReadoutTexts {
+        crate::ui::units::readout_texts(&r.summary, &scales_of(r, &self.params), self.state.units)
+    }
+}
