@@ -104,3 +104,51 @@ fn the_chart_applies_to_omega_sweeps_only() {
     assert!(!applies(SweepParam::Control(Control::B)));
     assert!(!applies(SweepParam::BothBearings));
 }
+
+#[test]
+fn the_kv_csv_has_one_row_per_column_with_the_iso_value_at_its_speed() {
+    let p = GearPairParams::paper();
+    let pair = GearPairGeometry::table1().validate().unwrap();
+    let cols = [
+        column(Direction::Up, 0.5, 1.2),
+        column(Direction::Up, 1.0, 3.6),
+        column(Direction::Down, 1.4, 0.0),
+    ];
+    let refs: Vec<&Column> = cols.iter().collect();
+    let options = IsoOptions {
+        deviations: Deviations::Grade { grade: 8 },
+        ..IsoOptions::default()
+    };
+    let omega_n = (p.stiffness.k0_n_per_m / p.equivalent_mass_kg()).sqrt();
+    for axis in KvAxis::ALL {
+        let text = hcrg::ui::kv::csv_rows(&refs, axis, &p, &pair, 8);
+        let mut lines = text.lines();
+        let x = match axis {
+            KvAxis::Omega => "omega",
+            KvAxis::Rpm => "n1_rpm",
+        };
+        assert_eq!(
+            lines.next().unwrap(),
+            format!("direction,{x},dynamic_factor,iso_kv")
+        );
+        let rows: Vec<Vec<&str>> = lines.map(|l| l.split(',').collect()).collect();
+        assert_eq!(rows.len(), 3);
+        for (row, c) in rows.iter().zip(&cols) {
+            assert_eq!(row[0], c.direction.name());
+            let v: f64 = row[1].parse().unwrap();
+            let want = match axis {
+                KvAxis::Omega => c.value,
+                KvAxis::Rpm => {
+                    60.0 * c.value * omega_n / (2.0 * std::f64::consts::PI * p.teeth[0] as f64)
+                }
+            };
+            assert!((v - want).abs() <= 1e-12 * want, "{v} vs {want}");
+            assert_eq!(row[2].parse::<f64>().unwrap(), c.dynamic_factor);
+            let iso = iso_dynamic_factor(&p, &pair, c.value, &options).unwrap().kv;
+            assert_eq!(row[3].parse::<f64>().unwrap(), iso);
+        }
+    }
+    // a grade outside ISO 1328-1 leaves the ISO column empty, the model's stays
+    let text = hcrg::ui::kv::csv_rows(&refs, KvAxis::Omega, &p, &pair, 13);
+    assert!(text.lines().skip(1).all(|l| l.ends_with(',')), "{text}");
+}
