@@ -31,4 +31,5 @@ node tests/e2e/classroom.mjs dist || status=1
 node tests/e2e/design.mjs dist target/release/hcrg || status=1
 node tests/e2e/map.mjs dist target/release/hcrg || status=1
 node tests/e2e/kv.mjs dist || status=1
+node tests/e2e/units.mjs dist target/release/hcrg || status=1
 exit $status

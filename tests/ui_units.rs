@@ -287,12 +287,17 @@ fn the_read_out_speaks_the_chosen_units() {
     let d = readout_texts(&r.summary, &s, Units::Dimensionless);
     let p = readout_texts(&r.summary, &s, Units::Physical);
     assert_eq!(d.range_key, "u range");
-    assert_eq!(p.range_key, "δ range");
+    assert_eq!(p.range_key, "deflection range");
     assert!(d.lle.contains("/τ") && p.lle.contains("/s"));
     assert!(p.range.ends_with(" µm"));
     let tick = hcrg::ui::controls::tick_label;
     assert!(p.range.starts_with(&tick(r.summary.u_min * bc * 1e6)));
-    assert!(p.lle.starts_with(&tick(r.summary.lle * wn)));
+    let per_s = format!("{:.0}", r.summary.lle * wn).replace('-', "−");
+    assert!(
+        p.lle.starts_with(&format!("{per_s} /s")),
+        "{} vs {per_s}",
+        p.lle
+    );
 }
 
 #[test]
@@ -300,12 +305,12 @@ fn the_link_keeps_units_waveform_and_the_kv_settings() {
     let state = PageState {
         units: Units::Physical,
         wave: WaveQuantity::Force,
-        kv_axis: KvAxis::Rpm,
+        kv_axis: KvAxis::Omega,
         iso_grade: 9,
         ..PageState::default()
     };
     let h = to_hash(&state);
-    for key in ["units=physical", "waveform=force", "kvx=rpm", "grade=9"] {
+    for key in ["units=physical", "waveform=force", "kvx=omega", "grade=9"] {
         assert!(h.contains(key), "{h}");
     }
     let (back, notices) = from_hash(&h);
@@ -316,6 +321,13 @@ fn the_link_keeps_units_waveform_and_the_kv_settings() {
     for key in ["units=", "waveform=", "kvx=", "grade="] {
         assert!(!h.contains(key), "{h}");
     }
+    // the K_v axis follows the units unless the link names it
+    let (s, _) = from_hash("#units=physical");
+    assert_eq!(s.kv_axis, KvAxis::Rpm);
+    assert!(!to_hash(&s).contains("kvx="));
+    let (s, _) = from_hash("#units=physical&kvx=omega");
+    assert_eq!(s.kv_axis, KvAxis::Omega);
+    assert_eq!(from_hash(&to_hash(&s)).0, s);
     // bad values keep the defaults, each with a notice naming it
     let (s, notices) = from_hash("#units=imperial&waveform=torque&kvx=hz&grade=13");
     assert_eq!(s, PageState::default());
@@ -324,4 +336,14 @@ fn the_link_keeps_units_waveform_and_the_kv_settings() {
         assert!(n.starts_with(k), "{n}");
     }
     assert!(notices[3].contains("accuracy grade"));
+}
+
+#[test]
+fn large_physical_ticks_read_in_thousands() {
+    let tick = hcrg::ui::controls::tick_label;
+    assert_eq!(tick(15000.0), "15k");
+    assert_eq!(tick(12500.0), "12.5k");
+    assert_eq!(tick(-20000.0), "−20k");
+    assert_eq!(tick(9999.0), "9999");
+    assert_eq!(tick(2.5e7), "2e7");
 }

@@ -241,15 +241,18 @@ pub fn snap_tick(v: f64, step: f64) -> f64 {
 }
 
 /// Tick label: few digits, a real minus sign ("−0.05", "1.25", "2e−5", "0"); physical axes'
-/// large values (rpm, Hz) whole and grouped ("15 000", not a rounded "2e4").
+/// large values (rpm, Hz) in thousands ("15k", "12.5k", not a rounded "2e4"; short enough
+/// for the axis' last tick).
 pub fn tick_label(v: f64) -> String {
     let a = v.abs();
     let s = if a == 0.0 {
         "0".to_string()
     } else if !a.is_finite() {
         "—".to_string()
-    } else if (1e4..1e9).contains(&a) {
-        group(v)
+    } else if (1e4..1e7).contains(&a) {
+        let s = format!("{:.2}", v / 1e3);
+        let s = s.trim_end_matches('0').trim_end_matches('.');
+        format!("{s}k")
     } else if !(1e-3..1e4).contains(&a) {
         format!("{v:.0e}")
     } else {

@@ -43,6 +43,14 @@ impl KvAxis {
         Self::ALL.into_iter().find(|a| a.key() == key)
     }
 
+    /// The axis that goes with the page's units (Ω with the paper's, rpm with physical).
+    pub fn of_units(units: Units) -> Self {
+        match units {
+            Units::Dimensionless => KvAxis::Omega,
+            Units::Physical => KvAxis::Rpm,
+        }
+    }
+
     fn units(self) -> Units {
         match self {
             KvAxis::Omega => Units::Dimensionless,

@@ -318,7 +318,7 @@ impl SweepAxes {
 /// The read-out's texts that depend on the units.
 #[derive(Debug, Clone, PartialEq)]
 pub struct ReadoutTexts {
-    /// The key of the deflection range cell (`u range` / `δ range`).
+    /// The key of the deflection range cell (`u range` / `deflection range`).
     pub range_key: String,
     /// The deflection range (`2.1 … 6.3`, or in µm).
     pub range: String,
@@ -349,13 +349,10 @@ pub fn readout_texts(
             ),
         },
         Units::Physical => ReadoutTexts {
-            range_key: "δ range".into(),
+            range_key: "deflection range".into(),
             range: format!("{} … {} µm", tick_label(lo), tick_label(hi)),
-            lle: format!(
-                "{} /s  ·  {} /T",
-                tick_label(lle),
-                tick_label(s.lle_per_period)
-            ),
+            // whole seconds⁻¹ (the cell has room for the per-period value too)
+            lle: format!("{:.0} /s  ·  {} /T", lle, tick_label(s.lle_per_period)).replace('-', "−"),
         },
     }
 }

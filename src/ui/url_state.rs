@@ -35,7 +35,7 @@ pub struct PageState {
     pub units: Units,
     /// The waveform shows u(τ) or F_d(t) (`waveform=force`; the default is not written).
     pub wave: WaveQuantity,
-    /// The K_v chart's x axis (`kvx=rpm`; the default Ω is not written).
+    /// The K_v chart's x axis (`kvx=rpm`; not written when it is the units' own, Ω or rpm).
     pub kv_axis: KvAxis,
     /// The ISO accuracy grade of the K_v chart's curve (`grade=9`; the default is not written).
     pub iso_grade: u8,
@@ -158,7 +158,7 @@ pub fn to_hash(s: &PageState) -> String {
     if s.wave != WaveQuantity::Deflection {
         parts.push(format!("waveform={}", s.wave.key()));
     }
-    if s.kv_axis != KvAxis::Omega {
+    if s.kv_axis != KvAxis::of_units(s.units) {
         parts.push(format!("kvx={}", s.kv_axis.key()));
     }
     if s.iso_grade != crate::gear::iso6336::DEFAULT_GRADE {
@@ -223,6 +223,7 @@ pub fn from_hash(hash: &str) -> (PageState, Vec<String>) {
         return (state, notices);
     }
     let mut b2_given = false;
+    let mut kvx_given = false;
     for (k, v) in pairs(h) {
         let (k, v) = (k.as_str(), v.as_str());
         if let Some(spec) = SPECS.iter().find(|s| s.hash == k) {
@@ -271,7 +272,10 @@ pub fn from_hash(hash: &str) -> (PageState, Vec<String>) {
             }
         } else if k == "kvx" {
             match KvAxis::from_key(v) {
-                Some(a) => state.kv_axis = a,
+                Some(a) => {
+                    state.kv_axis = a;
+                    kvx_given = true;
+                }
                 None => notices.push(format!("kvx = “{}” is not omega or rpm", shown(v))),
             }
         } else if k == "grade" {
@@ -285,6 +289,9 @@ pub fn from_hash(hash: &str) -> (PageState, Vec<String>) {
         {
             notices.push(format!("unknown setting “{}”", shown(k)));
         }
+    }
+    if !kvx_given {
+        state.kv_axis = KvAxis::of_units(state.units);
     }
     if !state.apart {
         if b2_given && state.controls.bearing2 != state.controls.bearing1 {

@@ -3,7 +3,8 @@
 //! here).
 //!
 //! Test contract: every chart canvas carries `data-x-title` and `data-y-title`, the axis
-//! titles it was last drawn with, and `data-units`; `#waveform` carries `data-quantity` and,
+//! titles it was last drawn with, and `data-units`; `#waveform` carries `data-quantity`,
+//! `data-refs` (the labelled lines' labels, `|`-separated) and,
 //! in the force view, `data-fd-max`, `data-fd-min` (N, the samples drawn) and `data-fm` (F_m).
 
 use wasm_bindgen::JsCast;
@@ -64,6 +65,8 @@ pub(super) fn build() {
 /// The waveform's force-view attributes (test contract above).
 pub(super) fn mark_waveform(canvas: &HtmlCanvasElement, v: &LiveView) {
     let _ = canvas.set_attribute("data-quantity", v.wave.key());
+    let refs: Vec<&str> = v.wave_refs.iter().map(|r| r.label.as_str()).collect();
+    let _ = canvas.set_attribute("data-refs", &refs.join("|"));
     if v.wave == WaveQuantity::Force {
         let max = v.wave_y.iter().copied().fold(f64::NEG_INFINITY, f64::max);
         let min = v.wave_y.iter().copied().fold(f64::INFINITY, f64::min);
@@ -110,6 +113,13 @@ impl App {
             },
         );
         set_text("units-note", note(self.state.units));
+        set_text(
+            "lle-hint",
+            match self.state.units {
+                Units::Dimensionless => "per unit τ · grey: λ = 0",
+                Units::Physical => "per second · grey: λ = 0",
+            },
+        );
         set_select("sweep-kv-x", self.state.kv_axis.key());
         super::super::dom::set_value("iso-grade", &self.state.iso_grade.to_string());
         set_attr("units", "data-units", self.state.units.key());
@@ -121,10 +131,7 @@ impl App {
         }
         self.state.units = units;
         // The K_v chart's x axis follows the switch (its own select can still change it).
-        self.state.kv_axis = match units {
-            Units::Dimensionless => crate::ui::kv::KvAxis::Omega,
-            Units::Physical => crate::ui::kv::KvAxis::Rpm,
-        };
+        self.state.kv_axis = crate::ui::kv::KvAxis::of_units(units);
         set_select("sweep-kv-x", self.state.kv_axis.key());
         self.units_changed();
     }
