@@ -108,8 +108,8 @@ impl App {
         set_text(
             "waveform-hint",
             match self.state.wave {
-                WaveQuantity::Deflection => "dashed: ±b",
-                WaveQuantity::Force => "dashed: F_m and F_d = 0",
+                WaveQuantity::Deflection => "±b",
+                WaveQuantity::Force => "F_m, 0",
             },
         );
         set_text("units-note", note(self.state.units));
