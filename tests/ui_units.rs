@@ -347,3 +347,19 @@ fn large_physical_ticks_read_in_thousands() {
     assert_eq!(tick(9999.0), "9999");
     assert_eq!(tick(2.5e7), "2e7");
 }
+
+#[test]
+fn captions_name_the_same_elements_in_both_units() {
+    use hcrg::ui::units::captions;
+    let (d, p) = (captions(Units::Dimensionless), captions(Units::Physical));
+    for ((a, x), (b, y)) in d.iter().zip(&p) {
+        assert_eq!(a, b);
+        assert_ne!(x, y, "{a}");
+    }
+    // no dimensionless u or τ left in the physical captions
+    for (_, t) in p {
+        for word in ["(u", "u(", "of u", "τ"] {
+            assert!(!t.contains(word), "{t}");
+        }
+    }
+}

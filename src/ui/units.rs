@@ -53,6 +53,27 @@ pub fn waveform_caption(units: Units, wave: WaveQuantity) -> String {
     }
 }
 
+/// The figure captions (element id, text) that name the charts' quantities, in `units`
+/// (the waveform's is [`waveform_caption`]).
+pub fn captions(units: Units) -> [(&'static str, &'static str); 5] {
+    match units {
+        Units::Dimensionless => [
+            ("phase-caption", "Phase portrait (u, u′)"),
+            ("poincare-hint", "(u, u′) at τ = kT"),
+            ("spectrum-caption", "Amplitude spectrum of u"),
+            ("bifurcation-caption", "Bifurcation diagram u(kT)"),
+            ("lle-hint", "per unit τ · grey: λ = 0"),
+        ],
+        Units::Physical => [
+            ("phase-caption", "Phase portrait (δ, δ̇)"),
+            ("poincare-hint", "(δ, δ̇) at t = kT"),
+            ("spectrum-caption", "Amplitude spectrum of δ"),
+            ("bifurcation-caption", "Bifurcation diagram δ(kT)"),
+            ("lle-hint", "per second · grey: λ = 0"),
+        ],
+    }
+}
+
 /// A labelled horizontal line on the waveform (u = ±b, or F_m and F_d = 0).
 #[derive(Debug, Clone, PartialEq)]
 pub struct RefLine {

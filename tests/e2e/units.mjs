@@ -114,6 +114,7 @@ try {
     check(`${id}: physical axis titles`, want[id][0].test(phys[id][0]) && want[id][1].test(phys[id][1]) && phys[id][0] !== dim[id][0] && phys[id][1] !== dim[id][1], JSON.stringify(phys[id]));
   }
   check('read-out: deflection range in µm, λ per s', (await text('urange-key')) === 'deflection range' && / µm$/.test(await text('urange')) && /\/s/.test(await text('lle-value')), `${await text('urange')} · ${await text('lle-value')}`);
+  check('captions name δ', /\(δ, δ̇\)/.test(await text('phase-caption')) && /of δ$/.test(await text('spectrum-caption')), `${await text('phase-caption')} · ${await text('spectrum-caption')}`);
   check('the link says units=physical', /units=physical/.test(await page.evaluate(() => location.hash)), await page.evaluate(() => location.hash));
   await page.screenshot({ path: path.join(shots, '50-units-physical.png') });
 

@@ -113,13 +113,9 @@ impl App {
             },
         );
         set_text("units-note", note(self.state.units));
-        set_text(
-            "lle-hint",
-            match self.state.units {
-                Units::Dimensionless => "per unit τ · grey: λ = 0",
-                Units::Physical => "per second · grey: λ = 0",
-            },
-        );
+        for (id, text) in crate::ui::units::captions(self.state.units) {
+            set_text(id, text);
+        }
         set_select("sweep-kv-x", self.state.kv_axis.key());
         super::super::dom::set_value("iso-grade", &self.state.iso_grade.to_string());
         set_attr("units", "data-units", self.state.units.key());
