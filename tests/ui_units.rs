@@ -134,6 +134,10 @@ fn the_force_waveform_peaks_at_the_read_outs_dynamic_factor() {
         // F_m and 0 are the labelled lines
         assert_eq!(v.wave_refs[0].value, fm);
         assert_eq!(v.wave_refs[1].value, 0.0);
+        assert!(
+            v.wave_refs.iter().all(|r| r.keep_in_view),
+            "F_m and 0 always drawn"
+        );
         assert!(v.wave_y_title.contains("(N)"));
         if r.summary.design.separations_per_period > 0.0 {
             assert!(

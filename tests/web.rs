@@ -114,6 +114,7 @@ fn wave_refs() -> Vec<hcrg::ui::units::RefLine> {
         .map(|(value, l)| hcrg::ui::units::RefLine {
             value,
             label: l.into(),
+            keep_in_view: false,
         })
         .to_vec()
 }

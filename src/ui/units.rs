@@ -81,6 +81,9 @@ pub struct RefLine {
     pub value: f64,
     /// Its label.
     pub label: String,
+    /// Always in view (F_d = 0: how far the force is from a separation), not only when the
+    /// motion comes near it.
+    pub keep_in_view: bool,
 }
 
 /// A live result as the four live charts draw it in the chosen units.
@@ -193,10 +196,12 @@ pub fn live_view(
                     RefLine {
                         value: b,
                         label: plus.into(),
+                        keep_in_view: false,
                     },
                     RefLine {
                         value: -b,
                         label: minus.into(),
+                        keep_in_view: false,
                     },
                 ],
             )
@@ -211,10 +216,12 @@ pub fn live_view(
                     RefLine {
                         value: fm,
                         label: format!("F_m = {} N", super::controls::group(fm)),
+                        keep_in_view: true,
                     },
                     RefLine {
                         value: 0.0,
                         label: "F_d = 0".into(),
+                        keep_in_view: true,
                     },
                 ],
             )

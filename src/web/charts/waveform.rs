@@ -46,9 +46,9 @@ pub fn draw(
     let first = tau.partition_point(|t| *t < t_start).min(n - 1);
     let (tau, u) = (&tau[first..n], &u[first..n]);
     let (mut lo, mut hi) = extent(u, axes.min_span);
-    // Keep the thresholds in view when they are near the motion.
-    for r in refs.iter().map(|r| r.value) {
-        if r > lo - 0.5 * (hi - lo) && r < hi + 0.5 * (hi - lo) {
+    // Keep the thresholds in view when they are near the motion (and those that ask, always).
+    for (r, keep) in refs.iter().map(|r| (r.value, r.keep_in_view)) {
+        if keep || (r > lo - 0.5 * (hi - lo) && r < hi + 0.5 * (hi - lo)) {
             lo = lo.min(r - 0.05 * (hi - lo));
             hi = hi.max(r + 0.05 * (hi - lo));
         }
