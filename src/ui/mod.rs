@@ -32,6 +32,7 @@ pub mod summary;
 pub mod sweep;
 pub mod sweep_keys;
 pub mod sweep_panel;
+pub mod units;
 pub mod url_state;
 
 use crate::protocol::ErrorField;

@@ -12,8 +12,11 @@ use crate::model::Range;
 use crate::model::{Control, Controls};
 use crate::protocol::StiffnessSource;
 
+use crate::model::units::Units;
 use crate::ui::controls::{fmt_value, percent_decode, quoted, range_message, SPECS};
+use crate::ui::kv::KvAxis;
 use crate::ui::stories::{self, StoryLink};
+use crate::ui::units::WaveQuantity;
 
 /// Everything the page shows, apart from results.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -28,6 +31,15 @@ pub struct PageState {
     pub mesh_marks: bool,
     /// Standard view or projector mode (`view=projector`, issue 12).
     pub view: View,
+    /// The paper's dimensionless quantities or physical ones on every chart, the read-out
+    /// and the CSV files (`units=physical`; the default is not written).
+    pub units: Units,
+    /// The waveform shows u(τ) or F_d(t) (`waveform=force`; the default is not written).
+    pub wave: WaveQuantity,
+    /// The K_v chart's x axis (`kvx=rpm`; not written when it is the units' own, Ω or rpm).
+    pub kv_axis: KvAxis,
+    /// The ISO accuracy grade of the K_v chart's curve (`grade=9`; the default is not written).
+    pub iso_grade: u8,
 }
 
 /// How the page is drawn: for a screen at arm's length, or for a projector (high contrast,
@@ -67,6 +79,10 @@ impl Default for PageState {
             log_spectrum: false,
             mesh_marks: true,
             view: View::Standard,
+            units: Units::Dimensionless,
+            wave: WaveQuantity::Deflection,
+            kv_axis: KvAxis::Omega,
+            iso_grade: crate::gear::iso6336::DEFAULT_GRADE,
         }
     }
 }
@@ -144,6 +160,18 @@ pub fn to_hash(s: &PageState) -> String {
     if s.view != View::Standard {
         parts.push(format!("view={}", s.view.key()));
     }
+    if s.units != Units::Dimensionless {
+        parts.push(format!("units={}", s.units.key()));
+    }
+    if s.wave != WaveQuantity::Deflection {
+        parts.push(format!("waveform={}", s.wave.key()));
+    }
+    if s.kv_axis != KvAxis::of_units(s.units) {
+        parts.push(format!("kvx={}", s.kv_axis.key()));
+    }
+    if s.iso_grade != crate::gear::iso6336::DEFAULT_GRADE {
+        parts.push(format!("grade={}", s.iso_grade));
+    }
     format!("#{}", parts.join("&"))
 }
 
@@ -203,6 +231,7 @@ pub fn from_hash(hash: &str) -> (PageState, Vec<String>) {
         return (state, notices);
     }
     let mut b2_given = false;
+    let mut kvx_given = false;
     for (k, v) in pairs(h) {
         let (k, v) = (k.as_str(), v.as_str());
         if let Some(spec) = SPECS.iter().find(|s| s.hash == k) {
@@ -236,6 +265,32 @@ pub fn from_hash(hash: &str) -> (PageState, Vec<String>) {
                     shown(v)
                 )),
             }
+        } else if k == "units" {
+            match Units::from_key(v) {
+                Some(u) => state.units = u,
+                None => notices.push(format!(
+                    "units = “{}” is not dimensionless or physical",
+                    shown(v)
+                )),
+            }
+        } else if k == "waveform" {
+            match WaveQuantity::from_key(v) {
+                Some(w) => state.wave = w,
+                None => notices.push(format!("waveform = “{}” is not u or force", shown(v))),
+            }
+        } else if k == "kvx" {
+            match KvAxis::from_key(v) {
+                Some(a) => {
+                    state.kv_axis = a;
+                    kvx_given = true;
+                }
+                None => notices.push(format!("kvx = “{}” is not omega or rpm", shown(v))),
+            }
+        } else if k == "grade" {
+            match super::kv::parse_grade(v) {
+                Ok(g) => state.iso_grade = g,
+                Err(e) => notices.push(format!("grade = “{}”: {e}", shown(v))),
+            }
         } else if !EXTRA_KEYS.contains(&k)
             && !STIFF_KEYS.contains(&k)
             && !super::map_link::is_key(k)
@@ -243,6 +298,9 @@ pub fn from_hash(hash: &str) -> (PageState, Vec<String>) {
         {
             notices.push(format!("unknown setting “{}”", shown(k)));
         }
+    }
+    if !kvx_given {
+        state.kv_axis = KvAxis::of_units(state.units);
     }
     if !state.apart {
         if b2_given && state.controls.bearing2 != state.controls.bearing1 {
