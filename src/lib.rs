@@ -44,7 +44,6 @@
 #[allow(missing_docs)] // steady, point, classify, sweep are documented by their owners
 pub mod analysis;
 pub mod export;
-#[allow(missing_docs)]
 pub mod gear;
 pub mod integrate;
 pub mod map_csv;

@@ -49,7 +49,7 @@ pub fn inverse_involute(inv: f64) -> f64 {
 /// | `rack_tip_radius_coefficient` | ρ* | – | 0.30 (rack tip-fillet radius `ρ* m`; not in the paper) |
 /// | `profile_shift` | x1, x2 | – | −0.1, 0 |
 /// | `face_width_m` | L (b) | m | 0.025 |
-/// | `hub_bore_radius_m` | r_int | m | 0.025, 0.025 |
+/// | `hub_bore_radius_m` | r_int | m | 0.025, 0.025 (Table 1; [`derived_hub_bore_radius_m`](Self::derived_hub_bore_radius_m) gives the same) |
 /// | `youngs_modulus_pa` | E | Pa | 2.06e11 (steel) |
 /// | `poisson_ratio` | ν | – | 0.3 (steel) |
 /// | `center_distance_m` | a' | m | Some(0.0897); `None` = zero-backlash distance from the shifts |
@@ -103,6 +103,9 @@ pub const STEEL_POISSON_RATIO: f64 = 0.3;
 pub const DEFAULT_TIP_CLEARANCE: f64 = 0.25;
 /// Default rack tip-fillet radius coefficient ρ* (ISO 53 profile B).
 pub const DEFAULT_RACK_TIP_RADIUS: f64 = 0.30;
+/// `h_f* = r_f / r_int` of the derived hub bore
+/// ([`GearPairGeometry::derived_hub_bore_radius_m`]): Table 1's pinion, 38.55 mm / 25 mm.
+pub const DERIVED_BORE_H_F: f64 = 1.542;
 
 impl GearPairGeometry {
     /// The paper's Table 1 pair (HCRG, ε ≈ 2.10); see the table above for the defaults
@@ -144,134 +147,326 @@ impl GearPairGeometry {
         }
     }
 
+    /// Root radius of gear `i` (0 pinion, 1 gear) before any check,
+    /// `r_f = m (z/2 − h_a* − c* + x)`, m.
+    pub fn root_radius_m(&self, i: usize) -> f64 {
+        let h = self.addendum_coefficient + self.tip_clearance_coefficient;
+        self.module_m * (self.teeth[i] as f64 / 2.0 - h + self.profile_shift[i])
+    }
+
+    /// The hub bore radius both gears get when none is given: one bore for the pair,
+    /// `r_int = min(r_f1, r_f2) / h_f*` with [`DERIVED_BORE_H_F`], m.
+    ///
+    /// Why: Sainsot's fillet-foundation fit (Eq. 15) depends on the body only through
+    /// `h_f = r_f / r_int`, fitted for 1.4 ≤ h_f ≤ 7 ([`crate::gear::fillet::H_F_RANGE`]);
+    /// a bore that scales with the root radius keeps a small gear inside that range, where
+    /// a fixed length (Table 1's 25 mm) would exceed the root radius of any gear under 25 mm.
+    /// The ratio is Table 1's pinion (r_f1 = 38.55 mm, r_int = 25 mm), so Table 1's pair
+    /// gets exactly its 25 mm for both gears; one bore for both, as Table 1 has, taken from the
+    /// smaller root so that it fits under both.
+    pub fn derived_hub_bore_radius_m(&self) -> f64 {
+        self.root_radius_m(0).min(self.root_radius_m(1)) / DERIVED_BORE_H_F
+    }
+
+    /// The centre distance used when none is given: Table 1's a' = 89.7 mm while the teeth,
+    /// module, pressure angle and shifts are Table 1's (the paper states it), otherwise
+    /// `None`, the zero-backlash distance of the shifts.
+    pub fn derived_center_distance_m(&self) -> Option<f64> {
+        let t1 = Self::table1();
+        let same = self.teeth == t1.teeth
+            && self.module_m == t1.module_m
+            && self.pressure_angle_deg == t1.pressure_angle_deg
+            && self.profile_shift == t1.profile_shift;
+        if same {
+            t1.center_distance_m
+        } else {
+            None
+        }
+    }
+
     /// Check every input and derive the pair's geometry ([`PairGeometry`]).
     pub fn validate(&self) -> Result<PairGeometry, GeometryError> {
         PairGeometry::new(self)
     }
 }
 
-/// Why a geometry was rejected; each message names the input and what is allowed.
+/// Bounds of an input's allowed range, in SI units: `lo < v` (or `lo ≤ v`) and `v ≤ hi`.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Bounds {
+    /// Lower bound.
+    pub lo: f64,
+    /// Upper bound (inclusive).
+    pub hi: f64,
+    /// Whether the lower bound is excluded.
+    pub lo_open: bool,
+}
+
+impl Bounds {
+    /// Whether `v` lies inside.
+    pub fn contains(&self, v: f64) -> bool {
+        (if self.lo_open {
+            v > self.lo
+        } else {
+            v >= self.lo
+        }) && v <= self.hi
+    }
+}
+
+/// Why a geometry was rejected. Each error names its input as a [`GeometryField`];
+/// [`GeometryError::reason`] says what is wrong without naming it (in the units of
+/// [`GeometryField::unit`]), so a page or a command line can put its own label in front.
 #[derive(Debug, Clone, PartialEq)]
 pub enum GeometryError {
     /// An input is NaN or infinite.
-    NotFinite { input: &'static str },
-    /// An input lies outside its allowed range.
+    NotFinite {
+        /// The input.
+        field: GeometryField,
+    },
+    /// An input lies outside its allowed range (`value` in SI units).
     OutOfRange {
-        input: &'static str,
+        /// The input.
+        field: GeometryField,
+        /// Its value, SI units.
         value: f64,
-        allowed: String,
+        /// What is allowed, SI units.
+        allowed: Bounds,
     },
     /// Too few teeth to be a gear.
     TooFewTeeth {
-        input: &'static str,
+        /// 0 pinion, 1 gear.
+        gear: usize,
+        /// Its teeth.
         teeth: u32,
+        /// Fewest accepted ([`MIN_TEETH`]).
         min: u32,
     },
     /// The rack cuts away the involute near the base circle.
     Undercut {
-        input: &'static str,
+        /// 0 pinion, 1 gear.
+        gear: usize,
+        /// Its teeth.
         teeth: u32,
+        /// Fewest teeth without undercut for this shift and rack.
         min_teeth: f64,
     },
     /// The two tip fillets of the rack overlap: ρ* too large for the rack tooth.
-    RackFilletTooLarge { value: f64, max: f64 },
+    RackFilletTooLarge {
+        /// ρ*.
+        value: f64,
+        /// Largest ρ* that fits.
+        max: f64,
+    },
+    /// The shift lifts the rack's tip-fillet centre above the rolling line
+    /// (`x ≥ h_a* + c* − ρ*`).
+    ShiftTooLarge {
+        /// 0 pinion, 1 gear.
+        gear: usize,
+        /// The shift x.
+        value: f64,
+        /// `h_a* + c* − ρ*`.
+        max: f64,
+    },
+    /// The tip circle lies at or below the start of the involute (addendum too small).
+    TipBelowForm {
+        /// 0 pinion, 1 gear.
+        gear: usize,
+    },
+    /// The hub bore reaches the root circle: there is no gear body under the teeth.
+    BoreNotBelowRoot {
+        /// 0 pinion, 1 gear.
+        gear: usize,
+        /// r_int, m.
+        bore_m: f64,
+        /// r_f, m.
+        root_m: f64,
+    },
     /// The tooth tip comes to a point (or below) before the tip circle.
     PointedTip {
-        input: &'static str,
+        /// 0 pinion, 1 gear.
+        gear: usize,
+        /// Chordal thickness at the tip circle, m.
         tip_thickness_m: f64,
     },
     /// One gear's tip reaches the other's root circle.
     TipClash {
-        input: &'static str,
+        /// The gear whose tip clashes: 0 pinion, 1 gear.
+        gear: usize,
+        /// `a' − r_a − r_f(mate)`, m (≤ 0).
         clearance_m: f64,
     },
     /// The mating tip reaches below the start of the involute (into the fillet).
     TipFilletInterference {
-        input: &'static str,
+        /// The gear whose flank is reached: 0 pinion, 1 gear.
+        gear: usize,
+        /// Radius the mating tip reaches, m.
         contact_radius_m: f64,
+        /// Start of the involute, m.
         form_radius_m: f64,
     },
     /// The centre distance is below the zero-backlash distance (the flanks would overlap).
-    CenterDistanceTooSmall { value_m: f64, min_m: f64 },
+    CenterDistanceTooSmall {
+        /// a', m.
+        value_m: f64,
+        /// The zero-backlash a', m.
+        min_m: f64,
+    },
     /// The transverse contact ratio is below 1: the mesh is not continuous.
-    ContactRatioBelowOne { contact_ratio: f64 },
+    ContactRatioBelowOne {
+        /// ε.
+        contact_ratio: f64,
+    },
     /// A sampling parameter of the analysis is out of range.
     Sampling {
+        /// "samples" or "order".
         input: &'static str,
+        /// Its value.
         value: usize,
+        /// What is allowed.
         allowed: String,
     },
 }
 
-impl fmt::Display for GeometryError {
-    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+/// "the pinion's" / "the gear's".
+fn whose(gear: usize) -> &'static str {
+    if gear == 0 {
+        "the pinion's"
+    } else {
+        "the gear's"
+    }
+}
+
+/// A number for a message (no trailing zeros beyond what it needs).
+fn num(v: f64) -> String {
+    let s = format!("{v:.6}");
+    let s = s.trim_end_matches('0').trim_end_matches('.');
+    if s == "-0" {
+        "0".into()
+    } else {
+        s.to_string()
+    }
+}
+
+impl GeometryError {
+    /// The input this error is about, as a value.
+    pub fn field(&self) -> GeometryField {
         use GeometryError::*;
+        use GeometryField as F;
+        match *self {
+            NotFinite { field } | OutOfRange { field, .. } => field,
+            TooFewTeeth { gear, .. } | Undercut { gear, .. } => F::Teeth(gear),
+            RackFilletTooLarge { .. } => F::RackTipRadius,
+            ShiftTooLarge { gear, .. } => F::ProfileShift(gear),
+            TipBelowForm { .. } | PointedTip { .. } => F::Addendum,
+            BoreNotBelowRoot { gear, .. } => F::HubBore(gear),
+            TipClash { .. } | CenterDistanceTooSmall { .. } => F::CenterDistance,
+            TipFilletInterference { .. } | ContactRatioBelowOne { .. } => F::Pair,
+            Sampling { .. } => F::Sampling,
+        }
+    }
+
+    /// What is wrong, without naming the input (the page puts its label in front, the
+    /// command line its flag); numbers in the input's display unit ([`GeometryField::unit`]).
+    pub fn reason(&self) -> String {
+        use GeometryError::*;
+        let mm = |v: f64| num(v * 1e3);
         match self {
-            NotFinite { input } => write!(f, "{input} is not a finite number"),
+            NotFinite { .. } => "not a finite number".into(),
             OutOfRange {
-                input,
+                field,
                 value,
                 allowed,
-            } => write!(f, "{input} = {value} is out of range: allowed {allowed}"),
-            TooFewTeeth { input, teeth, min } => {
-                write!(f, "{input} = {teeth} teeth is too few: at least {min}")
+            } => {
+                let (unit, k) = field.unit();
+                let u = if unit.is_empty() {
+                    String::new()
+                } else {
+                    format!(" {unit}")
+                };
+                format!(
+                    "{}{u} is outside {}{}, {}]{u}",
+                    num(value * k),
+                    if allowed.lo_open { "(" } else { "[" },
+                    num(allowed.lo * k),
+                    num(allowed.hi * k),
+                )
+            }
+            TooFewTeeth { teeth, min, .. } => {
+                format!("{teeth} is too few: at least {min} teeth")
             }
             Undercut {
-                input,
-                teeth,
-                min_teeth,
-            } => write!(
-                f,
-                "{input} = {teeth} teeth is undercut by the rack: needs at least {min_teeth:.1} teeth \
-                 for this shift (raise the profile shift or the teeth, or lower the addendum/clearance)"
+                teeth, min_teeth, ..
+            } => format!(
+                "{teeth} teeth are undercut by the rack: at least {min_teeth:.1} teeth for this \
+                 profile shift (or raise the profile shift, or lower the addendum or tip clearance)"
             ),
-            RackFilletTooLarge { value, max } => write!(
-                f,
-                "rack_tip_radius_coefficient = {value} is too large: the rack's tip fillets overlap; \
-                 allowed 0 <= rho* <= {max:.4} for this addendum, clearance and pressure angle"
+            RackFilletTooLarge { value, max } => format!(
+                "{} is too large: the rack's tip fillets overlap; at most {max:.4} for this \
+                 addendum, tip clearance and pressure angle",
+                num(*value)
+            ),
+            ShiftTooLarge { value, max, .. } => format!(
+                "{} is too large: the rack's tip fillet would cut above the pitch circle; \
+                 below hₐ* + c* − ρ* = {max:.4}",
+                num(*value)
+            ),
+            TipBelowForm { gear } => format!(
+                "too small: {} tip circle lies below the start of its involute",
+                whose(*gear)
+            ),
+            BoreNotBelowRoot { gear, bore_m, root_m } => format!(
+                "{} mm must be less than {} root radius, {} mm",
+                mm(*bore_m),
+                whose(*gear),
+                mm(*root_m)
             ),
             PointedTip {
-                input,
+                gear,
                 tip_thickness_m,
-            } => write!(
-                f,
-                "{input}: the tooth is pointed below its tip circle (tip thickness {:.4} mm); \
+            } => format!(
+                "too large: {} teeth come to a point below the tip circle (tip thickness {:.3} mm); \
                  lower the addendum or the profile shift",
+                whose(*gear),
                 tip_thickness_m * 1e3
             ),
-            TipClash { input, clearance_m } => write!(
-                f,
-                "{input}: the tip clashes with the mating root (tip clearance {:.4} mm <= 0); \
-                 raise center_distance_m or tip_clearance_coefficient, or lower the addendum",
+            TipClash { gear, clearance_m } => format!(
+                "too small: {} tip clashes with the mating root (tip clearance {:.3} mm); raise the \
+                 centre distance or the tip clearance, or lower the addendum",
+                whose(*gear),
                 clearance_m * 1e3
             ),
             TipFilletInterference {
-                input,
+                gear,
                 contact_radius_m,
                 form_radius_m,
-            } => write!(
-                f,
-                "{input}: the mating tip reaches radius {:.4} mm, below the start of the involute \
-                 at {:.4} mm (tip-to-fillet interference)",
+            } => format!(
+                "the mating tip reaches radius {:.3} mm on {} flank, below the start of its \
+                 involute at {:.3} mm (tip-to-fillet interference)",
                 contact_radius_m * 1e3,
+                whose(*gear),
                 form_radius_m * 1e3
             ),
-            CenterDistanceTooSmall { value_m, min_m } => write!(
-                f,
-                "center_distance_m = {value_m} is below the zero-backlash centre distance {min_m:.6} m \
-                 for these shifts: allowed >= {min_m:.6}"
+            CenterDistanceTooSmall { value_m, min_m } => format!(
+                "{} mm is below the zero-backlash centre distance {:.4} mm of these teeth and shifts",
+                mm(*value_m),
+                min_m * 1e3
             ),
-            ContactRatioBelowOne { contact_ratio } => write!(
-                f,
-                "contact ratio {contact_ratio:.4} < 1: the mesh is not continuous \
-                 (raise addendum_coefficient or teeth, or lower center_distance_m)"
+            ContactRatioBelowOne { contact_ratio } => format!(
+                "contact ratio {contact_ratio:.4} < 1: the mesh is not continuous (raise the \
+                 addendum or the teeth, or lower the centre distance)"
             ),
-            Sampling {
-                input,
-                value,
-                allowed,
-            } => write!(f, "{input} = {value} is out of range: allowed {allowed}"),
+            Sampling { value, allowed, .. } => format!("{value} is out of range: allowed {allowed}"),
         }
+    }
+}
+
+impl fmt::Display for GeometryError {
+    /// `name: reason`, with the library's name of the input ([`GeometryField::name`]).
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        let name = match self {
+            GeometryError::Sampling { input, .. } => input,
+            e => e.field().name(),
+        };
+        write!(f, "{name}: {}", self.reason())
     }
 }
 
@@ -377,103 +572,194 @@ pub struct PairGeometry {
     pub rack_dedendum_coefficient: f64,
 }
 
-fn finite(input: &'static str, v: f64) -> Result<f64, GeometryError> {
-    if v.is_finite() {
-        Ok(v)
-    } else {
-        Err(GeometryError::NotFinite { input })
-    }
-}
-
-fn in_range(
-    input: &'static str,
-    v: f64,
-    lo: f64,
-    hi: f64,
-    lo_open: bool,
-) -> Result<f64, GeometryError> {
-    let v = finite(input, v)?;
-    let ok = if lo_open { v > lo } else { v >= lo } && v <= hi;
-    if ok {
-        Ok(v)
-    } else {
-        Err(GeometryError::OutOfRange {
-            input,
-            value: v,
-            allowed: format!("{}{lo}, {hi}]", if lo_open { "(" } else { "[" }),
-        })
-    }
-}
-
 /// Minimum number of teeth accepted before any other check.
 pub const MIN_TEETH: u32 = 6;
 /// Maximum number of teeth accepted.
 pub const MAX_TEETH: u32 = 2000;
 
+/// Allowed module m, m: above 10 µm (a fine-pitch gear) up to 100 mm.
+pub const MODULE_BOUNDS: Bounds = Bounds {
+    lo: 1e-5,
+    hi: 0.1,
+    lo_open: true,
+};
+/// Allowed pressure angle α, degrees (the involute and Sainsot's fits are for 14.5°-25°
+/// gears; 10°-35° leaves room for studies).
+pub const PRESSURE_ANGLE_BOUNDS: Bounds = Bounds {
+    lo: 10.0,
+    hi: 35.0,
+    lo_open: false,
+};
+/// Allowed addendum coefficient h_a*.
+pub const ADDENDUM_BOUNDS: Bounds = Bounds {
+    lo: 0.5,
+    hi: 2.0,
+    lo_open: false,
+};
+/// Allowed tip-clearance coefficient c* (above 0: the root must be deeper than the mating tip).
+pub const TIP_CLEARANCE_BOUNDS: Bounds = Bounds {
+    lo: 0.0,
+    hi: 1.0,
+    lo_open: true,
+};
+/// Allowed rack tip-radius coefficient ρ* (the fit on the rack tooth is checked apart).
+pub const RACK_TIP_RADIUS_BOUNDS: Bounds = Bounds {
+    lo: 0.0,
+    hi: 1.0,
+    lo_open: false,
+};
+/// Allowed profile-shift coefficient x.
+pub const SHIFT_BOUNDS: Bounds = Bounds {
+    lo: -1.5,
+    hi: 1.5,
+    lo_open: false,
+};
+/// Allowed face width L, m.
+pub const FACE_WIDTH_BOUNDS: Bounds = Bounds {
+    lo: 0.0,
+    hi: 2.0,
+    lo_open: true,
+};
+/// Allowed Young's modulus E, Pa (0.1 GPa polymers to 10 000 GPa).
+pub const YOUNGS_MODULUS_BOUNDS: Bounds = Bounds {
+    lo: 1e8,
+    hi: 1e13,
+    lo_open: false,
+};
+/// Allowed Poisson's ratio ν (0 ≤ ν ≤ 0.5 for an isotropic stable solid).
+pub const POISSON_BOUNDS: Bounds = Bounds {
+    lo: 0.0,
+    hi: 0.5,
+    lo_open: false,
+};
+/// Allowed hub bore radius r_int, m (below the root radius is checked apart).
+pub const HUB_BORE_BOUNDS: Bounds = Bounds {
+    lo: 0.0,
+    hi: 10.0,
+    lo_open: true,
+};
+/// Allowed working centre distance a', m (at least the zero-backlash distance is checked
+/// apart).
+pub const CENTER_DISTANCE_BOUNDS: Bounds = Bounds {
+    lo: 0.0,
+    hi: 20.0,
+    lo_open: true,
+};
+
+fn check(field: GeometryField, v: f64, allowed: Bounds) -> Result<f64, GeometryError> {
+    if !v.is_finite() {
+        return Err(GeometryError::NotFinite { field });
+    }
+    if allowed.contains(v) {
+        Ok(v)
+    } else {
+        Err(GeometryError::OutOfRange {
+            field,
+            value: v,
+            allowed,
+        })
+    }
+}
+
+/// Every single-input check of `g`, each on its own (an error for every bad input, in the
+/// order of the fields); the checks that involve several inputs follow in
+/// [`PairGeometry::new`].
+pub fn input_errors(g: &GearPairGeometry) -> Vec<GeometryError> {
+    use GeometryField as F;
+    let mut out = Vec::new();
+    for (i, &z) in g.teeth.iter().enumerate() {
+        if z < MIN_TEETH {
+            out.push(GeometryError::TooFewTeeth {
+                gear: i,
+                teeth: z,
+                min: MIN_TEETH,
+            });
+        } else if z > MAX_TEETH {
+            out.push(GeometryError::OutOfRange {
+                field: F::Teeth(i),
+                value: z as f64,
+                allowed: Bounds {
+                    lo: MIN_TEETH as f64,
+                    hi: MAX_TEETH as f64,
+                    lo_open: false,
+                },
+            });
+        }
+    }
+    let mut push = |r: Result<f64, GeometryError>| {
+        if let Err(e) = r {
+            out.push(e);
+        }
+    };
+    push(check(F::Module, g.module_m, MODULE_BOUNDS));
+    push(check(
+        F::PressureAngle,
+        g.pressure_angle_deg,
+        PRESSURE_ANGLE_BOUNDS,
+    ));
+    push(check(F::Addendum, g.addendum_coefficient, ADDENDUM_BOUNDS));
+    push(check(
+        F::TipClearance,
+        g.tip_clearance_coefficient,
+        TIP_CLEARANCE_BOUNDS,
+    ));
+    push(check(
+        F::RackTipRadius,
+        g.rack_tip_radius_coefficient,
+        RACK_TIP_RADIUS_BOUNDS,
+    ));
+    for i in 0..2 {
+        push(check(F::ProfileShift(i), g.profile_shift[i], SHIFT_BOUNDS));
+    }
+    push(check(F::FaceWidth, g.face_width_m, FACE_WIDTH_BOUNDS));
+    push(check(
+        F::YoungsModulus,
+        g.youngs_modulus_pa,
+        YOUNGS_MODULUS_BOUNDS,
+    ));
+    push(check(F::Poisson, g.poisson_ratio, POISSON_BOUNDS));
+    for i in 0..2 {
+        push(check(
+            F::HubBore(i),
+            g.hub_bore_radius_m[i],
+            HUB_BORE_BOUNDS,
+        ));
+    }
+    if let Some(a) = g.center_distance_m {
+        push(check(F::CenterDistance, a, CENTER_DISTANCE_BOUNDS));
+    }
+    out
+}
+
+impl GearPairGeometry {
+    /// Every reason `self` is rejected: one error per bad input (each checked on its own),
+    /// or, when every input is in range, the first check of the pair that fails
+    /// ([`Self::validate`]). Empty when the geometry is valid.
+    pub fn errors(&self) -> Vec<GeometryError> {
+        let single = input_errors(self);
+        if !single.is_empty() {
+            return single;
+        }
+        self.validate().err().into_iter().collect()
+    }
+}
+
 impl PairGeometry {
     /// Validate `g` and derive the pair's geometry.
     pub fn new(g: &GearPairGeometry) -> Result<Self, GeometryError> {
-        const Z_NAMES: [&str; 2] = ["z1 (teeth[0])", "z2 (teeth[1])"];
-        const X_NAMES: [&str; 2] = ["x1 (profile_shift[0])", "x2 (profile_shift[1])"];
-        const BORE_NAMES: [&str; 2] = ["hub_bore_radius_m[0]", "hub_bore_radius_m[1]"];
-        const GEAR_NAMES: [&str; 2] = ["pinion (z1)", "gear (z2)"];
-
-        for (i, &z) in g.teeth.iter().enumerate() {
-            if z < MIN_TEETH {
-                return Err(GeometryError::TooFewTeeth {
-                    input: Z_NAMES[i],
-                    teeth: z,
-                    min: MIN_TEETH,
-                });
-            }
-            if z > MAX_TEETH {
-                return Err(GeometryError::OutOfRange {
-                    input: Z_NAMES[i],
-                    value: z as f64,
-                    allowed: format!("[{MIN_TEETH}, {MAX_TEETH}]"),
-                });
-            }
+        if let Some(e) = input_errors(g).into_iter().next() {
+            return Err(e);
         }
-        let m = in_range("module_m", g.module_m, 1e-5, 0.1, true)?;
-        let alpha_deg = in_range(
-            "pressure_angle_deg",
-            g.pressure_angle_deg,
-            10.0,
-            35.0,
-            false,
-        )?;
-        let ha = in_range(
-            "addendum_coefficient",
-            g.addendum_coefficient,
-            0.5,
-            2.0,
-            false,
-        )?;
-        let cs = in_range(
-            "tip_clearance_coefficient",
-            g.tip_clearance_coefficient,
-            0.0,
-            1.0,
-            true,
-        )?;
-        let rho = in_range(
-            "rack_tip_radius_coefficient",
-            g.rack_tip_radius_coefficient,
-            0.0,
-            1.0,
-            false,
-        )?;
-        let mut x = [0.0; 2];
-        for i in 0..2 {
-            x[i] = in_range(X_NAMES[i], g.profile_shift[i], -1.5, 1.5, false)?;
-        }
-        let width = in_range("face_width_m", g.face_width_m, 0.0, 2.0, true)?;
-        let e = in_range("youngs_modulus_pa", g.youngs_modulus_pa, 1e8, 1e13, false)?;
-        let nu = in_range("poisson_ratio", g.poisson_ratio, 0.0, 0.5, false)?;
-        let mut bore = [0.0; 2];
-        for i in 0..2 {
-            bore[i] = in_range(BORE_NAMES[i], g.hub_bore_radius_m[i], 0.0, 10.0, true)?;
-        }
+        let m = g.module_m;
+        let alpha_deg = g.pressure_angle_deg;
+        let ha = g.addendum_coefficient;
+        let cs = g.tip_clearance_coefficient;
+        let rho = g.rack_tip_radius_coefficient;
+        let x = g.profile_shift;
+        let width = g.face_width_m;
+        let e = g.youngs_modulus_pa;
+        let nu = g.poisson_ratio;
+        let bore = g.hub_bore_radius_m;
 
         let alpha = alpha_deg.to_radians();
         let (sa, ca, ta) = (alpha.sin(), alpha.cos(), alpha.tan());
@@ -504,10 +790,10 @@ impl PairGeometry {
             // Fillet centre relative to the rolling line (the reference line is x m above it).
             let center_y = (x[i] + rho - h_rack) * m;
             if center_y >= 0.0 {
-                return Err(GeometryError::OutOfRange {
-                    input: X_NAMES[i],
+                return Err(GeometryError::ShiftTooLarge {
+                    gear: i,
                     value: x[i],
-                    allowed: format!("< h_a* + c* − ρ* = {:.4}", h_rack - rho),
+                    max: h_rack - rho,
                 });
             }
             // Involute start: the flank/fillet junction of the rack, depth d below the
@@ -518,17 +804,17 @@ impl PairGeometry {
             if roll < 0.0 {
                 let min_teeth = 2.0 * (h_rack - x[i] - rho * (1.0 - sa)) / (sa * sa);
                 return Err(GeometryError::Undercut {
-                    input: Z_NAMES[i],
+                    gear: i,
                     teeth: g.teeth[i],
                     min_teeth,
                 });
             }
             let form = (rb * rb + roll * roll).sqrt();
             if bore[i] >= rf {
-                return Err(GeometryError::OutOfRange {
-                    input: BORE_NAMES[i],
-                    value: bore[i],
-                    allowed: format!("(0, root radius {rf:.6} m)"),
+                return Err(GeometryError::BoreNotBelowRoot {
+                    gear: i,
+                    bore_m: bore[i],
+                    root_m: rf,
                 });
             }
             let base_half_angle = (PI / 2.0 + 2.0 * x[i] * ta) / z + involute(alpha);
@@ -555,16 +841,12 @@ impl PairGeometry {
             gear.tip_thickness_m = 2.0 * ra * tip_half.sin();
             if tip_half <= 0.0 {
                 return Err(GeometryError::PointedTip {
-                    input: GEAR_NAMES[i],
+                    gear: i,
                     tip_thickness_m: gear.tip_thickness_m,
                 });
             }
             if ra <= form {
-                return Err(GeometryError::OutOfRange {
-                    input: "addendum_coefficient",
-                    value: ha,
-                    allowed: "a tip circle above the start of the involute".into(),
-                });
+                return Err(GeometryError::TipBelowForm { gear: i });
             }
             gears.push(gear);
         }
@@ -579,7 +861,6 @@ impl PairGeometry {
         let a = match g.center_distance_m {
             None => a0,
             Some(v) => {
-                let v = finite("center_distance_m", v)?;
                 if v < a0 * (1.0 - 1e-9) {
                     return Err(GeometryError::CenterDistanceTooSmall {
                         value_m: v,
@@ -600,11 +881,11 @@ impl PairGeometry {
             a - gears[0].tip_radius_m - gears[1].root_radius_m,
             a - gears[1].tip_radius_m - gears[0].root_radius_m,
         ];
-        for i in 0..2 {
-            if tip_clearance[i] <= 0.0 {
+        for (i, &c) in tip_clearance.iter().enumerate() {
+            if c <= 0.0 {
                 return Err(GeometryError::TipClash {
-                    input: GEAR_NAMES[i],
-                    clearance_m: tip_clearance[i],
+                    gear: i,
+                    clearance_m: c,
                 });
             }
         }
@@ -618,14 +899,14 @@ impl PairGeometry {
         let roll2_form = (gears[1].form_radius_m.powi(2) - rb2 * rb2).max(0.0).sqrt();
         if s_start < roll1_form {
             return Err(GeometryError::TipFilletInterference {
-                input: "gear (z2) tip on pinion (z1) flank",
+                gear: 0,
                 contact_radius_m: (rb1 * rb1 + s_start.max(0.0).powi(2)).sqrt(),
                 form_radius_m: gears[0].form_radius_m,
             });
         }
         if line - s_end < roll2_form {
             return Err(GeometryError::TipFilletInterference {
-                input: "pinion (z1) tip on gear (z2) flank",
+                gear: 1,
                 contact_radius_m: (rb2 * rb2 + (line - s_end).max(0.0).powi(2)).sqrt(),
                 form_radius_m: gears[1].form_radius_m,
             });
@@ -712,47 +993,62 @@ pub enum GeometryField {
     Pair,
 }
 
-impl GeometryError {
-    /// The input this error is about, as a value.
-    pub fn field(&self) -> GeometryField {
+impl GeometryField {
+    /// The library's name of the input (the [`GearPairGeometry`] field), used by
+    /// [`GeometryError`]'s `Display`; pages and command lines use their own labels.
+    pub fn name(self) -> &'static str {
         use GeometryField::*;
-        match self.input() {
-            "z1 (teeth[0])" | "pinion (z1)" => Teeth(0),
-            "z2 (teeth[1])" | "gear (z2)" => Teeth(1),
-            "module_m" => Module,
-            "pressure_angle_deg" => PressureAngle,
-            "addendum_coefficient" => Addendum,
-            "tip_clearance_coefficient" => TipClearance,
-            "rack_tip_radius_coefficient" => RackTipRadius,
-            "x1 (profile_shift[0])" => ProfileShift(0),
-            "x2 (profile_shift[1])" => ProfileShift(1),
-            "face_width_m" => FaceWidth,
-            "youngs_modulus_pa" => YoungsModulus,
-            "poisson_ratio" => Poisson,
-            "hub_bore_radius_m[0]" => HubBore(0),
-            "hub_bore_radius_m[1]" => HubBore(1),
-            "center_distance_m" => CenterDistance,
-            "samples" | "order" => Sampling,
-            _ => Pair,
+        match self {
+            Teeth(0) => "z1 (teeth[0])",
+            Teeth(_) => "z2 (teeth[1])",
+            Module => "module_m",
+            PressureAngle => "pressure_angle_deg",
+            Addendum => "addendum_coefficient",
+            TipClearance => "tip_clearance_coefficient",
+            RackTipRadius => "rack_tip_radius_coefficient",
+            ProfileShift(0) => "x1 (profile_shift[0])",
+            ProfileShift(_) => "x2 (profile_shift[1])",
+            FaceWidth => "face_width_m",
+            YoungsModulus => "youngs_modulus_pa",
+            Poisson => "poisson_ratio",
+            HubBore(0) => "hub_bore_radius_m[0]",
+            HubBore(_) => "hub_bore_radius_m[1]",
+            CenterDistance => "center_distance_m",
+            Sampling => "sampling",
+            Pair => "gear pair",
         }
     }
 
-    /// The input this error is about (a field-like name such as "z1", "x1", "module_m"), for
-    /// showing the message beside the right control.
-    pub fn input(&self) -> &'static str {
-        use GeometryError::*;
+    /// This input's value in its display unit ([`Self::unit`]) as an SI value: mm divided
+    /// by 10³, GPa multiplied by 10⁹ (exact for the decimal values typed, so a page and a
+    /// command line that both use this agree bit for bit).
+    pub fn to_si(self, shown: f64) -> f64 {
+        match self.unit().0 {
+            "mm" => shown / 1e3,
+            "GPa" => shown * 1e9,
+            _ => shown,
+        }
+    }
+
+    /// An SI value in this input's display unit (the inverse of [`Self::to_si`]).
+    pub fn from_si(self, si: f64) -> f64 {
+        match self.unit().0 {
+            "mm" => si * 1e3,
+            "GPa" => si / 1e9,
+            _ => si,
+        }
+    }
+
+    /// The unit messages give this input's values in and the factor from its SI value:
+    /// mm for lengths, GPa for E, degrees for α (the units of the page's fields and the
+    /// command line's flags).
+    pub fn unit(self) -> (&'static str, f64) {
+        use GeometryField::*;
         match self {
-            NotFinite { input }
-            | OutOfRange { input, .. }
-            | TooFewTeeth { input, .. }
-            | Undercut { input, .. }
-            | PointedTip { input, .. }
-            | TipClash { input, .. }
-            | TipFilletInterference { input, .. }
-            | Sampling { input, .. } => input,
-            RackFilletTooLarge { .. } => "rack_tip_radius_coefficient",
-            CenterDistanceTooSmall { .. } => "center_distance_m",
-            ContactRatioBelowOne { .. } => "contact_ratio",
+            Module | FaceWidth | HubBore(_) | CenterDistance => ("mm", 1e3),
+            YoungsModulus => ("GPa", 1e-9),
+            PressureAngle => ("°", 1.0),
+            _ => ("", 1.0),
         }
     }
 }

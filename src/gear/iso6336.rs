@@ -28,7 +28,7 @@ pub struct IsoStiffness {
     pub mesh_n_per_m: f64,
 }
 
-/// `q'` of ISO 6336-1 Eq. (method B) for spur gears (z_n = z), mm·µm/N.
+/// `q'` of ISO 6336-1 method B (its polynomial in z_n and x) for spur gears (z_n = z), mm·µm/N.
 pub fn q_prime(z1: f64, z2: f64, x1: f64, x2: f64) -> f64 {
     0.04723 + 0.15551 / z1 + 0.25791 / z2
         - 0.00635 * x1

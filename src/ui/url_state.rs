@@ -401,91 +401,11 @@ pub fn extras_from_hash(hash: &str, base: &Controls) -> (Extras, Vec<String>) {
 }
 
 /// Hash keys of the mesh stiffness ([`stiffness_from_hash`]); [`from_hash`] skips them.
-/// `stiff=geometry` plus the geometry: teeth `gz1`, `gz2`, module `gm` (mm), pressure angle
-/// `ga` (°), addendum `gha`, shifts `gx1`, `gx2`, face width `gb` (mm), tip clearance `gc`,
-/// rack tip radius `grho`. Omitted for Table 2.
-pub const STIFF_KEYS: [&str; 11] = [
-    "stiff", "gz1", "gz2", "gm", "ga", "gha", "gx1", "gx2", "gb", "gc", "grho",
-];
+/// Defined with the geometry inputs in [`crate::ui::stiffness::FIELDS`].
+pub use crate::ui::stiffness::STIFF_KEYS;
 
-/// The geometry's fields as shown on the page and in the hash (mm for lengths).
-pub fn geometry_fields(g: &GearPairGeometry) -> [(&'static str, f64); 10] {
-    [
-        ("gz1", g.teeth[0] as f64),
-        ("gz2", g.teeth[1] as f64),
-        ("gm", g.module_m * 1e3),
-        ("ga", g.pressure_angle_deg),
-        ("gha", g.addendum_coefficient),
-        ("gx1", g.profile_shift[0]),
-        ("gx2", g.profile_shift[1]),
-        ("gb", g.face_width_m * 1e3),
-        ("gc", g.tip_clearance_coefficient),
-        ("grho", g.rack_tip_radius_coefficient),
-    ]
-}
-
-/// Loose syntactic bounds of a hash value (the worker checks the physics).
-fn field_bounds(key: &str) -> (f64, f64, bool) {
-    match key {
-        "gz1" | "gz2" => (1.0, 10_000.0, true),
-        "gm" => (0.01, 1000.0, false),
-        "ga" => (1.0, 60.0, false),
-        "gha" | "gc" | "grho" => (0.0, 5.0, false),
-        "gx1" | "gx2" => (-5.0, 5.0, false),
-        _ => (0.01, 10_000.0, false), // gb, mm
-    }
-}
-
-/// Check one geometry field typed on the page or found in the hash: the value, or why not.
-pub fn check_geometry_field(key: &str, text: &str) -> Result<f64, String> {
-    let v: f64 = text
-        .trim()
-        .parse()
-        .map_err(|_| format!("“{}” is not a number", shown(text)))?;
-    let (lo, hi, whole) = field_bounds(key);
-    if !v.is_finite() || v < lo || v > hi {
-        return Err(format!(
-            "{} is outside [{}, {}]",
-            shown(text),
-            fmt_value(lo),
-            fmt_value(hi)
-        ));
-    }
-    if whole && v.fract() != 0.0 {
-        return Err("must be a whole number of teeth".into());
-    }
-    Ok(v)
-}
-
-/// A geometry from its page fields (see [`geometry_fields`]): [`GearPairGeometry::table1`]
-/// with the edited fields. The Table 1 centre distance is kept while teeth, module, pressure
-/// angle and shifts are Table 1's; otherwise the zero-backlash distance of the shifts is used.
-pub fn geometry_from_fields(v: &[f64; 10]) -> GearPairGeometry {
-    let t1 = GearPairGeometry::table1();
-    let teeth = [v[0] as u32, v[1] as u32];
-    let module_m = v[2] * 1e-3;
-    let shifts = [v[5], v[6]];
-    let same_centre = teeth == t1.teeth
-        && (module_m - t1.module_m).abs() < 1e-12
-        && shifts == t1.profile_shift
-        && v[3] == t1.pressure_angle_deg;
-    GearPairGeometry {
-        teeth,
-        module_m,
-        pressure_angle_deg: v[3],
-        addendum_coefficient: v[4],
-        profile_shift: shifts,
-        face_width_m: v[7] * 1e-3,
-        tip_clearance_coefficient: v[8],
-        rack_tip_radius_coefficient: v[9],
-        center_distance_m: if same_centre {
-            t1.center_distance_m
-        } else {
-            None
-        },
-        ..t1
-    }
-}
+/// The geometry's fields as shown on the page and in the hash ([`crate::ui::stiffness`]).
+pub use crate::ui::stiffness::geometry_fields;
 
 /// The hash suffix of a stiffness choice (empty for Table 2).
 pub fn stiffness_to_hash(source: &StiffnessSource) -> String {
@@ -493,8 +413,13 @@ pub fn stiffness_to_hash(source: &StiffnessSource) -> String {
         StiffnessSource::Table2 => String::new(),
         StiffnessSource::Geometry { geometry } => {
             let mut s = String::from("&stiff=geometry");
-            for (k, v) in geometry_fields(geometry) {
-                s += &format!("&{k}={}", fmt_value(v));
+            for (f, v) in crate::ui::stiffness::FIELDS
+                .iter()
+                .zip(geometry_fields(geometry))
+            {
+                if let Some(v) = v {
+                    s += &format!("&{}={}", f.key, fmt_value(v));
+                }
             }
             s
         }
@@ -521,20 +446,21 @@ pub fn stiffness_from_hash(hash: &str) -> (StiffnessSource, Vec<String>) {
             return (StiffnessSource::Table2, notices);
         }
     }
+    use crate::ui::stiffness::{parse_input, FIELDS, N_FIELDS};
     let defaults = geometry_fields(&GearPairGeometry::table1());
-    let mut values = [0.0; 10];
-    for (slot, (key, default)) in values.iter_mut().zip(defaults) {
-        *slot = match get(key) {
+    let mut values = [None; N_FIELDS];
+    for ((slot, f), default) in values.iter_mut().zip(FIELDS.iter()).zip(defaults) {
+        *slot = match get(f.key) {
             None => default,
-            Some(text) => check_geometry_field(key, &text).unwrap_or_else(|m| {
-                notices.push(format!("{key}: {m}"));
+            Some(text) => parse_input(f, &text).unwrap_or_else(|m| {
+                notices.push(m);
                 default
             }),
         };
     }
     (
         StiffnessSource::Geometry {
-            geometry: geometry_from_fields(&values),
+            geometry: crate::ui::stiffness::geometry_from_fields(&values),
         },
         notices,
     )

@@ -328,18 +328,26 @@ pub struct GeometryArgs {
     /// L, face width, mm.
     #[arg(long, allow_negative_numbers = true, default_value_t = 25.0)]
     pub face_width_mm: f64,
-    /// Hub bore radius of both gears, mm.
-    #[arg(long, allow_negative_numbers = true, default_value_t = 25.0)]
-    pub hub_bore_mm: f64,
+    /// r_int, hub bore radius of both gears, mm [default: derived from the gear: the smaller
+    /// root radius / 1.542, Table 1's ratio, so 25 mm for Table 1's pair].
+    #[arg(long, allow_negative_numbers = true)]
+    pub hub_bore_mm: Option<f64>,
+    /// r_int1, pinion hub bore radius, mm (overrides --hub-bore-mm) [default: derived].
+    #[arg(long, allow_negative_numbers = true)]
+    pub hub_bore1_mm: Option<f64>,
+    /// r_int2, gear hub bore radius, mm (overrides --hub-bore-mm) [default: derived].
+    #[arg(long, allow_negative_numbers = true)]
+    pub hub_bore2_mm: Option<f64>,
     /// E, Young's modulus, GPa.
     #[arg(long, allow_negative_numbers = true, default_value_t = 206.0)]
     pub youngs_gpa: f64,
     /// ν, Poisson's ratio.
     #[arg(long, allow_negative_numbers = true, default_value_t = 0.3)]
     pub poisson: f64,
-    /// a', working centre distance, mm (0 = from the shifts, zero backlash).
-    #[arg(long, allow_negative_numbers = true, default_value_t = 89.7)]
-    pub center_distance_mm: f64,
+    /// a', working centre distance, mm; 0 = zero backlash from the shifts [default: Table 1's
+    /// 89.7 mm while teeth, module, α and shifts are Table 1's, else zero backlash].
+    #[arg(long, allow_negative_numbers = true)]
+    pub center_distance_mm: Option<f64>,
 }
 
 #[derive(Args, Clone)]

@@ -6,7 +6,7 @@ use hcrg::analysis::point::{analyse_observed, converge_exponent, first_look, Poi
 use hcrg::analysis::steady::{run_observed, Integrator, Record, SampleObserver};
 use hcrg::analysis::sweep::{Direction, SweepParam, SweepSpec};
 use hcrg::analysis::Window;
-use hcrg::gear::{compute_tvms, GearPairGeometry, TvmsReport};
+use hcrg::gear::{compute_tvms, GearPairGeometry, GeometryError, GeometryField, TvmsReport};
 use hcrg::integrate::dopri::Tolerances;
 use hcrg::model::limits::*;
 use hcrg::model::units::{omega_at_rpm, with_load, Load};
@@ -72,29 +72,71 @@ impl WindowArgs {
     }
 }
 
+/// The flag of a geometry input, for messages (the page's labels are in `ui::stiffness`).
+pub fn geometry_flag(field: GeometryField) -> &'static str {
+    use GeometryField::*;
+    match field {
+        Teeth(0) => "--teeth1",
+        Teeth(_) => "--teeth2",
+        Module => "--module-mm",
+        PressureAngle => "--pressure-angle-deg",
+        Addendum => "--addendum",
+        TipClearance => "--tip-clearance",
+        RackTipRadius => "--rack-tip-radius",
+        ProfileShift(0) => "--shift1",
+        ProfileShift(_) => "--shift2",
+        FaceWidth => "--face-width-mm",
+        YoungsModulus => "--youngs-gpa",
+        Poisson => "--poisson",
+        HubBore(0) => "--hub-bore1-mm",
+        HubBore(_) => "--hub-bore2-mm",
+        CenterDistance => "--center-distance-mm",
+        Sampling => "--samples/--order",
+        Pair => "gear pair",
+    }
+}
+
+/// A geometry error as one line naming the flag (the library's check, the page's words).
+pub fn geometry_error(e: &GeometryError) -> UserError {
+    UserError(format!("{}: {}", geometry_flag(e.field()), e.reason()))
+}
+
 impl GeometryArgs {
+    /// The geometry of the flags, checked by the library (`GearPairGeometry::errors`, as the
+    /// page checks its fields); an unset hub bore or centre distance is derived from the
+    /// gear (`GearPairGeometry::derived_hub_bore_radius_m`, `derived_center_distance_m`).
     pub fn geometry(&self) -> Result<GearPairGeometry> {
-        let g = GearPairGeometry {
+        use GeometryField as F;
+        let mut g = GearPairGeometry {
             teeth: [self.teeth1, self.teeth2],
-            module_m: positive("module-mm", self.module_mm)? / 1e3,
-            pressure_angle_deg: positive("pressure-angle-deg", self.pressure_angle_deg)?,
-            addendum_coefficient: positive("addendum", self.addendum)?,
-            tip_clearance_coefficient: non_negative("tip-clearance", self.tip_clearance)?,
-            rack_tip_radius_coefficient: non_negative("rack-tip-radius", self.rack_tip_radius)?,
-            profile_shift: [
-                finite("shift1", self.shift1)?,
-                finite("shift2", self.shift2)?,
-            ],
-            face_width_m: positive("face-width-mm", self.face_width_mm)? / 1e3,
-            hub_bore_radius_m: [positive("hub-bore-mm", self.hub_bore_mm)? / 1e3; 2],
-            youngs_modulus_pa: positive("youngs-gpa", self.youngs_gpa)? * 1e9,
-            poisson_ratio: non_negative("poisson", self.poisson)?,
-            center_distance_m: match non_negative("center-distance-mm", self.center_distance_mm)? {
-                0.0 => None,
-                a => Some(a / 1e3),
-            },
+            module_m: F::Module.to_si(self.module_mm),
+            pressure_angle_deg: self.pressure_angle_deg,
+            addendum_coefficient: self.addendum,
+            tip_clearance_coefficient: self.tip_clearance,
+            rack_tip_radius_coefficient: self.rack_tip_radius,
+            profile_shift: [self.shift1, self.shift2],
+            face_width_m: F::FaceWidth.to_si(self.face_width_mm),
+            hub_bore_radius_m: [0.0; 2],
+            youngs_modulus_pa: F::YoungsModulus.to_si(self.youngs_gpa),
+            poisson_ratio: self.poisson,
+            center_distance_m: None,
         };
-        Ok(g)
+        let derived = g.derived_hub_bore_radius_m();
+        let both = self.hub_bore_mm.map(|b| F::HubBore(0).to_si(b));
+        g.hub_bore_radius_m = [self.hub_bore1_mm, self.hub_bore2_mm].map(|b| {
+            b.map(|b| F::HubBore(0).to_si(b))
+                .or(both)
+                .unwrap_or(derived)
+        });
+        g.center_distance_m = match self.center_distance_mm {
+            None => g.derived_center_distance_m(),
+            Some(0.0) => None,
+            Some(a) => Some(F::CenterDistance.to_si(a)),
+        };
+        match g.errors().first() {
+            Some(e) => Err(geometry_error(e)),
+            None => Ok(g),
+        }
     }
 
     pub fn tvms(&self, samples: usize, order: usize) -> Result<TvmsReport> {
@@ -108,7 +150,7 @@ impl GeometryArgs {
                 "--order: Fourier order must be in {CLI_TVMS_ORDER}, got {order}"
             ));
         }
-        Ok(compute_tvms(&self.geometry()?, samples, order)?)
+        compute_tvms(&self.geometry()?, samples, order).map_err(|e| geometry_error(&e))
     }
 }
 
@@ -187,7 +229,10 @@ impl ModelArgs {
             }
         };
         if self.stiffness == StiffnessArg::Geometry {
-            p = p.with_gear_geometry(&self.geometry.geometry()?)?.0;
+            p = p
+                .with_gear_geometry(&self.geometry.geometry()?)
+                .map_err(|e| geometry_error(&e))?
+                .0;
         }
         Ok(p)
     }

@@ -7,10 +7,11 @@ use web_sys::HtmlInputElement;
 use crate::protocol::{Request, StiffnessResult, StiffnessSource};
 
 use super::super::charts::tvms;
-use super::super::dom::{self, by_id, input, set_attr, set_text, show_banner};
+use super::super::dom::{self, by_id, input, set_attr, set_disabled, set_text, show_banner};
 use super::{listen, with_app, App};
-use crate::ui::stiffness::{readout_text, FIELDS};
-use crate::ui::url_state::{check_geometry_field, geometry_fields, geometry_from_fields};
+use crate::gear::PairGeometry;
+use crate::model::GearPairParams;
+use crate::ui::stiffness::{check_form, error_message, geometry_texts, readout_text, FIELDS};
 
 /// The panel's state.
 #[derive(Default)]
@@ -26,10 +27,37 @@ pub struct StiffUi {
     /// The pending request came from a link (not the form): a refusal is told in the banner
     /// as well, since the panel that shows it may be closed.
     from_link: bool,
+    /// The applied pair's parameters and geometry (for the ISO 6336 K_v curve), computed
+    /// once per applied stiffness.
+    pair: Option<(GearPairParams, PairGeometry)>,
+}
+
+impl StiffUi {
+    /// The pair the applied stiffness describes ([`crate::ui::stiffness::applied_pair`]):
+    /// Table 1's for Table 2, else the applied geometry.
+    pub fn applied_pair(&self) -> Result<(GearPairParams, PairGeometry), String> {
+        match &self.pair {
+            Some(p) => Ok(p.clone()),
+            None => crate::ui::stiffness::applied_pair(&self.applied).map_err(|e| e.to_string()),
+        }
+    }
 }
 
 /// Wire the panel's buttons.
 pub fn wire() {
+    // The labels from their one definition; each input checked as it is typed.
+    for f in FIELDS {
+        if let Ok(Some(l)) = dom::document().query_selector(&format!("label[for=\"{}\"]", f.id)) {
+            l.set_text_content(Some(f.label));
+        }
+        if let Some(i) = input(f.id) {
+            listen(&i, "input", |_| {
+                with_app(|app| {
+                    app.check_geometry_form();
+                })
+            });
+        }
+    }
     if let Some(b) = by_id("geo-apply") {
         listen(&b, "click", |_| with_app(|app| app.apply_geometry_form()));
     }
@@ -62,11 +90,9 @@ fn set_field_message(id: &str, message: &str) {
     }
 }
 
-fn clear_messages() {
-    for (_, id, _) in FIELDS {
-        set_field_message(id, "");
-    }
-    set_text("geo-apply-msg", "");
+/// The inputs' texts in [`FIELDS`] order.
+fn form_texts() -> [String; crate::ui::stiffness::N_FIELDS] {
+    FIELDS.map(|f| input(f.id).map(|i| i.value()).unwrap_or_default())
 }
 
 impl App {
@@ -92,13 +118,34 @@ impl App {
     /// Put a geometry into the inputs and the radio buttons to `source`.
     pub(super) fn sync_geo_inputs(&self, source: &StiffnessSource) {
         if let StiffnessSource::Geometry { geometry } = source {
-            for ((_, value), (_, id, _)) in geometry_fields(geometry).iter().zip(FIELDS) {
-                if let Some(i) = input(id) {
-                    i.set_value(&crate::ui::controls::fmt_value(*value));
+            for (text, f) in geometry_texts(geometry).iter().zip(FIELDS) {
+                if let Some(i) = input(f.id) {
+                    i.set_value(text);
                 }
             }
         }
+        self.check_geometry_form();
         self.sync_radio();
+    }
+
+    /// Check every input as typed ([`check_form`]): each message beside its input (cleared
+    /// once right), the pair's beside Apply, the derived values as placeholders, and Apply
+    /// enabled only while nothing is wrong. Returns the geometry when right.
+    pub(super) fn check_geometry_form(&self) -> Option<crate::gear::GearPairGeometry> {
+        let check = check_form(&form_texts());
+        for ((f, m), p) in FIELDS.iter().zip(&check.messages).zip(&check.placeholders) {
+            set_field_message(f.id, m);
+            if f.optional {
+                set_attr(f.id, "placeholder", p);
+            }
+        }
+        if !check.pair_message.is_empty() {
+            set_text("geo-apply-msg", &check.pair_message);
+        } else if self.st.pending.is_none() {
+            set_text("geo-apply-msg", "");
+        }
+        set_disabled("geo-apply", !check.ok());
+        check.geometry
     }
 
     fn sync_radio(&self) {
@@ -120,27 +167,18 @@ impl App {
 
     /// Read the geometry inputs; a bad one gets its message and nothing is sent.
     pub(super) fn apply_geometry_form(&mut self) {
-        clear_messages();
-        let mut values = [0.0; 10];
-        let mut ok = true;
-        for (slot, (key, id, _)) in values.iter_mut().zip(FIELDS) {
-            let text = input(id).map(|i| i.value()).unwrap_or_default();
-            match check_geometry_field(key, &text) {
-                Ok(v) => *slot = v,
-                Err(m) => {
-                    set_field_message(id, &m);
-                    ok = false;
-                }
-            }
-        }
-        if !ok {
+        let Some(geometry) = self.check_geometry_form() else {
             self.sync_radio();
-            set_text("geo-apply-msg", "not applied; the previous stiffness stays");
+            if dom::by_id("geo-apply-msg")
+                .and_then(|e| e.text_content())
+                .unwrap_or_default()
+                .is_empty()
+            {
+                set_text("geo-apply-msg", "not applied; the previous stiffness stays");
+            }
             return;
-        }
-        self.set_stiffness(StiffnessSource::Geometry {
-            geometry: geometry_from_fields(&values),
-        });
+        };
+        self.set_stiffness(StiffnessSource::Geometry { geometry });
     }
 
     /// Send a stiffness choice to the live worker; the sweep workers get it once accepted.
@@ -171,9 +209,11 @@ impl App {
         match self.st.pending.take() {
             Some((id, source)) if id == result.id => {
                 let changed = source != self.st.applied;
+                self.st.pair = crate::ui::stiffness::applied_pair(&source).ok();
                 self.st.applied = source;
                 self.st.applied_id = Some(id);
-                clear_messages();
+                set_text("geo-apply-msg", "");
+                self.check_geometry_form();
                 let _ = dom::by_id("tvms-readout").map(|e| e.remove_attribute("aria-busy"));
                 self.st.last = Some(result);
                 self.show_stiffness();
@@ -206,9 +246,18 @@ impl App {
         if !matches!(self.st.pending, Some((p, _)) if p == id) {
             return false;
         }
-        self.st.pending = None;
+        let refused = self.st.pending.take().map(|(_, s)| s);
         let _ = dom::by_id("tvms-readout").map(|e| e.remove_attribute("aria-busy"));
         set_text("geo-apply-msg", "");
+        // The message in the panel's words: the library's error of the refused geometry
+        // again (the worker's text names the library's fields).
+        let local = match &refused {
+            Some(StiffnessSource::Geometry { geometry }) => {
+                geometry.errors().first().map(error_message)
+            }
+            _ => None,
+        };
+        let message = local.as_deref().unwrap_or(message);
         let target = field.and_then(crate::ui::input_id).unwrap_or("geo-apply");
         if target == "geo-apply" {
             set_text(

@@ -23,7 +23,6 @@ use web_sys::{HtmlCanvasElement, MouseEvent};
 use crate::analysis::events::Event;
 use crate::analysis::sweep::{Direction, SweepParam, SweepSpec};
 use crate::gear::iso6336::DEFAULT_GRADE;
-use crate::gear::GearPairGeometry;
 use crate::model::units::PhysicalScales;
 use crate::presets::{presets, Preset, PresetKind};
 use crate::protocol::{Column, Request, Response};
@@ -708,18 +707,18 @@ impl App {
             return;
         };
         let axis = KvAxis::from_key(&value_of("sweep-kv-x")).unwrap_or_default();
-        let scales = PhysicalScales::of(&self.params);
+        // The pair the stiffness panel applied (Table 1's for Table 2): the same geometry
+        // and parameters the sweep workers solve with.
+        let applied = self.st.applied_pair();
+        let params = applied.as_ref().map(|(p, _)| p.clone()).unwrap_or_default();
+        let scales = PhysicalScales::of(&params);
         let cols: Vec<&Column> = run.columns().collect();
         let model = kv::model_series(&cols, axis, &scales);
         let grade = self.sw.kv_grade.unwrap_or(DEFAULT_GRADE);
-        // The pair's geometry: Table 1 (the paper's gears, as `self.params`).
-        let iso = GearPairGeometry::table1()
-            .validate()
-            .map_err(|e| e.to_string())
-            .and_then(|pair| {
-                kv::iso_series(&self.params, &pair, view.x, kv::ISO_POINTS, grade, axis)
-                    .map_err(|e| e.to_string())
-            });
+        let iso = applied.and_then(|(params, pair)| {
+            kv::iso_series(&params, &pair, view.x, kv::ISO_POINTS, grade, axis)
+                .map_err(|e| e.to_string())
+        });
         let iso = match iso {
             Ok(v) => v,
             Err(e) => {
