@@ -412,7 +412,7 @@ fn bad_input_is_one_line_and_exit_2() {
             ],
             "--from",
         ),
-        (&["tvms", "--teeth1", "6"], "z1"),
+        (&["tvms", "--teeth1", "6"], "--teeth1"),
         (&["tvms", "--module-mm", "nan"], "--module-mm"),
     ];
     for (args, flag) in cases {

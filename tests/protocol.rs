@@ -580,7 +580,7 @@ fn input_id_maps_every_kind_of_field() {
     assert_eq!(geo(GeometryField::ProfileShift(1)), Some("geo-x2"));
     assert_eq!(geo(GeometryField::RackTipRadius), Some("geo-rho"));
     assert_eq!(geo(GeometryField::Pair), Some("geo-apply"));
-    assert_eq!(geo(GeometryField::YoungsModulus), Some("geo-apply"));
+    assert_eq!(geo(GeometryField::YoungsModulus), Some("geo-e"));
     let flag = |f: &str| input_id(&ErrorField::MapFlag(f.into()));
     assert_eq!(flag("--x-from"), Some("map-x-from"));
     assert_eq!(flag("--shard"), None);

@@ -303,11 +303,21 @@ pub fn check_form(texts: &[String; N_FIELDS]) -> FormCheck {
         crate::gear::geometry::input_errors(&g)
     };
     let mut pair_message = String::new();
+    // An empty optional input stands for a value derived from the others: an error about it
+    // follows from theirs, so it is shown only when nothing else is marked.
+    let derived = |i: usize| FIELDS[i].optional && texts[i].trim().is_empty();
+    let mut about_derived = Vec::new();
     for e in &errors {
         match FIELDS.iter().position(|f| f.field == e.field()) {
+            Some(i) if derived(i) => about_derived.push((i, e)),
             Some(i) if messages[i].is_empty() => messages[i] = error_message(e),
             Some(_) => {}
             None => pair_message = error_message(e),
+        }
+    }
+    if messages.iter().all(String::is_empty) && pair_message.is_empty() {
+        for (i, e) in about_derived {
+            messages[i] = format!("{} (derived, empty): {}", FIELDS[i].name(), e.reason());
         }
     }
     let placeholders = FIELDS.map(|f| match f.field {
