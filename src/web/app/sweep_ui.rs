@@ -715,6 +715,7 @@ impl App {
         let cols: Vec<&Column> = run.columns().collect();
         let model = kv::model_series(&cols, axis, &scales);
         let grade = self.sw.kv_grade.unwrap_or(DEFAULT_GRADE);
+        let iso_teeth = format!("{}/{}", params.teeth[0], params.teeth[1]);
         let iso = applied.and_then(|(params, pair)| {
             kv::iso_series(&params, &pair, view.x, kv::ISO_POINTS, grade, axis)
                 .map_err(|e| e.to_string())
@@ -736,6 +737,12 @@ impl App {
                     ("data-model-points", n.to_string()),
                     ("data-iso-points", iso.len().to_string()),
                     ("data-grade", grade.to_string()),
+                    // The pair of the ISO curve (the applied stiffness's) and its peak K_v.
+                    ("data-iso-teeth", iso_teeth.clone()),
+                    (
+                        "data-iso-kv-max",
+                        iso.iter().map(|p| p.1).fold(0.0, f64::max).to_string(),
+                    ),
                 ] {
                     let _ = c.set_attribute(k, &v);
                 }
