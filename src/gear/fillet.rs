@@ -95,7 +95,7 @@ impl SainsotFoundation {
             coefficients: sainsot_polynomials(h_f, theta_f),
             h_f,
             theta_f,
-            s_f_m: 2.0 * rf * t_raw.sin(),
+            s_f_m: 2.0 * rf * libm::sin(t_raw),
             root_radius_m: rf,
             base_radius_m: gear.base_radius_m,
             warnings,
@@ -104,14 +104,14 @@ impl SainsotFoundation {
 
     /// `u_f = r_b / cos β − r_f`, m.
     pub fn u_f(&self, beta: f64) -> f64 {
-        self.base_radius_m / beta.cos() - self.root_radius_m
+        self.base_radius_m / libm::cos(beta) - self.root_radius_m
     }
 
     /// Eq. 15: compliance for load angle β, Young's modulus `e`, face width `width`, m/N.
     pub fn compliance(&self, beta: f64, e: f64, width: f64) -> f64 {
         let [l, m, p, q] = self.coefficients;
         let ratio = self.u_f(beta) / self.s_f_m;
-        let (s, c) = beta.sin_cos();
+        let (s, c) = (libm::sin(beta), libm::cos(beta));
         let t = s / c;
         c * c / (e * width) * (l * ratio * ratio + m * ratio + p * (1.0 + q * t * t))
     }

@@ -43,7 +43,7 @@ pub fn fit_fourier(values: &[f64], order: usize) -> Option<FourierFit> {
             for (i, v) in values.iter().enumerate() {
                 // Reduce j·i mod N so the angle stays small and exact.
                 let ph = ((j * i) % n) as f64 * step;
-                let (s, c) = ph.sin_cos();
+                let (s, c) = (libm::sin(ph), libm::cos(ph));
                 a += v * c;
                 b += v * s;
             }

@@ -14,7 +14,7 @@ use std::fmt;
 
 /// Involute function `inv α = tan α − α`.
 pub fn involute(alpha_rad: f64) -> f64 {
-    alpha_rad.tan() - alpha_rad
+    libm::tan(alpha_rad) - alpha_rad
 }
 
 /// Inverse of the involute function on `[0, π/2)` (Newton from Cheng's start value).
@@ -23,9 +23,9 @@ pub fn inverse_involute(inv: f64) -> f64 {
         return 0.0;
     }
     // Start from the series inversion α ≈ (3 inv)^(1/3), good to a few % below 60°.
-    let mut a = (3.0 * inv).cbrt().min(1.5);
+    let mut a = libm::cbrt(3.0 * inv).min(1.5);
     for _ in 0..50 {
-        let t = a.tan();
+        let t = libm::tan(a);
         let f = t - a - inv;
         let df = t * t; // d(inv)/dα = tan²α
         let step = f / df.max(1e-300);
@@ -523,7 +523,7 @@ impl GearGeometry {
     /// `θ(r) = θ_b − inv(arccos(r_b / r))`, rad.
     pub fn involute_half_angle(&self, radius_m: f64) -> f64 {
         let c = (self.base_radius_m / radius_m).min(1.0);
-        self.base_half_angle_rad - involute(c.acos())
+        self.base_half_angle_rad - involute(libm::acos(c))
     }
 }
 
@@ -762,7 +762,7 @@ impl PairGeometry {
         let bore = g.hub_bore_radius_m;
 
         let alpha = alpha_deg.to_radians();
-        let (sa, ca, ta) = (alpha.sin(), alpha.cos(), alpha.tan());
+        let (sa, ca, ta) = (libm::sin(alpha), libm::cos(alpha), libm::tan(alpha));
         let h_rack = ha + cs; // rack tooth height above its reference line, in modules
 
         // Rack tip fillet: centre at distance ρ from the flank and from the tip line.
@@ -838,7 +838,7 @@ impl PairGeometry {
                 },
             };
             let tip_half = gear.involute_half_angle(ra);
-            gear.tip_thickness_m = 2.0 * ra * tip_half.sin();
+            gear.tip_thickness_m = 2.0 * ra * libm::sin(tip_half);
             if tip_half <= 0.0 {
                 return Err(GeometryError::PointedTip {
                     gear: i,
@@ -857,7 +857,7 @@ impl PairGeometry {
         let a_ref = m * z_sum / 2.0;
         let inv_w = involute(alpha) + 2.0 * (x[0] + x[1]) * ta / z_sum;
         let alpha_w0 = inverse_involute(inv_w);
-        let a0 = a_ref * ca / alpha_w0.cos();
+        let a0 = a_ref * ca / libm::cos(alpha_w0);
         let a = match g.center_distance_m {
             None => a0,
             Some(v) => {
@@ -873,7 +873,7 @@ impl PairGeometry {
         let rb1 = gears[0].base_radius_m;
         let rb2 = gears[1].base_radius_m;
         let cos_w = ((rb1 + rb2) / a).min(1.0);
-        let alpha_w = cos_w.acos();
+        let alpha_w = libm::acos(cos_w);
         for gear in gears.iter_mut() {
             gear.working_pitch_radius_m = gear.base_radius_m / cos_w;
         }
@@ -889,7 +889,7 @@ impl PairGeometry {
                 });
             }
         }
-        let line = a * alpha_w.sin();
+        let line = a * libm::sin(alpha_w);
         let ra1 = gears[0].tip_radius_m;
         let ra2 = gears[1].tip_radius_m;
         let s_end = (ra1 * ra1 - rb1 * rb1).sqrt();
@@ -916,7 +916,7 @@ impl PairGeometry {
         if contact_ratio.is_nan() || contact_ratio < 1.0 {
             return Err(GeometryError::ContactRatioBelowOne { contact_ratio });
         }
-        let s_pitch = rb1 * alpha_w.tan();
+        let s_pitch = rb1 * libm::tan(alpha_w);
         Ok(Self {
             gears,
             module_m: m,

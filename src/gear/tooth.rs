@@ -77,7 +77,7 @@ pub fn trochoid_point(gear: &GearGeometry, psi: f64) -> ProfilePoint {
     let a = gear.rack_fillet.center_x_m;
     let b = gear.rack_fillet.center_y_m;
     let rho = gear.rack_fillet.radius_m;
-    let (sp, cp) = psi.sin_cos();
+    let (sp, cp) = (libm::sin(psi), libm::cos(psi));
     let cot = cp / sp;
     let phi = (a - b * cot) / r;
     let dphi = b / (r * sp * sp);
@@ -85,7 +85,7 @@ pub fn trochoid_point(gear: &GearGeometry, psi: f64) -> ProfilePoint {
     let py = r + b + rho * sp;
     let dpx = -b / (sp * sp) - rho * sp;
     let dpy = rho * cp;
-    let (sf, cf) = phi.sin_cos();
+    let (sf, cf) = (libm::sin(phi), libm::cos(phi));
     let x = px * cf + py * sf;
     let y = -px * sf + py * cf;
     let dy = -dpx * sf - px * cf * dphi + dpy * cf - py * sf * dphi;
@@ -100,13 +100,13 @@ pub fn trochoid_point(gear: &GearGeometry, psi: f64) -> ProfilePoint {
 /// `dy/dR = cos θ + sin θ tan α_R` (using `dθ/dR = −tan α_R / R`).
 pub fn involute_point(gear: &GearGeometry, radius_m: f64) -> ProfilePoint {
     let c = (gear.base_radius_m / radius_m).min(1.0);
-    let alpha_r = c.acos();
+    let alpha_r = libm::acos(c);
     let theta = gear.involute_half_angle(radius_m);
-    let (st, ct) = theta.sin_cos();
+    let (st, ct) = (libm::sin(theta), libm::cos(theta));
     ProfilePoint {
         x_m: radius_m * st,
         y_m: radius_m * ct,
-        dy_dp: ct + st * alpha_r.tan(),
+        dy_dp: ct + st * libm::tan(alpha_r),
     }
 }
 
@@ -116,7 +116,7 @@ pub fn involute_point(gear: &GearGeometry, radius_m: f64) -> ProfilePoint {
 /// `y = r_b / cos β`.
 pub fn load_angle(gear: &GearGeometry, radius_m: f64) -> f64 {
     let c = (gear.base_radius_m / radius_m).min(1.0);
-    c.acos() - gear.involute_half_angle(radius_m)
+    libm::acos(c) - gear.involute_half_angle(radius_m)
 }
 
 /// Compliances of one tooth for a unit normal load at one contact point, m/N.
@@ -236,7 +236,7 @@ impl ToothModel {
     /// m/N, for Young's modulus `e`, shear modulus `g` and face width `width`.
     pub fn compliance(&self, radius_m: f64, e: f64, g: f64, width: f64) -> ToothCompliance {
         let beta = load_angle(&self.gear, radius_m);
-        let (s, c) = beta.sin_cos();
+        let (s, c) = (libm::sin(beta), libm::cos(beta));
         let p = involute_point(&self.gear, radius_m);
         let [m0, m1, m2, ma] = self.moments_to(radius_m);
         // Eq. 11 with M(ỹ) = D − c ỹ, D = c ỹ_β − x_β s.

@@ -320,13 +320,18 @@ pub fn check_form(texts: &[String; N_FIELDS]) -> FormCheck {
             messages[i] = format!("{} (derived, empty): {}", FIELDS[i].name(), e.reason());
         }
     }
+    // Short enough for the input (the exact value is in the hash and CSV header once applied).
+    let short = |v: f64| {
+        let s = format!("{v:.2}");
+        s.trim_end_matches('0').trim_end_matches('.').to_string()
+    };
     let placeholders = FIELDS.map(|f| match f.field {
-        GeometryField::HubBore(i) => fmt_value(f.field.from_si(g.hub_bore_radius_m[i.min(1)])),
+        GeometryField::HubBore(i) => short(f.field.from_si(g.hub_bore_radius_m[i.min(1)])),
         GeometryField::CenterDistance => match g.center_distance_m {
-            Some(a) => fmt_value(f.field.from_si(a)),
+            Some(a) => short(f.field.from_si(a)),
             None => zero_backlash_mm(&g)
-                .map(fmt_value)
-                .unwrap_or_else(|| "zero backlash".into()),
+                .map(short)
+                .unwrap_or_else(|| "auto".into()),
         },
         _ => String::new(),
     });

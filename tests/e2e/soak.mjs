@@ -137,8 +137,8 @@ const ACTIONS = {
       if (!(await page.isChecked('#stiff-geometry'))) return 'stiffness geometry: the form was refused';
     }
     if (r < 0.5) {
+      // Checked as typed: the message shows and Apply stays disabled.
       await page.fill('#geo-z1', '6');
-      await page.click('#geo-apply');
       await messageShown('#geo-z1-msg', 30000);
       await page.fill('#geo-z1', '29');
       return 'stiffness z1 = 6 refused';
@@ -149,6 +149,8 @@ const ACTIONS = {
     await page.fill('#geo-z1', String(z1));
     await page.fill('#geo-z2', String(z2));
     await page.fill('#geo-x1', String(x1));
+    // A pair the form already refuses (e.g. undercut) keeps Apply disabled: nothing to send.
+    if (await page.isDisabled('#geo-apply')) return `stiffness geometry z ${z1}/${z2} x1 ${x1} refused as typed`;
     await page.click('#geo-apply');
     await page.waitForFunction(() => (document.querySelector('#geo-apply-msg')?.textContent || '').trim() !== '' || document.querySelector('#tvms-readout').dataset.source === 'geometry', null, { timeout: 30000 });
     await page.waitForFunction(() => !document.querySelector('#tvms-readout').hasAttribute('aria-busy'), null, { timeout: 30000 });

@@ -3,11 +3,16 @@
 // disabled, cleared when fixed), a small gear with the derived hub bore, the ISO 6336 K_v
 // curve of the applied pair (design-check screenshots into docs/), the URL hash, and back to
 // Table 2. Prints "e2e: N passed, M failed".
-// Usage: node stiffness.mjs [dist-dir]
+// Usage: node stiffness.mjs [dist-dir] [hcrg-cli]
+import fs from 'node:fs';
 import path from 'node:path';
+import { execFileSync } from 'node:child_process';
 import { waitUpdate, setSlider, waitOmega, inkFraction, tally, openPage, testPaths } from './lib.mjs';
 
 const { dist, shots, here } = testPaths();
+// Optional CLI for the bit-for-bit check (argv[3], else target/{release,debug}/hcrg if built).
+const cli = [process.argv[3], path.join(here, '..', '..', 'target', 'release', 'hcrg'), path.join(here, '..', '..', 'target', 'debug', 'hcrg')]
+  .find((p) => p && fs.existsSync(p));
 const docs = path.join(here, '..', '..', 'docs');
 
 const { check, finish } = tally();
@@ -90,7 +95,7 @@ try {
     await page.fill(`#${id}`, v);
   }
   const ph = await page.getAttribute('#geo-bore1', 'placeholder');
-  check('small gear: derived bore as placeholder (17.5 / 1.542 mm)', Math.abs(Number(ph) - 17.5 / 1.542) < 1e-3 && (await page.inputValue('#geo-bore1')) === '', ph);
+  check('small gear: derived bore as placeholder (17.5 / 1.542 = 11.35 mm)', ph === '11.35' && (await page.inputValue('#geo-bore1')) === '', ph);
   check('small gear: no message, Apply enabled', !(await applyOff()) && (await page.evaluate(() => [...document.querySelectorAll('.geo-field .msg')].every((m) => m.textContent.trim() === ''))));
   await page.click('#geo-apply');
   await page.waitForFunction(() => { const e = Number(document.querySelector('#tvms-readout')?.dataset.contactRatio); return e > 1.5 && e < 1.8 && !document.querySelector('#tvms-readout').hasAttribute('aria-busy'); }, null, { timeout: 30000 });
@@ -99,6 +104,11 @@ try {
   check('small gear applied: no Sainsot h_f warning', !/h_f/.test(small), small);
   const k0 = Number(await page.getAttribute('#tvms-readout', 'data-k0'));
   check('small gear: k0 ≈ 3.88e8 N/m (as the native test)', Math.abs(k0 / 3.8804e8 - 1) < 1e-3, String(k0));
+  if (cli) {
+    // The CLI's `--stiffness geometry` flags give the same pair: k0 bit for bit.
+    const v = JSON.parse(execFileSync(cli, ['tvms', '--json', '--teeth1', '20', '--teeth2', '40', '--module-mm', '2', '--addendum', '1', '--shift1', '0', '--face-width-mm', '20'], { encoding: 'utf8' }));
+    check('small gear: page k0 = `hcrg tvms` k0 bit for bit', v.k0 === k0, `${v.k0} vs ${k0}`);
+  }
   await page.locator('#stiffness-panel').screenshot({ path: path.join(shots, '22-stiffness-small-gear.png') });
   await page.locator('#stiffness-panel').screenshot({ path: path.join(docs, 'design-check-geometry.png') });
   const smallHash = await page.evaluate(() => location.hash);
@@ -135,9 +145,10 @@ try {
   await sweepOmega();
   const isoT1 = [await kvAttr('iso-teeth'), Number(await kvAttr('iso-kv-max'))];
   check('ISO curve changes with the applied pair (Table 1: 29/31)', isoT1[0] === '29/31' && isoT1[1] !== isoSmall[1], `${JSON.stringify(isoT1)} vs ${JSON.stringify(isoSmall)}`);
+  // A fresh load with the first hash (a hash-only navigation would be a hashchange), then a
+  // reload: the geometry comes back.
+  await page.goto('about:blank');
   await page.goto(server.url + hash);
-
-  // Reload with the hash: the geometry comes back.
   await page.reload();
   await waitUpdate(page, 0);
   await waitSource('geometry');
