@@ -1,7 +1,7 @@
 //! Gear geometry -> time-varying mesh stiffness (TVMS) -> Fourier series.
 //!
 //! The paper's Sect. 2.2: the TVMS of the Table 1 pair by the improved potential-energy
-//! method (Ma et al., Ref. [39]; root circle below the base circle, real trochoidal
+//! method (Ma et al., Ref. \[39\]; root circle below the base circle, real trochoidal
 //! transition curve), with Hertzian and Sainsot fillet-foundation terms (Eqs. 11-18),
 //! fitted by an eighth-order Fourier series (Eq. 19, Table 2).
 //!

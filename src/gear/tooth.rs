@@ -1,6 +1,6 @@
 //! One tooth as a non-uniform cantilever on the root circle: bending, shear and axial
 //! compressive compliances by the improved potential-energy method (Eqs. 11-13; Ma et
-//! al., the paper's Ref. [39]).
+//! al., the paper's Ref. \[39\]).
 //!
 //! The beam is clamped at the root circle (which may lie below the base circle) and its
 //! profile is the real one cut by the rack: the trochoid traced by the rack's tip fillet

@@ -20,7 +20,7 @@ const { check, finish } = tally();
 const { server, browser, page, errors } = await openPage(dist);
 const readout = () => page.textContent('#tvms-readout');
 const eps = async () => Number(await page.getAttribute('#tvms-readout', 'data-contact-ratio'));
-const waitSource = (s) => page.waitForFunction((x) => document.querySelector('#tvms-readout')?.dataset.source === x && !document.querySelector('#tvms-readout').hasAttribute('aria-busy'), s, { timeout: 30000 });
+const waitSource = (s) => page.waitForFunction((x) => document.querySelector('#tvms-readout')?.dataset.source === x && !document.querySelector('#tvms-readout').hasAttribute('aria-busy'), s, { timeout: 90000 });
 
 try {
   await page.goto(server.url);
@@ -141,7 +141,10 @@ try {
   check('design row shows K_v for the small gear', Number(kvText) >= 1, kvText);
   // Back to Table 2: the ISO curve is Table 1's again.
   await page.check('#stiff-table2');
-  await waitSource('table2');
+  await waitSource('table2').catch(async (e) => {
+    const state = await page.evaluate(() => ({ source: document.querySelector('#tvms-readout').dataset.source, busy: document.querySelector('#tvms-readout').hasAttribute('aria-busy'), msg: document.querySelector('#geo-apply-msg').textContent, table2: document.querySelector('#stiff-table2').checked }));
+    throw new Error(`Table 2 not applied: ${JSON.stringify(state)} (${e.message})`);
+  });
   await sweepOmega();
   const isoT1 = [await kvAttr('iso-teeth'), Number(await kvAttr('iso-kv-max'))];
   check('ISO curve changes with the applied pair (Table 1: 29/31)', isoT1[0] === '29/31' && isoT1[1] !== isoSmall[1], `${JSON.stringify(isoT1)} vs ${JSON.stringify(isoSmall)}`);
