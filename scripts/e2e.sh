@@ -19,7 +19,7 @@ fi
 status=0
 node tests/e2e/e2e.mjs dist || status=1
 node tests/e2e/sweep.mjs dist target/release/hcrg || status=1
-node tests/e2e/stiffness.mjs dist || status=1
+node tests/e2e/stiffness.mjs dist target/release/hcrg || status=1
 node tests/e2e/deploy.mjs dist || status=1
 node tests/e2e/offline.mjs dist || status=1
 node tests/e2e/hostile.mjs dist || status=1
