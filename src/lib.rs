@@ -43,7 +43,6 @@
 
 pub mod analysis;
 pub mod export;
-#[allow(missing_docs)]
 pub mod gear;
 pub mod integrate;
 pub mod map_csv;

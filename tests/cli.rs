@@ -329,9 +329,9 @@ fn bad_input_is_one_line_and_exit_2() {
         let err = fails(&args);
         assert!(err.contains(args[1]), "{args:?}: {err}");
     }
-    // A tooth count is named by its symbol.
+    // A tooth count is named by its flag.
     let err = fails(&["tvms", "--teeth1", "6"]);
-    assert!(err.contains("z1"), "{err}");
+    assert!(err.contains("--teeth1"), "{err}");
     // bifurcation --param P --from A --to B --points N --csv /tmp/x.csv
     for ([param, from, to, points], flag) in [
         (["omega", "1", "2", "0"], "--points"),

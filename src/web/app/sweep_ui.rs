@@ -25,7 +25,6 @@ use web_sys::{HtmlCanvasElement, MouseEvent};
 use crate::analysis::events::Event;
 use crate::analysis::sweep::{Direction, SweepParam, SweepSpec};
 use crate::gear::iso6336::DEFAULT_GRADE;
-use crate::gear::GearPairGeometry;
 use crate::model::units::PhysicalScales;
 use crate::presets::{presets, Preset, PresetKind};
 use crate::protocol::{Column, Request, Response};
@@ -762,18 +761,19 @@ impl App {
             return Err("the dynamic factor chart needs a sweep of Ω".into());
         }
         let axis = self.state.kv_axis;
-        let scales = PhysicalScales::of(&self.params);
+        // The pair the stiffness panel applied (Table 1's for Table 2): the same geometry
+        // and parameters the sweep workers solve with.
+        let applied = self.st.applied_pair();
+        let params = applied.as_ref().map(|(p, _)| p.clone()).unwrap_or_default();
+        let scales = PhysicalScales::of(&params);
         let cols: Vec<&Column> = run.columns().collect();
         let model = kv::model_series(&cols, axis, &scales);
         let grade = self.state.iso_grade;
-        // The pair's geometry: Table 1 (the paper's gears, as `self.params`).
-        let iso = GearPairGeometry::table1()
-            .validate()
-            .map_err(|e| e.to_string())
-            .and_then(|pair| {
-                kv::iso_series(&self.params, &pair, view.x, kv::ISO_POINTS, grade, axis)
-                    .map_err(|e| e.to_string())
-            });
+        let iso_teeth = format!("{}/{}", params.teeth[0], params.teeth[1]);
+        let iso = applied.and_then(|(params, pair)| {
+            kv::iso_series(&params, &pair, view.x, kv::ISO_POINTS, grade, axis)
+                .map_err(|e| e.to_string())
+        });
         let iso = match iso {
             Ok(v) => v,
             Err(e) => {
@@ -790,6 +790,12 @@ impl App {
             ("data-model-points", n.to_string()),
             ("data-iso-points", iso.len().to_string()),
             ("data-grade", grade.to_string()),
+            // The pair of the ISO curve (the applied stiffness's) and its peak K_v.
+            ("data-iso-teeth", iso_teeth.clone()),
+            (
+                "data-iso-kv-max",
+                iso.iter().map(|p| p.1).fold(0.0, f64::max).to_string(),
+            ),
         ] {
             let _ = c.set_attribute(k, &v);
         }
@@ -970,14 +976,13 @@ impl App {
         if format == Format::Csv {
             let text = if chart == Chart::Kv {
                 let run = self.sw.panel.run().ok_or("no sweep to export yet")?;
-                let pair = GearPairGeometry::table1()
-                    .validate()
-                    .map_err(|e| e.to_string())?;
+                // The same pair as the chart's ISO curve: the one the stiffness panel applied.
+                let (params, pair) = self.st.applied_pair()?;
                 let grade = self.state.iso_grade;
                 kv_csv(
                     run,
                     self.state.kv_axis,
-                    &self.params,
+                    &params,
                     &pair,
                     grade,
                     stiffness,
