@@ -13,11 +13,11 @@ use crate::model::{Controls, GearPairParams};
 /// First line of every map file.
 pub const MAGIC: &str = "# hcrg map";
 /// Column header.
-pub const HEADER: &str = "x,y,motion,period,lle,impact,u_min,u_max";
+pub const HEADER: &str = "x,y,motion,period,lle,impact,u_min,u_max,dynamic_factor";
 /// Prefix of the line that says which shard a file holds.
 const SHARD_PREFIX: &str = "# shard: ";
 /// Columns per data line.
-const COLUMNS: usize = 8;
+const COLUMNS: usize = 9;
 
 /// Everything that decides a map's pixels.
 #[derive(Debug, Clone, PartialEq)]
@@ -63,14 +63,15 @@ pub fn settings_lines(s: &MapSettings) -> String {
 pub fn pixel_line(p: &Pixel) -> String {
     let period = p.motion.period().map(|n| n.to_string()).unwrap_or_default();
     format!(
-        "{},{},{},{period},{},{},{},{}\n",
+        "{},{},{},{period},{},{},{},{},{}\n",
         p.x,
         p.y,
         p.motion.label(),
         p.lle,
         p.impact.label(),
         p.u_min,
-        p.u_max
+        p.u_max,
+        p.dynamic_factor
     )
 }
 

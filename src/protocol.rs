@@ -311,6 +311,8 @@ pub struct MapPixel {
     pub u_min: f64,
     /// Range of u over the sampled window.
     pub u_max: f64,
+    /// Dynamic factor K_v (None on the wire for NaN).
+    pub dynamic_factor: Option<f64>,
 }
 
 impl MapPixel {
@@ -324,6 +326,7 @@ impl MapPixel {
             impact: p.impact,
             u_min: p.u_min,
             u_max: p.u_max,
+            dynamic_factor: Some(p.dynamic_factor).filter(|v| !v.is_nan()),
         }
     }
 
@@ -337,6 +340,7 @@ impl MapPixel {
             impact: self.impact,
             u_min: self.u_min,
             u_max: self.u_max,
+            dynamic_factor: self.dynamic_factor.unwrap_or(f64::NAN),
         }
     }
 }

@@ -7,10 +7,11 @@ use crate::model::{Controls, GearPairParams, GearSystem, State};
 
 use super::classify::Motion;
 use super::continuation::{self, Carry, Family};
+use super::engineering::MeshForcePeaks;
 use super::impact::ImpactRegime;
 use super::lyapunov::{initial_tangent, renormalise, ExponentSum};
 use super::point::analyse_run;
-use super::steady::{run, sane, Record, SteadyRun};
+use super::steady::{run_observed, sane, Integrator, Record, SampleObserver, SteadyRun};
 use super::sweep::{family, grid, Direction, SweepParam};
 use super::Window;
 
@@ -198,6 +199,9 @@ pub struct Pixel {
     pub u_min: f64,
     /// Range of u over the sampled window.
     pub u_max: f64,
+    /// Dynamic factor K_v = max F_d / F_m: over the orbit's periods for a periodic pixel,
+    /// over the sampled window otherwise, 0 when diverged (the sweep's `dynamic_factor`).
+    pub dynamic_factor: f64,
 }
 
 /// The controls at pixel (x, y) of a map.
@@ -269,27 +273,37 @@ pub fn solve_row_group(
                 Err(f) => pending.push((r, f)),
             }
         }
+        // The sampled window's mesh-force peaks (K_v of a value that is not a confirmed
+        // orbit), observed in the same pass as `continuation::solve_value` observes them.
+        let mut peaks: Vec<MeshForcePeaks> = pending
+            .iter()
+            .map(|(r, _)| MeshForcePeaks::of_system(&systems[*r]))
+            .collect();
         let runs: Vec<SteadyRun> = if pending.len() == 1 {
             let r = pending[0].0;
             let record = Record {
                 series: false,
                 lyapunov: true,
             };
-            vec![run(
+            let one = run_observed(
                 &systems[r],
                 carries[r].state,
                 transient,
                 sampled,
                 record,
-            )]
+                Integrator::Rk4,
+                &mut peaks[0],
+            );
+            vec![one.map_err(|e| e.to_string())?]
         } else if pending.is_empty() {
             Vec::new()
         } else {
             let sys: Vec<&GearSystem> = pending.iter().map(|(r, _)| &systems[*r]).collect();
             let starts: Vec<State> = pending.iter().map(|(r, _)| carries[*r].state).collect();
-            steady_runs(&sys, &starts, transient, sampled, true).map_err(|e| format!("{e:?}"))?
+            steady_runs_observed(&sys, &starts, transient, sampled, true, &mut peaks)
+                .map_err(|e| e.to_string())?
         };
-        for ((r, fallback), run0) in pending.into_iter().zip(runs) {
+        for (((r, fallback), run0), peaks) in pending.into_iter().zip(runs).zip(&peaks) {
             let a = analyse_run(&systems[r], run0, window, true);
             solved[r] = Some(continuation::solve_integrated(
                 &systems[r],
@@ -298,7 +312,7 @@ pub fn solve_row_group(
                 window,
                 a,
                 fallback,
-                None,
+                Some(peaks),
             ));
         }
         for (r, bp) in solved.into_iter().enumerate() {
@@ -311,6 +325,7 @@ pub fn solve_row_group(
                 impact: ImpactRegime::from_range(bp.u_range[0], systems[r].constants.backlash),
                 u_min: bp.u_range[0],
                 u_max: bp.u_range[1],
+                dynamic_factor: bp.point.dynamic_factor,
             });
             carries[r] = bp.exit;
         }
@@ -381,8 +396,8 @@ pub fn solve(
 /// bit (its section, u range, LLE sums, divergence). A diverged lane is frozen at the period
 /// it diverged in, as the scalar run stops there.
 ///
-/// This is the first window of [`analyse`](super::point::analyse); the map uses it once `analysis::point` takes a
-/// first run from outside (then L rows' pixel j integrate together).
+/// This is the first window of [`analyse`](super::point::analyse) (then
+/// [`analyse_run`](super::point::analyse_run)), for the rows of [`solve_row_group`].
 pub fn steady_runs(
     systems: &[&GearSystem],
     starts: &[State],
@@ -390,13 +405,32 @@ pub fn steady_runs(
     sampled: usize,
     lyapunov: bool,
 ) -> Result<Vec<SteadyRun>, LaneError> {
+    let mut none = vec![(); systems.len()];
+    steady_runs_observed(systems, starts, transient, sampled, lyapunov, &mut none)
+}
+
+/// [`steady_runs`] with `observers[l]` seeing every step of lane `l`'s sampled window, as
+/// [`run_observed`] shows it to its observer: the same states in the same order (the
+/// window's start, then the state after each step, up to and including the period a lane
+/// diverged in), so e.g. a [`MeshForcePeaks`] ends bit-equal to the scalar run's.
+pub fn steady_runs_observed<O: SampleObserver>(
+    systems: &[&GearSystem],
+    starts: &[State],
+    transient: usize,
+    sampled: usize,
+    lyapunov: bool,
+    observers: &mut [O],
+) -> Result<Vec<SteadyRun>, LaneError> {
     let set = LaneSet::new(systems)?;
-    if starts.len() != systems.len() {
-        return Err(LaneError::Length {
-            expected: systems.len(),
-            got: starts.len(),
-        });
+    for len in [starts.len(), observers.len()] {
+        if len != systems.len() {
+            return Err(LaneError::Length {
+                expected: systems.len(),
+                got: len,
+            });
+        }
     }
+    let n = set.steps_per_period();
     let mut out: Vec<SteadyRun> = systems
         .iter()
         .zip(starts)
@@ -434,12 +468,21 @@ pub fn steady_runs(
         }
     }
     let mut ranges = vec![[f64::INFINITY, f64::NEG_INFINITY]; x.len()];
-    for _ in 0..sampled {
-        if lyapunov {
-            set.period_with_tangent(&mut x, &mut w, Some(&mut ranges))?;
-        } else {
-            set.period(&mut x, Some(&mut ranges))?;
+    if sampled > 0 {
+        for (l, o) in observers.iter_mut().enumerate() {
+            if !done[l] {
+                o.sample(0, &x[l]);
+            }
         }
+    }
+    for _ in 0..sampled {
+        let mut observe = |l: usize, k: usize, s: &State| {
+            if !done[l] {
+                observers[l].sample((k + 1) % n, s);
+            }
+        };
+        let tangents = if lyapunov { Some(&mut w[..]) } else { None };
+        set.period_observed(&mut x, tangents, Some(&mut ranges), &mut observe)?;
         for l in 0..x.len() {
             if done[l] {
                 continue;

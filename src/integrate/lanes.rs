@@ -297,7 +297,7 @@ impl LaneSet {
         if let Some(r) = &u_range {
             self.check(r.len())?;
         }
-        self.dispatch(states, None, u_range);
+        self.dispatch(states, None, u_range, None);
         Ok(())
     }
 
@@ -315,7 +315,29 @@ impl LaneSet {
         if let Some(r) = &u_range {
             self.check(r.len())?;
         }
-        self.dispatch(states, Some(tangents), u_range);
+        self.dispatch(states, Some(tangents), u_range, None);
+        Ok(())
+    }
+
+    /// [`LaneSet::period`] (without `tangents`) or [`LaneSet::period_with_tangent`], with
+    /// `observe(lane, k, x)` called with lane `lane`'s state `x` after each step `k` ∈ 0..N,
+    /// each lane's steps in order: the states `rk4::period` hands its closure, bit for bit
+    /// (e.g. for the mesh-force peaks of `analysis::engineering`).
+    pub fn period_observed(
+        &self,
+        states: &mut [State],
+        tangents: Option<&mut [State]>,
+        u_range: Option<&mut [[f64; 2]]>,
+        observe: &mut dyn FnMut(usize, usize, &State),
+    ) -> Result<(), LaneError> {
+        self.check(states.len())?;
+        if let Some(t) = &tangents {
+            self.check(t.len())?;
+        }
+        if let Some(r) = &u_range {
+            self.check(r.len())?;
+        }
+        self.dispatch(states, tangents, u_range, Some(observe));
         Ok(())
     }
 
@@ -324,22 +346,30 @@ impl LaneSet {
         states: &mut [State],
         tangents: Option<&mut [State]>,
         u_range: Option<&mut [[f64; 2]]>,
+        observe: Option<Observer<'_>>,
     ) {
         match self.backend {
             #[cfg(target_arch = "x86_64")]
-            Backend::Sse2 => run_groups::<x86::F64x2>(self, states, tangents, u_range),
+            Backend::Sse2 => run_groups::<x86::F64x2>(self, states, tangents, u_range, observe),
             #[cfg(target_arch = "x86_64")]
             // SAFETY: `with_backend` checked that the CPU has AVX.
-            Backend::Avx => unsafe { x86::run_avx(self, states, tangents, u_range) },
+            Backend::Avx => unsafe { x86::run_avx(self, states, tangents, u_range, observe) },
             #[cfg(target_arch = "x86_64")]
             // SAFETY: `with_backend` checked that the CPU has AVX-512F.
-            Backend::Avx512 => unsafe { x86::run_avx512(self, states, tangents, u_range) },
+            Backend::Avx512 => unsafe {
+                x86::run_avx512(self, states, tangents, u_range, observe)
+            },
             #[cfg(all(target_arch = "wasm32", target_feature = "simd128"))]
-            Backend::Simd128 => run_groups::<wasm::F64x2>(self, states, tangents, u_range),
-            _ => run_groups::<f64>(self, states, tangents, u_range),
+            Backend::Simd128 => {
+                run_groups::<wasm::F64x2>(self, states, tangents, u_range, observe)
+            }
+            _ => run_groups::<f64>(self, states, tangents, u_range, observe),
         }
     }
 }
+
+/// `observe(lane, step, state after the step)`.
+type Observer<'a> = &'a mut dyn FnMut(usize, usize, &State);
 
 /// `a + s b`, lane-wise, as [`axpy`](super::axpy).
 #[inline(always)]
@@ -364,6 +394,7 @@ fn run_groups<V: Lane>(
     states: &mut [State],
     mut tangents: Option<&mut [State]>,
     mut u_range: Option<&mut [[f64; 2]]>,
+    mut observe: Option<Observer<'_>>,
 ) {
     let w = V::WIDTH;
     let n = set.steps_per_period;
@@ -447,6 +478,16 @@ fn run_groups<V: Lane>(
                     ranges[l][1] = ranges[l][1].max(u[l]);
                 }
             }
+            if let Some(f) = observe.as_deref_mut() {
+                let mut lanes_x = [[0.0; 8]; STATE_DIM];
+                for (d, v) in x.iter().enumerate() {
+                    v.store(&mut lanes_x[d]);
+                }
+                for l in 0..used {
+                    let state: State = std::array::from_fn(|d| lanes_x[d][l]);
+                    f(lanes.start + l, k, &state);
+                }
+            }
         }
         let mut out = [0.0; 8];
         let mut store = |v: &[V; STATE_DIM], dst: &mut [State]| {
@@ -464,6 +505,96 @@ fn run_groups<V: Lane>(
         if let Some(r) = u_range.as_deref_mut() {
             r[lanes.clone()].copy_from_slice(&ranges[..used]);
         }
+    }
+}
+
+/// Lane-steps per second of the lanes against the scalar RK4 step on one thread, for
+/// benchmarks that cannot use criterion (the page's wasm build: `hcrg-bench-lanes`).
+/// `benches/lanes.rs` measures the same points natively.
+pub mod timing {
+    use super::{Backend, LaneError, LaneSet};
+    use crate::integrate::rk4;
+    use crate::model::{Controls, GearPairParams, GearSystem, State, REST};
+
+    /// Parameter points per measurement: a multiple of every backend's width.
+    pub const POINTS: usize = 16;
+    /// Steps per mesh period of every point.
+    pub const STEPS: usize = 256;
+
+    /// The benchmark's points: Ω = 0.8, 0.85, ... at the paper's other controls, each 50
+    /// periods on from rest.
+    pub fn points() -> (Vec<GearSystem>, Vec<State>) {
+        let params = GearPairParams::paper();
+        let systems: Vec<GearSystem> = (0..POINTS)
+            .map(|i| {
+                let c = Controls {
+                    omega: 0.8 + 0.05 * i as f64,
+                    ..Controls::default()
+                };
+                GearSystem::from_controls(&params, &c, STEPS).expect("the paper's controls")
+            })
+            .collect();
+        let states = systems
+            .iter()
+            .map(|s| {
+                let mut x = REST;
+                for _ in 0..50 {
+                    rk4::period(s, &mut x, |_, _| {});
+                }
+                x
+            })
+            .collect();
+        (systems, states)
+    }
+
+    /// Who integrates: the scalar RK4 step point by point, or lanes on a backend.
+    #[derive(Debug, Clone, Copy, PartialEq, Eq)]
+    pub enum Path {
+        /// `rk4::period` / `rk4::period_with_tangent`, one point after the other.
+        ScalarRk4,
+        /// [`LaneSet`] on this backend.
+        Lanes(Backend),
+    }
+
+    /// Lane-steps (one RK4 step of one point) per second over `periods` mesh periods of
+    /// [`points`], state only or with the tangent vector, timed by `now_ms` (a clock in ms).
+    pub fn lane_steps_per_second(
+        path: Path,
+        tangent: bool,
+        periods: usize,
+        now_ms: &dyn Fn() -> f64,
+    ) -> Result<f64, LaneError> {
+        let (systems, mut x) = points();
+        let mut w = vec![[0.4; 6]; POINTS];
+        let set = match path {
+            Path::Lanes(b) => Some(LaneSet::with_backend(
+                &systems.iter().collect::<Vec<_>>(),
+                b,
+            )?),
+            Path::ScalarRk4 => None,
+        };
+        let t0 = now_ms();
+        for _ in 0..periods {
+            match (&set, tangent) {
+                (Some(set), false) => set.period(&mut x, None)?,
+                (Some(set), true) => set.period_with_tangent(&mut x, &mut w, None)?,
+                (None, false) => {
+                    for (s, x) in systems.iter().zip(x.iter_mut()) {
+                        rk4::period(s, x, |_, _| {});
+                    }
+                }
+                (None, true) => {
+                    for ((s, x), w) in systems.iter().zip(x.iter_mut()).zip(w.iter_mut()) {
+                        rk4::period_with_tangent(s, x, w, |_, _| {});
+                    }
+                }
+            }
+            // keep the tangent finite (the benches halve it too)
+            w.iter_mut().flatten().for_each(|v| *v *= 0.5);
+        }
+        let ms = now_ms() - t0;
+        std::hint::black_box(&x);
+        Ok((periods * POINTS * STEPS) as f64 / (ms / 1000.0))
     }
 }
 
@@ -594,8 +725,9 @@ mod x86 {
         states: &mut [State],
         tangents: Option<&mut [State]>,
         u_range: Option<&mut [[f64; 2]]>,
+        observe: Option<super::Observer<'_>>,
     ) {
-        super::run_groups::<F64x4>(set, states, tangents, u_range)
+        super::run_groups::<F64x4>(set, states, tangents, u_range, observe)
     }
 
     /// The lane loop compiled with AVX-512F.
@@ -605,8 +737,9 @@ mod x86 {
         states: &mut [State],
         tangents: Option<&mut [State]>,
         u_range: Option<&mut [[f64; 2]]>,
+        observe: Option<super::Observer<'_>>,
     ) {
-        super::run_groups::<F64x8>(set, states, tangents, u_range)
+        super::run_groups::<F64x8>(set, states, tangents, u_range, observe)
     }
 }
 

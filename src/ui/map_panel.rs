@@ -1,7 +1,8 @@
 //! The regime-map panel as a state machine: [`MapPanel::update`] takes a [`Msg`] (Run, Cancel,
 //! a worker's rows, a click, a dragged box) and returns the [`Effect`]s the page carries out.
-//! Rows are dealt to the worker pool one per request ([`MapPanel::deal`]); every pixel comes
-//! from `analysis::map::solve_rows` on a worker, so the map equals `hcrg map`'s.
+//! Rows are dealt to the worker pool in groups ([`row_groups`], [`MapPanel::deal`]), so a
+//! worker solves a group's rows together on SIMD lanes; every pixel comes from
+//! `analysis::map::solve_rows` on a worker, so the map equals `hcrg map`'s.
 //!
 //! Progressive refinement: a map of at least [`COARSE_MIN_PIXELS`] pixels first solves every
 //! [`COARSE_STRIDE`]-th row and column as its own coarse map (drawn as blocks), then the full
@@ -9,7 +10,7 @@
 
 use std::collections::{BTreeSet, VecDeque};
 
-use crate::analysis::map::{controls_at, Axis, MapSpec, Pixel};
+use crate::analysis::map::{controls_at, Axis, MapSpec, Pixel, LANE_ROWS};
 use crate::analysis::sweep::{Direction, SweepParam};
 use crate::analysis::Window;
 use crate::map_csv::{self, MapSettings};
@@ -70,11 +71,18 @@ pub enum Colour {
     Lle,
     /// Impact regime: no impact, single-sided, double-sided.
     Impact,
+    /// The dynamic factor K_v, a sequential map over the shown pixels' range.
+    DynamicFactor,
 }
 
 impl Colour {
     /// All colourings, in the select's order.
-    pub const ALL: [Colour; 3] = [Colour::Motion, Colour::Lle, Colour::Impact];
+    pub const ALL: [Colour; 4] = [
+        Colour::Motion,
+        Colour::Lle,
+        Colour::Impact,
+        Colour::DynamicFactor,
+    ];
 
     /// The select's value and the URL's.
     pub fn name(self) -> &'static str {
@@ -82,6 +90,7 @@ impl Colour {
             Colour::Motion => "motion",
             Colour::Lle => "lle",
             Colour::Impact => "impact",
+            Colour::DynamicFactor => "kv",
         }
     }
 
@@ -145,13 +154,36 @@ impl MotionClass {
     }
 }
 
-/// A piece of work: one row of the coarse map or of the full map.
+/// A piece of work: rows `from..to` of the coarse map or of the full map.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum Job {
-    /// Row of the coarse map.
-    Coarse(usize),
-    /// Row of the full map.
-    Fine(usize),
+    /// Rows of the coarse map.
+    Coarse(usize, usize),
+    /// Rows of the full map.
+    Fine(usize, usize),
+}
+
+/// The requests of a map of `rows` rows: groups of [`LANE_ROWS`] consecutive rows (a worker
+/// integrates a group's rows side by side on SIMD lanes, `analysis::map::solve_row_group`),
+/// halved, then pairs (the SIMD width of wasm `simd128`) near the end, so the workers run out
+/// of work together.
+pub fn row_groups(rows: usize) -> Vec<(usize, usize)> {
+    let mut out = Vec::new();
+    let mut start = 0;
+    while start < rows {
+        let left = rows - start;
+        let size = if left >= 4 * LANE_ROWS {
+            LANE_ROWS
+        } else if left >= 2 * LANE_ROWS {
+            LANE_ROWS / 2
+        } else {
+            2
+        };
+        let end = (start + size).min(rows);
+        out.push((start, end));
+        start = end;
+    }
+    out
 }
 
 /// One map being solved or solved: its settings, the coarse and full rows in.
@@ -200,9 +232,9 @@ impl MapRun {
         let coarse = coarse_spec(&spec);
         let mut plan: Vec<Job> = Vec::new();
         if let Some(c) = &coarse {
-            plan.extend((0..c.y.count).map(Job::Coarse));
+            plan.extend(row_groups(c.y.count).into_iter().map(|(a, b)| Job::Coarse(a, b)));
         }
-        plan.extend((0..spec.y.count).map(Job::Fine));
+        plan.extend(row_groups(spec.y.count).into_iter().map(|(a, b)| Job::Fine(a, b)));
         Self {
             spec,
             base,
@@ -238,8 +270,8 @@ impl MapRun {
         self.out.remove(&index);
         for (r, px) in rows {
             let slot = match job {
-                Job::Coarse(want) if want == r => self.coarse_rows.get_mut(r),
-                Job::Fine(want) if want == r => self.rows.get_mut(r),
+                Job::Coarse(a, b) if (a..b).contains(&r) => self.coarse_rows.get_mut(r),
+                Job::Fine(a, b) if (a..b).contains(&r) => self.rows.get_mut(r),
                 _ => None,
             };
             if let Some(s) = slot {
@@ -283,6 +315,16 @@ impl MapRun {
             .as_ref()?
             .get(col / COARSE_STRIDE)?;
         Some((*c, true))
+    }
+
+    /// The colour scales of the pixels shown (own or coarse).
+    pub fn scales(&self) -> Scales {
+        let (nx, ny) = (self.spec.x.count, self.spec.y.count);
+        let shown: Vec<Pixel> = (0..ny)
+            .flat_map(|row| (0..nx).filter_map(move |col| self.shown(col, row)))
+            .map(|(p, _)| p)
+            .collect();
+        Scales::of(shown.iter())
     }
 
     /// The rows of the full map once complete.
@@ -595,9 +637,9 @@ impl MapPanel {
                 break;
             };
             let id = (self.generation << GEN_SHIFT) | index as u64;
-            let (spec, row) = match job {
-                Job::Coarse(r) => (run.coarse.unwrap_or(run.spec), r),
-                Job::Fine(r) => (run.spec, r),
+            let (spec, (a, b)) = match job {
+                Job::Coarse(a, b) => (run.coarse.unwrap_or(run.spec), (a, b)),
+                Job::Fine(a, b) => (run.spec, (a, b)),
             };
             out.push(Send {
                 worker,
@@ -608,7 +650,7 @@ impl MapPanel {
                     grid: MapGrid::of(&spec),
                     base: run.base,
                     window: run.window,
-                    rows: vec![row],
+                    rows: (a..b).collect(),
                 },
             });
         }
@@ -753,7 +795,7 @@ impl MapPanel {
             format!("{:.4}", p.lle)
         };
         Some(format!(
-            "{} = {}, {} = {}: {}, LLE {lle}, {}, u in [{:.3}, {:.3}]{}",
+            "{} = {}, {} = {}: {}, LLE {lle}, {}, u in [{:.3}, {:.3}], K_v {:.4}{}",
             plain(run.spec.x.param.symbol()),
             fmt_value(p.x),
             plain(run.spec.y.param.symbol()),
@@ -762,6 +804,7 @@ impl MapPanel {
             p.impact.label(),
             p.u_min,
             p.u_max,
+            p.dynamic_factor,
             if coarse { " (coarse)" } else { "" }
         ))
     }
@@ -981,12 +1024,96 @@ pub fn lle_span<'a>(pixels: impl IntoIterator<Item = &'a Pixel>) -> f64 {
         .fold(1e-3, f64::max)
 }
 
-/// A pixel's colour under `colour` (`span`: the LLE scale).
-pub fn pixel_rgb(p: &Pixel, colour: Colour, span: f64) -> [u8; 3] {
+/// The sequential K_v colour map (viridis), low to high, interpolated linearly.
+pub const KV_STOPS: [[u8; 3]; 5] = [
+    [68, 1, 84],
+    [59, 82, 139],
+    [33, 145, 140],
+    [94, 201, 98],
+    [253, 231, 37],
+];
+/// A pixel without a dynamic factor (diverged: no settled window).
+pub const KV_NONE: [u8; 3] = LLE_NONE;
+
+/// Whether a pixel has a dynamic factor to colour (K_v is 0 for a diverged pixel).
+fn has_kv(p: &Pixel) -> bool {
+    p.dynamic_factor.is_finite() && p.dynamic_factor > 0.0
+}
+
+/// The K_v scale of some pixels: [smallest, largest] K_v (a range of at least 1e-6; [1, 1 + 1e-6]
+/// with none).
+pub fn kv_scale<'a>(pixels: impl IntoIterator<Item = &'a Pixel>) -> [f64; 2] {
+    let [lo, hi] = pixels
+        .into_iter()
+        .filter(|p| has_kv(p))
+        .fold([f64::INFINITY, f64::NEG_INFINITY], |[lo, hi], p| {
+            [lo.min(p.dynamic_factor), hi.max(p.dynamic_factor)]
+        });
+    if lo.is_finite() {
+        [lo, hi.max(lo + 1e-6)]
+    } else {
+        [1.0, 1.0 + 1e-6]
+    }
+}
+
+/// The sequential colour of K_v `kv` on the scale `[lo, hi]` (clamped; grey without K_v).
+pub fn kv_rgb(kv: f64, [lo, hi]: [f64; 2]) -> [u8; 3] {
+    if !(kv.is_finite() && kv > 0.0) {
+        return KV_NONE;
+    }
+    let t = ((kv - lo) / (hi - lo)).clamp(0.0, 1.0) * (KV_STOPS.len() - 1) as f64;
+    let i = (t.floor() as usize).min(KV_STOPS.len() - 2);
+    let f = t - i as f64;
+    let (a, b) = (KV_STOPS[i], KV_STOPS[i + 1]);
+    std::array::from_fn(|c| (a[c] as f64 + (b[c] as f64 - a[c] as f64) * f).round() as u8)
+}
+
+/// The K_v legend for the scale `[lo, hi]`: each stop of [`KV_STOPS`] with its value, then
+/// the no-K_v grey.
+pub fn kv_legend([lo, hi]: [f64; 2]) -> Vec<(String, [u8; 3])> {
+    let n = KV_STOPS.len() - 1;
+    let mut out: Vec<(String, [u8; 3])> = (0..=n)
+        .map(|i| {
+            let v = lo + (hi - lo) * i as f64 / n as f64;
+            (format!("K_v = {v:.3}"), KV_STOPS[i])
+        })
+        .collect();
+    out.push(("no K_v (diverged)".into(), KV_NONE));
+    out
+}
+
+/// The colour scales of the pixels shown: ±span of λ and the K_v range.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Scales {
+    /// [`lle_span`].
+    pub lle: f64,
+    /// [`kv_scale`].
+    pub kv: [f64; 2],
+}
+
+impl Scales {
+    /// The scales of `pixels`.
+    pub fn of<'a>(pixels: impl IntoIterator<Item = &'a Pixel> + Clone) -> Self {
+        Self {
+            lle: lle_span(pixels.clone()),
+            kv: kv_scale(pixels),
+        }
+    }
+}
+
+/// A pixel's colour under `colour` on the scales `scales`.
+pub fn pixel_rgb(p: &Pixel, colour: Colour, scales: &Scales) -> [u8; 3] {
     match colour {
         Colour::Motion => motion_rgb(MotionClass::of(p.motion)),
-        Colour::Lle => lle_rgb(p.lle, span),
+        Colour::Lle => lle_rgb(p.lle, scales.lle),
         Colour::Impact => impact_rgb(p.impact),
+        Colour::DynamicFactor => {
+            if has_kv(p) {
+                kv_rgb(p.dynamic_factor, scales.kv)
+            } else {
+                KV_NONE
+            }
+        }
     }
 }
 
@@ -1012,6 +1139,23 @@ pub fn legend(colour: Colour) -> Vec<(&'static str, [u8; 3])> {
             ("λ > 0 (chaotic)", LLE_POSITIVE),
             ("no λ (diverged)", LLE_NONE),
         ],
+        Colour::DynamicFactor => vec![
+            ("lowest K_v", KV_STOPS[0]),
+            ("highest K_v", KV_STOPS[KV_STOPS.len() - 1]),
+            ("no K_v (diverged)", KV_NONE),
+        ],
+    }
+}
+
+/// The legend of `colour` for the map `run` as shown: [`legend`], with the K_v stops
+/// labelled by their values ([`kv_legend`]) on the shown pixels' scale.
+pub fn legend_of(colour: Colour, run: Option<&MapRun>) -> Vec<(String, [u8; 3])> {
+    match (colour, run) {
+        (Colour::DynamicFactor, Some(run)) => kv_legend(run.scales().kv),
+        _ => legend(colour)
+            .into_iter()
+            .map(|(l, c)| (l.to_string(), c))
+            .collect(),
     }
 }
 
@@ -1026,14 +1170,14 @@ pub fn rgba(run: &MapRun, colour: Colour) -> (Vec<u8>, usize) {
             shown.push(run.shown(col, row).map(|(p, _)| p));
         }
     }
-    let span = lle_span(shown.iter().flatten());
+    let scales = Scales::of(shown.iter().flatten());
     let mut out = Vec::with_capacity(nx * ny * 4);
     let mut drawn = 0;
     for p in &shown {
         let c = match p {
             Some(p) => {
                 drawn += 1;
-                pixel_rgb(p, colour, span)
+                pixel_rgb(p, colour, &scales)
             }
             None => [255, 255, 255],
         };

@@ -725,6 +725,7 @@ impl App {
         if extras != self.sw.extras() {
             self.start_from_link(extras);
         }
+        self.map_from_hashchange(&hash);
         self.written_hash.clear();
         self.write_hash();
     }

@@ -22,7 +22,9 @@ use crate::model::GearPairParams;
 use crate::protocol::{Request, Response, StiffnessResult, StiffnessSource};
 use crate::ui::controls::fmt_value;
 use crate::ui::map_link::{self, MapLink};
-use crate::ui::map_panel::{legend, presets, Colour, Effect, Form, MapPanel, Msg, Status, FIELDS};
+use crate::ui::map_panel::{
+    legend_of, presets, Colour, Effect, Form, MapPanel, MapRun, Msg, Phase, Status, FIELDS,
+};
 use crate::ui::sweep_panel::default_range;
 
 use super::super::charts::map::{self as chart, Geom};
@@ -62,6 +64,26 @@ impl MapUi {
     }
 }
 
+/// `{"backend": "Simd128", "scalar_rk4_state": steps/s, "Simd128_state": ..., ...}` over
+/// 200 periods of `lanes::timing::points` for the scalar RK4 step and each available backend.
+fn bench_lanes() -> String {
+    use crate::integrate::lanes::timing::{lane_steps_per_second, Path};
+    use crate::integrate::lanes::Backend;
+    const PERIODS: usize = 200;
+    let mut paths = vec![("scalar_rk4".to_string(), Path::ScalarRk4)];
+    for b in Backend::ALL.into_iter().filter(|b| b.available()) {
+        paths.push((format!("{b:?}"), Path::Lanes(b)));
+    }
+    let mut fields = vec![format!("\"backend\":\"{:?}\"", Backend::best())];
+    for (name, path) in paths {
+        for (kind, tangent) in [("state", false), ("tangent", true)] {
+            let rate = lane_steps_per_second(path, tangent, PERIODS, &dom::now_ms).unwrap_or(f64::NAN);
+            fields.push(format!("\"{name}_{kind}\":{}", if rate.is_finite() { rate } else { -1.0 }));
+        }
+    }
+    format!("{{{}}}", fields.join(","))
+}
+
 fn read_form() -> Form {
     Form {
         x: value_of("map-x"),
@@ -90,12 +112,12 @@ fn offset(e: &web_sys::Event) -> Option<(f64, f64)> {
         .map(|m| (m.offset_x() as f64, m.offset_y() as f64))
 }
 
-fn render_legend(colour: Colour) {
+fn render_legend(colour: Colour, run: Option<&MapRun>) {
     let Some(box_) = by_id("map-legend") else {
         return;
     };
     box_.set_inner_html("");
-    for (label, c) in legend(colour) {
+    for (label, c) in legend_of(colour, run) {
         let item = el("span", "item", None);
         let sw = el("span", "sw", None);
         let _ = sw.set_attribute(
@@ -103,7 +125,7 @@ fn render_legend(colour: Colour) {
             &format!("background: rgb({}, {}, {})", c[0], c[1], c[2]),
         );
         let _ = item.append_child(&sw);
-        let _ = item.append_child(&el("span", "label", Some(label)));
+        let _ = item.append_child(&el("span", "label", Some(&label)));
         let _ = box_.append_child(&item);
     }
     if colour == Colour::Lle {
@@ -113,10 +135,22 @@ fn render_legend(colour: Colour) {
             Some("diverging scale centred on λ = 0, ± the largest |λ| shown"),
         ));
     }
+    if colour == Colour::DynamicFactor {
+        let _ = box_.append_child(&el(
+            "span",
+            "hint",
+            Some("dynamic factor K_v = max F_d / F_m, sequential from the smallest to the largest shown"),
+        ));
+    }
 }
 
 /// Wire the panel's events (once, at start).
 pub fn build() {
+    // Benchmark hook (tests/e2e/bench.mjs): lane-steps per second of the scalar RK4 step and
+    // of the lanes in this wasm module, as JSON in #map-status[data-bench-lanes].
+    listen(&dom::document(), "hcrg-bench-lanes", |_| {
+        set_attr("map-status", "data-bench-lanes", &bench_lanes());
+    });
     if let Some(b) = by_id("map-run") {
         listen(&b, "click", |_| with_app(|app| app.run_map_from_form()));
     }
@@ -203,7 +237,7 @@ pub fn build() {
             })
         });
     }
-    render_legend(Colour::default());
+    render_legend(Colour::default(), None);
 }
 
 impl App {
@@ -216,11 +250,30 @@ impl App {
         if let Some(l) = link {
             self.mp.panel.set_colour(l.colour);
             set_value("map-colour", l.colour.name());
-            render_legend(l.colour);
+            render_legend(l.colour, None);
             fill_form(&l.spec);
             self.map_start(l.spec, l.window);
         } else {
             self.draw_map();
+        }
+    }
+
+    /// A hash edited by hand or reached by history (`hashchange`): a map in it that is not
+    /// the map shown (its axes, window or fixed controls differ) is started as a fresh load
+    /// starts it ([`Self::start_map_from_link`]); only a different colouring redraws.
+    pub(super) fn map_from_hashchange(&mut self, hash: &str) {
+        let (Some(link), _) = map_link::parse(hash, &self.state.controls) else {
+            return;
+        };
+        let same = self.mp.panel.run().is_some_and(|r| {
+            (r.spec, r.window, r.base) == (link.spec, link.window, self.state.controls)
+        }) && self.mp.panel.phase() != Phase::Cancelled;
+        if !same {
+            self.start_map_from_link(hash);
+        } else if link.colour != self.mp.panel.colour() {
+            set_value("map-colour", link.colour.name());
+            render_legend(link.colour, None);
+            self.map(Msg::Colour(link.colour));
         }
     }
 
@@ -409,7 +462,7 @@ impl App {
             return;
         };
         let colour = self.mp.panel.colour();
-        render_legend(colour);
+        render_legend(colour, self.mp.panel.run());
         match chart::draw(&canvas, self.mp.panel.run(), colour) {
             Ok((g, drawn)) => {
                 for (k, v) in [
