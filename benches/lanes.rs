@@ -8,35 +8,11 @@ use criterion::{criterion_group, criterion_main, Criterion, Throughput};
 
 use hcrg::integrate::lanes::{Backend, LaneSet};
 use hcrg::integrate::rk4;
-use hcrg::model::{Controls, GearPairParams, GearSystem, State, REST};
+use hcrg::model::{Controls, GearPairParams, GearSystem, REST};
 
-/// Parameter points per measurement: a multiple of every backend's width.
-const POINTS: usize = 16;
-const STEPS: usize = 256;
-
-fn points() -> (Vec<GearSystem>, Vec<State>) {
-    let params = GearPairParams::paper();
-    let systems: Vec<GearSystem> = (0..POINTS)
-        .map(|i| {
-            let c = Controls {
-                omega: 0.8 + 0.05 * i as f64,
-                ..Controls::default()
-            };
-            GearSystem::from_controls(&params, &c, STEPS).unwrap()
-        })
-        .collect();
-    let states = systems
-        .iter()
-        .map(|s| {
-            let mut x = REST;
-            for _ in 0..50 {
-                rk4::period(s, &mut x, |_, _| {});
-            }
-            x
-        })
-        .collect();
-    (systems, states)
-}
+// The points of the page's wasm timing (`lanes::timing`, `hcrg-bench-lanes`), so the native
+// and wasm figures are over the same work.
+use hcrg::integrate::lanes::timing::{points, POINTS, STEPS};
 
 fn lanes(c: &mut Criterion) {
     let (systems, start) = points();

@@ -217,3 +217,54 @@ fn lane_sets_refuse_what_cannot_share_lanes() {
         );
     }
 }
+
+#[test]
+fn observed_lanes_see_the_scalar_steps_states_bit_for_bit() {
+    for backend in backends() {
+        let (systems, starts) = systems(5, 5, 32);
+        let refs: Vec<&GearSystem> = systems.iter().collect();
+        let set = LaneSet::with_backend(&refs, backend).unwrap();
+        for tangent in [false, true] {
+            let (mut lanes, mut w) = (starts.clone(), vec![[0.5; 6]; 5]);
+            let (mut scalar, mut sw) = (starts.clone(), w.clone());
+            for p in 0..4 {
+                let mut seen: Vec<Vec<(usize, [u64; 6])>> = vec![Vec::new(); 5];
+                let mut observe = |l: usize, k: usize, s: &State| seen[l].push((k, bits(s)));
+                let t = if tangent { Some(&mut w[..]) } else { None };
+                set.period_observed(&mut lanes, t, None, &mut observe).unwrap();
+                for (l, sys) in systems.iter().enumerate() {
+                    let mut want = Vec::new();
+                    if tangent {
+                        rk4::period_with_tangent(sys, &mut scalar[l], &mut sw[l], |k, s| {
+                            want.push((k, bits(s)))
+                        });
+                    } else {
+                        rk4::period(sys, &mut scalar[l], |k, s| want.push((k, bits(s))));
+                    }
+                    assert_eq!(want.len(), 32);
+                    assert_eq!(seen[l], want, "{backend:?}, tangent {tangent}, lane {l}, period {p}");
+                    assert_eq!(bits(&lanes[l]), bits(&scalar[l]));
+                }
+            }
+        }
+    }
+}
+
+#[test]
+fn the_timing_harness_counts_lane_steps_of_every_path() {
+    use hcrg::integrate::lanes::timing::{lane_steps_per_second, Path, POINTS, STEPS};
+    // a clock that advances 1 ms per reading: the rate is lane-steps per 1 ms
+    let t = std::cell::Cell::new(0.0);
+    let clock = || {
+        t.set(t.get() + 1.0);
+        t.get()
+    };
+    for path in [Path::ScalarRk4, Path::Lanes(Backend::Scalar), Path::Lanes(Backend::best())] {
+        for tangent in [false, true] {
+            let rate = lane_steps_per_second(path, tangent, 3, &clock).unwrap();
+            assert_eq!(rate, (3 * POINTS * STEPS) as f64 * 1000.0, "{path:?}");
+        }
+    }
+    assert!(lane_steps_per_second(Path::Lanes(Backend::Simd128), false, 1, &clock).is_err()
+        || Backend::Simd128.available());
+}

@@ -50,8 +50,8 @@ fn solve(s: &MapSettings, shard: Shard) -> Vec<Vec<Pixel>> {
     map::solve(&s.params, &s.base, &s.spec, &s.window, shard, |_| {}).unwrap()
 }
 
-fn bits(p: &Pixel) -> [u64; 5] {
-    [p.x, p.y, p.lle, p.u_min, p.u_max].map(f64::to_bits)
+fn bits(p: &Pixel) -> [u64; 6] {
+    [p.x, p.y, p.lle, p.u_min, p.u_max, p.dynamic_factor].map(f64::to_bits)
 }
 
 #[test]
@@ -79,6 +79,17 @@ fn each_pixel_is_the_branch_true_continuation_along_its_row_and_matches_the_swee
             assert_eq!(p.lle.to_bits(), bp.point.lle.to_bits());
             assert_eq!(p.u_min.to_bits(), bp.u_range[0].to_bits());
             assert_eq!(p.u_max.to_bits(), bp.u_range[1].to_bits());
+            // K_v: the sweep's per-value solve observes it (scalar), the map on its lanes
+            assert_eq!(
+                p.dynamic_factor.to_bits(),
+                bp.point.dynamic_factor.to_bits(),
+                "K_v of row {r} pixel {j}"
+            );
+            assert!(
+                p.dynamic_factor >= 1.0 || p.motion == hcrg::analysis::classify::Motion::Diverged,
+                "K_v = max F_d / F_m is at least 1 unless diverged: {}",
+                p.dynamic_factor
+            );
             assert_eq!(
                 p.impact,
                 ImpactRegime::from_range(bp.u_range[0], sys.constants.backlash)
@@ -98,8 +109,11 @@ fn each_pixel_is_the_branch_true_continuation_along_its_row_and_matches_the_swee
             assert_eq!(p.x.to_bits(), q.value.to_bits());
             assert_eq!(p.motion, q.motion);
             assert_eq!(p.lle.to_bits(), q.lle.to_bits());
+            assert_eq!(p.dynamic_factor.to_bits(), q.dynamic_factor.to_bits());
         }
     }
+    // integrated pixels (not a confirmed orbit) have K_v too, so the lane path observed it
+    assert!(rows.iter().flatten().all(|p| p.dynamic_factor.is_finite()));
     // the map is not trivially uniform: the backlash changes the contact regime
     assert!(rows.iter().flatten().any(|p| p.impact != rows[0][0].impact));
 }
@@ -335,6 +349,73 @@ fn steady_runs_on_lanes_equal_the_scalar_steady_runs_bit_for_bit() {
                 assert_eq!(a.lle().to_bits(), s.lle().to_bits());
             }
             assert!(lanes[3].diverged || transient + sampled == 0);
+        }
+    }
+}
+
+#[test]
+fn mesh_force_peaks_observed_on_lanes_equal_the_scalar_run_s() {
+    use hcrg::analysis::engineering::MeshForcePeaks;
+    use hcrg::analysis::steady::{run_observed, Integrator, Record};
+    let params = GearPairParams::paper();
+    // periodic, impacting, chaotic-range and diverging points
+    let controls: Vec<Controls> = [(0.7, 0.5), (1.0, 4.0), (1.55, 0.0), (2.4, 2.0), (3.1, 8.0)]
+        .iter()
+        .map(|&(omega, b)| Controls {
+            omega,
+            b,
+            ..Controls::default()
+        })
+        .collect();
+    let systems: Vec<GearSystem> = controls
+        .iter()
+        .map(|c| GearSystem::from_controls(&params, c, 64).unwrap())
+        .collect();
+    let refs: Vec<&GearSystem> = systems.iter().collect();
+    let mut starts = vec![REST; 5];
+    starts[1] = [0.3, -0.2, 5.0, 0.0, 0.1, -0.4];
+    // lane 3 diverges within the sampled window, lane 4 in the transient
+    starts[3] = [0.0, 0.0, 0.0, 0.0, 0.0, 3e5];
+    starts[4][2] = 2e6;
+    for (transient, sampled) in [(30, 10), (0, 6), (5, 0)] {
+        let mut lanes: Vec<MeshForcePeaks> =
+            systems.iter().map(MeshForcePeaks::of_system).collect();
+        let runs =
+            map::steady_runs_observed(&refs, &starts, transient, sampled, true, &mut lanes)
+                .unwrap();
+        let n = 64 * sampled;
+        for l in 0..5 {
+            let mut scalar = MeshForcePeaks::of_system(&systems[l]);
+            let record = Record {
+                series: false,
+                lyapunov: true,
+            };
+            let s = run_observed(
+                &systems[l],
+                starts[l],
+                transient,
+                sampled,
+                record,
+                Integrator::Rk4,
+                &mut scalar,
+            )
+            .unwrap();
+            let what = format!("lane {l}, {transient}+{sampled}");
+            assert_eq!(runs[l].diverged, s.diverged, "{what}");
+            assert_eq!(lanes[l].samples(), scalar.samples(), "{what}");
+            let (a, b) = (lanes[l].finish(n), scalar.finish(n));
+            assert_eq!(a.state, b.state, "{what}");
+            assert_eq!(a.dynamic_factor.to_bits(), b.dynamic_factor.to_bits(), "{what}");
+            assert_eq!(
+                a.mesh_force_min_ratio.to_bits(),
+                b.mesh_force_min_ratio.to_bits(),
+                "{what}"
+            );
+        }
+        if sampled > 0 {
+            // the settled lanes saw every step of the window and have a real K_v
+            assert_eq!(lanes[0].samples(), n);
+            assert!(lanes[0].finish(n).dynamic_factor > 1.0);
         }
     }
 }

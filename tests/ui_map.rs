@@ -156,19 +156,22 @@ fn the_coarse_map_is_dealt_first_drawn_as_blocks_and_replaced_by_the_full_map() 
 
     let mut panel = MapPanel::default();
     panel.update(run_msg(s), 0.0);
-    // The first two requests are the coarse map's two rows, with its own grid.
+    // The first request is the coarse map's two rows (one lane group), with its own grid.
     let sends = panel.deal(&[0, 1]);
     assert_eq!(sends.len(), 2);
-    for (i, send) in sends.iter().enumerate() {
-        let Request::MapRows { grid, rows, .. } = &send.request else {
-            panic!()
-        };
-        assert_eq!(*grid, MapGrid::of(&c));
-        assert_eq!(rows, &vec![i]);
-    }
+    let Request::MapRows { grid, rows, .. } = &sends[0].request else {
+        panic!()
+    };
+    assert_eq!(*grid, MapGrid::of(&c));
+    assert_eq!(rows, &vec![0, 1]);
+    let Request::MapRows { grid, rows, .. } = &sends[1].request else {
+        panic!()
+    };
+    assert_eq!((*grid, rows.clone()), (MapGrid::of(&s), vec![0, 1]));
+    let sends = &sends[..1];
     assert_eq!(panel.status(5.0).pixels, 0);
     assert!(panel.status(5.0).text.contains("coarse image: 0 of 2 rows"));
-    for send in &sends {
+    for send in sends {
         let m = answer(send);
         panel.update(m, 20.0);
     }
@@ -195,19 +198,42 @@ fn the_coarse_map_is_dealt_first_drawn_as_blocks_and_replaced_by_the_full_map() 
         }
     }
     assert!(panel.describe(0, 0).unwrap().ends_with("(coarse)"));
-    // Then the full rows, in order.
+    // Then the full rows, in order, two by two.
     let next = panel.deal(&[0]);
     let Request::MapRows { grid, rows, .. } = &next[0].request else {
         panic!()
     };
-    assert_eq!((*grid, rows.clone()), (MapGrid::of(&s), vec![0]));
+    assert_eq!((*grid, rows.clone()), (MapGrid::of(&s), vec![2, 3]));
     let m = answer(&next[0]);
     panel.update(m, 30.0);
     let run = panel.run().unwrap();
-    assert!(!run.shown(3, 0).unwrap().1);
+    assert!(!run.shown(3, 2).unwrap().1);
     assert!(run.shown(3, 1).unwrap().1);
-    assert_eq!(panel.status(31.0).pixels, 9);
-    assert!(panel.describe(3, 0).unwrap().starts_with("Ω = "));
+    assert_eq!(panel.status(31.0).pixels, 18);
+    assert!(panel.describe(3, 2).unwrap().starts_with("Ω = "));
+}
+
+#[test]
+fn rows_go_out_in_lane_groups_that_shrink_towards_the_end() {
+    use hcrg::analysis::map::LANE_ROWS;
+    use hcrg::ui::map_panel::row_groups;
+    for rows in [1, 2, 7, 25, 100, 333] {
+        let g = row_groups(rows);
+        // consecutive, covering every row once
+        assert_eq!(g.first().unwrap().0, 0);
+        assert_eq!(g.last().unwrap().1, rows);
+        assert!(g.windows(2).all(|w| w[0].1 == w[1].0));
+        let sizes: Vec<usize> = g.iter().map(|(a, b)| b - a).collect();
+        assert!(sizes.iter().all(|n| (1..=LANE_ROWS).contains(n)));
+        // never larger after smaller: the last requests are the short ones
+        assert!(sizes.windows(2).all(|w| w[0] >= w[1]), "{rows}: {sizes:?}");
+    }
+    // the 200 x 100 preset: full lane groups first, 2-row groups (the simd128 width) last
+    let g = row_groups(100);
+    assert_eq!(g[0], (0, LANE_ROWS));
+    assert_eq!(g.last().unwrap().1 - g.last().unwrap().0, 2);
+    // a 100-row map is 19 requests (9 of 8 rows, 4 of 4, 6 of 2) rather than 100
+    assert_eq!(g.len(), 19);
 }
 
 #[test]
@@ -224,12 +250,12 @@ fn cancel_stops_the_workers_drops_late_answers_and_keeps_the_rows() {
     let st = panel.status(7.0);
     assert_eq!(
         (st.state, st.pixels, st.can_cancel),
-        ("cancelled", 6, false)
+        ("cancelled", 12, false)
     );
     // The second answer was in flight: it belongs to the old generation.
     let late = answer(&sends[1]);
     panel.update(late, 8.0);
-    assert_eq!(panel.status(9.0).pixels, 6);
+    assert_eq!(panel.status(9.0).pixels, 12);
     assert!(panel.deal(&[0, 1]).is_empty());
     // Cancel when idle does nothing.
     assert!(panel.update(Msg::Cancel, 10.0).is_empty());
@@ -643,7 +669,7 @@ fn colours_lle_diverges_from_white_at_zero_and_every_class_has_a_label_and_its_o
     // Symmetric: equal |λ| gives equal distance from white, towards opposite ends.
     let (n, p) = (lle_rgb(-0.05, 0.1), lle_rgb(0.05, 0.1));
     assert!(n[2] > n[0] && p[0] > p[2], "{n:?} {p:?}");
-    for c in [Colour::Motion, Colour::Lle, Colour::Impact] {
+    for c in Colour::ALL {
         let l = legend(c);
         let mut colours: Vec<[u8; 3]> = l.iter().map(|(_, c)| *c).collect();
         colours.dedup();
@@ -673,10 +699,58 @@ fn colours_lle_diverges_from_white_at_zero_and_every_class_has_a_label_and_its_o
     let m = answer(&sends[0]);
     panel.update(m, 1.0);
     let (bytes, drawn) = rgba(panel.run().unwrap(), Colour::Motion);
-    assert_eq!(drawn, 6);
-    // Row 0 (smallest y) is the bottom image row.
-    assert!(bytes[..3 * 6 * 4].iter().all(|b| *b == 255));
-    assert!(bytes[3 * 6 * 4..]
+    assert_eq!(drawn, 12);
+    // Rows 0 and 1 (smallest y) are the bottom image rows.
+    assert!(bytes[..2 * 6 * 4].iter().all(|b| *b == 255));
+    assert!(bytes[2 * 6 * 4..]
         .chunks(4)
         .any(|px| px[..3] != [255, 255, 255]));
+}
+
+#[test]
+fn colour_by_k_v_is_sequential_over_the_shown_range_with_a_valued_legend() {
+    use hcrg::ui::map_panel::{kv_legend, kv_rgb, kv_scale, legend_of, rgba, KV_NONE, KV_STOPS};
+    let scale = [1.2, 2.0];
+    assert_eq!(kv_rgb(1.2, scale), KV_STOPS[0]);
+    assert_eq!(kv_rgb(2.0, scale), KV_STOPS[4]);
+    assert_eq!(kv_rgb(1.6, scale), KV_STOPS[2], "the middle stop at the middle");
+    assert_eq!(kv_rgb(9.0, scale), KV_STOPS[4], "clamped");
+    assert_eq!(kv_rgb(0.0, scale), KV_NONE, "a diverged pixel has K_v 0");
+    assert_eq!(kv_rgb(f64::NAN, scale), KV_NONE);
+    // sequential: perceived lightness rises monotonically along the map
+    let light = |c: [u8; 3]| 0.2126 * c[0] as f64 + 0.7152 * c[1] as f64 + 0.0722 * c[2] as f64;
+    let ramp: Vec<f64> = (0..=40)
+        .map(|i| light(kv_rgb(1.2 + 0.8 * i as f64 / 40.0, scale)))
+        .collect();
+    assert!(ramp.windows(2).all(|w| w[1] >= w[0]), "{ramp:?}");
+    let l = kv_legend(scale);
+    assert_eq!(l.len(), KV_STOPS.len() + 1);
+    assert_eq!(l[0].0, "K_v = 1.200");
+    assert_eq!(l[4].0, "K_v = 2.000");
+    assert!(l[5].0.contains("diverged"));
+    // a solved map: the scale is its K_v range and each pixel's colour is its K_v's
+    let s = spec(6, 4);
+    let mut panel = MapPanel::default();
+    panel.update(run_msg(s), 0.0);
+    for send in panel.deal(&[0, 1]) {
+        let m = answer(&send);
+        panel.update(m, 1.0);
+    }
+    let run = panel.run().unwrap();
+    assert!(run.is_complete());
+    let px: Vec<_> = run.rows().iter().flatten().flatten().copied().collect();
+    let k = kv_scale(px.iter());
+    assert!(k[0] >= 1.0 && k[1] > k[0], "{k:?}");
+    assert_eq!(run.scales().kv, k);
+    let (bytes, _) = rgba(run, Colour::DynamicFactor);
+    for (row, r) in run.rows().iter().enumerate() {
+        for (col, p) in r.as_ref().unwrap().iter().enumerate() {
+            let at = ((3 - row) * 6 + col) * 4;
+            assert_eq!(bytes[at..at + 3], kv_rgb(p.dynamic_factor, k), "({col}, {row})");
+        }
+    }
+    let l = legend_of(Colour::DynamicFactor, Some(run));
+    assert_eq!(l[0].0, format!("K_v = {:.3}", k[0]));
+    assert_eq!(Colour::parse("kv"), Some(Colour::DynamicFactor));
+    assert!(panel.describe(0, 0).unwrap().contains("K_v "));
 }

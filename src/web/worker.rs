@@ -112,7 +112,23 @@ fn solve_then_panic(handler: &mut Handler, request: Request) -> Response {
     panic!("panic requested by the page while serving a {kind} request (test of the crash path)");
 }
 
+/// The message kind of the lanes benchmark (tests/e2e/bench.mjs posts `{kind}` to a worker of
+/// its own; the worker answers `{kind, result}` with [`bench_lanes`]'s JSON).
+pub const BENCH_LANES: &str = "bench_lanes";
+
 fn on_message(worker: &Rc<RefCell<Worker>>, data: JsValue) {
+    if js_sys::Reflect::get(&data, &"kind".into())
+        .ok()
+        .and_then(|k| k.as_string())
+        .as_deref()
+        == Some(BENCH_LANES)
+    {
+        let answer = js_sys::Object::new();
+        let _ = js_sys::Reflect::set(&answer, &"kind".into(), &BENCH_LANES.into());
+        let _ = js_sys::Reflect::set(&answer, &"result".into(), &bench_lanes().into());
+        let _ = worker.borrow().scope.post_message(&answer);
+        return;
+    }
     if wire::is_debug_panic(&data) {
         let next = js_sys::Reflect::get(&data, &"next".into())
             .ok()
@@ -139,6 +155,33 @@ fn on_message(worker: &Rc<RefCell<Worker>>, data: JsValue) {
             post(&w.scope, &response);
         }
     }
+}
+
+/// `{"backend": "Simd128", "scalar_rk4_state": steps/s, "Simd128_state": ..., ...}` over
+/// 200 periods of `lanes::timing::points` for the scalar RK4 step and each available backend.
+fn bench_lanes() -> String {
+    use crate::integrate::lanes::timing::{lane_steps_per_second, Path};
+    use crate::integrate::lanes::Backend;
+    const PERIODS: usize = 200;
+    let mut paths = vec![("scalar_rk4".to_string(), Path::ScalarRk4)];
+    for b in Backend::ALL.into_iter().filter(|b| b.available()) {
+        paths.push((format!("{b:?}"), Path::Lanes(b)));
+    }
+    let mut fields = vec![format!("\"backend\":\"{:?}\"", Backend::best())];
+    for (name, path) in paths {
+        for (kind, tangent) in [("state", false), ("tangent", true)] {
+            let rate = lane_steps_per_second(path, tangent, PERIODS, &now_ms).unwrap_or(f64::NAN);
+            fields.push(format!("\"{name}_{kind}\":{}", if rate.is_finite() { rate } else { -1.0 }));
+        }
+    }
+    format!("{{{}}}", fields.join(","))
+}
+
+fn now_ms() -> f64 {
+    js_sys::global()
+        .unchecked_into::<DedicatedWorkerGlobalScope>()
+        .performance()
+        .map_or(0.0, |p| p.now())
 }
 
 /// The worker's entry: install the panic hook, set the message handler, post `Ready`.

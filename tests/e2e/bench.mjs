@@ -2,6 +2,7 @@
 //  - slider change → all four charts redrawn (median over N changes at the default settings)
 //  - page load → first charts drawn
 //  - wasm + JS shipped, gzipped
+//  - lanes in the worker's wasm: simd128 f64x2 against the scalar RK4 step (lane-steps/s)
 // Usage: node bench.mjs [dist-dir] [changes=40] [loads=5]
 import fs from 'node:fs';
 import path from 'node:path';
@@ -87,6 +88,22 @@ await page.waitForFunction(() => document.querySelector('#sweep-status').dataset
 const redraw500k = Number(await page.getAttribute('#sweep-status', 'data-bench-ms'));
 const benchPoints = Number(await page.getAttribute('#sweep-status', 'data-bench-points'));
 
+// Lanes in the worker's wasm module (issue 10): lane-steps per second of the scalar RK4 step
+// and of each lane backend (simd128 f64x2 and the scalar width-1 fallback) over the same 16
+// points as benches/lanes.rs, in one run of a worker of our own (`bench_lanes` message).
+const lanes = await page.evaluate(() => new Promise((resolve, reject) => {
+  const w = new Worker('./worker_loader.js');
+  const timer = setTimeout(() => reject(new Error('no bench_lanes answer in 120 s')), 120000);
+  let asked = false;
+  w.onmessage = (e) => {
+    if (e.data && e.data.kind === 'bench_lanes') { clearTimeout(timer); w.terminate(); resolve(JSON.parse(e.data.result)); return; }
+    if (!asked) { asked = true; w.postMessage({ kind: 'bench_lanes' }); }
+  };
+}));
+const simd = lanes.Simd128_state || NaN;
+const simdT = lanes.Simd128_tangent || NaN;
+const M = (v) => `${(v / 1e6).toFixed(1)} M/s`;
+
 const ua = await page.evaluate(() => navigator.userAgent);
 await browser.close();
 await server.close();
@@ -114,10 +131,13 @@ console.log(`| page load → first charts, median (max) | ${f(median(loadTimes))
 console.log(`| Fig. 4 sweep (1400 Ω, 300 + 100 periods, LLE), ${workers} workers, median of ${fig4.length} (max) | ${(median(fig4) / 1000).toFixed(2)} s (${(Math.max(...fig4) / 1000).toFixed(2)} s) | ≤ 15 s |`);
 console.log(`| … first columns on screen, median (max) | ${f(median(firstCols))} ms (${f(Math.max(...firstCols))} ms) | ≤ 300 ms |`);
 console.log(`| redraw of a ${benchPoints.toLocaleString('en')}-point bifurcation diagram, median of 10 | ${f(redraw500k)} ms | ≤ 50 ms |`);
+console.log(`| wasm lanes (${lanes.backend}), state only: scalar RK4 step → simd128 f64x2 | ${M(lanes.scalar_rk4_state)} → ${M(simd)} (${(simd / lanes.scalar_rk4_state).toFixed(2)}×; width-1 lanes ${M(lanes.Scalar_state)}) | ≥ 1.7× |`);
+console.log(`| wasm lanes, with the tangent: scalar RK4 step → simd128 f64x2 | ${M(lanes.scalar_rk4_tangent)} → ${M(simdT)} (${(simdT / lanes.scalar_rk4_tangent).toFixed(2)}×; width-1 lanes ${M(lanes.Scalar_tangent)}) | |`);
 console.log(`| wasm + JS shipped, gzipped | ${(gz / 1024).toFixed(0)} KiB (raw ${(raw / 1024).toFixed(0)} KiB) | ≤ 1024 KiB |`);
 console.log('');
 for (const l of files) console.log(`- ${l}`);
 const ok = median(redraw) <= 50 && median(loadTimes) <= 1000 && gz <= 1024 * 1024 &&
-  median(fig4) <= 15000 && median(firstCols) <= 300 && redraw500k <= 50;
+  median(fig4) <= 15000 && median(firstCols) <= 300 && redraw500k <= 50 &&
+  simd / lanes.scalar_rk4_state >= 1.7;
 console.log(`\nbench: ${ok ? 'within' : 'OVER'} budget`);
 process.exit(ok ? 0 : 1);

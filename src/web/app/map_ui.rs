@@ -64,26 +64,6 @@ impl MapUi {
     }
 }
 
-/// `{"backend": "Simd128", "scalar_rk4_state": steps/s, "Simd128_state": ..., ...}` over
-/// 200 periods of `lanes::timing::points` for the scalar RK4 step and each available backend.
-fn bench_lanes() -> String {
-    use crate::integrate::lanes::timing::{lane_steps_per_second, Path};
-    use crate::integrate::lanes::Backend;
-    const PERIODS: usize = 200;
-    let mut paths = vec![("scalar_rk4".to_string(), Path::ScalarRk4)];
-    for b in Backend::ALL.into_iter().filter(|b| b.available()) {
-        paths.push((format!("{b:?}"), Path::Lanes(b)));
-    }
-    let mut fields = vec![format!("\"backend\":\"{:?}\"", Backend::best())];
-    for (name, path) in paths {
-        for (kind, tangent) in [("state", false), ("tangent", true)] {
-            let rate = lane_steps_per_second(path, tangent, PERIODS, &dom::now_ms).unwrap_or(f64::NAN);
-            fields.push(format!("\"{name}_{kind}\":{}", if rate.is_finite() { rate } else { -1.0 }));
-        }
-    }
-    format!("{{{}}}", fields.join(","))
-}
-
 fn read_form() -> Form {
     Form {
         x: value_of("map-x"),
@@ -146,11 +126,6 @@ fn render_legend(colour: Colour, run: Option<&MapRun>) {
 
 /// Wire the panel's events (once, at start).
 pub fn build() {
-    // Benchmark hook (tests/e2e/bench.mjs): lane-steps per second of the scalar RK4 step and
-    // of the lanes in this wasm module, as JSON in #map-status[data-bench-lanes].
-    listen(&dom::document(), "hcrg-bench-lanes", |_| {
-        set_attr("map-status", "data-bench-lanes", &bench_lanes());
-    });
     if let Some(b) = by_id("map-run") {
         listen(&b, "click", |_| with_app(|app| app.run_map_from_form()));
     }
