@@ -268,3 +268,31 @@ fn the_timing_harness_counts_lane_steps_of_every_path() {
     assert!(lane_steps_per_second(Path::Lanes(Backend::Simd128), false, 1, &clock).is_err()
         || Backend::Simd128.available());
 }
+
+#[test]
+fn the_timing_points_agree_with_the_scalar_step_on_every_backend() {
+    use hcrg::integrate::lanes::timing::agrees_with_scalar;
+    for backend in backends() {
+        assert!(agrees_with_scalar(backend, 30).unwrap(), "{backend:?}");
+    }
+}
+
+#[test]
+fn the_dead_zone_by_comparisons_is_the_max_min_clamp_for_every_number() {
+    use hcrg::model::clearance::dead_zone;
+    let mut rng = Rng(99);
+    let mut xs: Vec<f64> = vec![0.0, -0.0, f64::INFINITY, f64::NEG_INFINITY, f64::MIN_POSITIVE, -f64::MIN_POSITIVE];
+    for c in [0.0, -0.0, 0.5, 1.0, 4.0] {
+        for x in [c, -c, c + 1e-12, -c - 1e-12, c - 1e-12, 2.0 * c, -2.0 * c] {
+            xs.push(x);
+        }
+    }
+    xs.extend((0..2000).map(|_| rng.range(-12.0, 12.0)));
+    for c in [0.0, 0.5, 1.0, 4.0, 1e-9] {
+        for &x in &xs {
+            let clamp = x - x.max(-c).min(c);
+            assert_eq!(dead_zone(x, c).to_bits(), clamp.to_bits(), "x {x:e}, c {c}");
+        }
+        assert!(dead_zone(f64::NAN, c).is_nan());
+    }
+}

@@ -2,7 +2,7 @@
 //! (fixed y) is a continuation in x from rest, as a sweep; rows are independent, so a map
 //! gives the same pixels for any number of threads, workers or shards.
 
-use crate::integrate::lanes::{LaneError, LaneSet};
+use crate::integrate::lanes::{Backend, LaneError, LaneSet};
 use crate::model::{Controls, GearPairParams, GearSystem, State};
 
 use super::classify::Motion;
@@ -279,7 +279,10 @@ pub fn solve_row_group(
             .iter()
             .map(|(r, _)| MeshForcePeaks::of_system(&systems[*r]))
             .collect();
-        let runs: Vec<SteadyRun> = if pending.len() == 1 {
+        // One row alone integrates on the scalar path where the lanes are wide (a padded
+        // AVX-512 vector costs more than one scalar point) and on lanes where they are two
+        // wide (SSE2, wasm simd128: a padded pair is still faster than the scalar step).
+        let runs: Vec<SteadyRun> = if pending.len() == 1 && Backend::best().width() > 2 {
             let r = pending[0].0;
             let record = Record {
                 series: false,

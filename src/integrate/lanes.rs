@@ -596,6 +596,24 @@ pub mod timing {
         std::hint::black_box(&x);
         Ok((periods * POINTS * STEPS) as f64 / (ms / 1000.0))
     }
+
+    /// Whether `backend`'s lanes end where the scalar RK4 step ends, bit for bit, after
+    /// `periods` mesh periods of [`points`] with the tangent vector (the check that goes with
+    /// a wasm timing: the lanes did the scalar work).
+    pub fn agrees_with_scalar(backend: Backend, periods: usize) -> Result<bool, LaneError> {
+        let (systems, start) = points();
+        let set = LaneSet::with_backend(&systems.iter().collect::<Vec<_>>(), backend)?;
+        let (mut x, mut w) = (start.clone(), vec![[0.4; 6]; POINTS]);
+        let (mut sx, mut sw) = (start, w.clone());
+        for _ in 0..periods {
+            set.period_with_tangent(&mut x, &mut w, None)?;
+            for ((s, x), w) in systems.iter().zip(sx.iter_mut()).zip(sw.iter_mut()) {
+                rk4::period_with_tangent(s, x, w, |_, _| {});
+            }
+        }
+        let bits = |v: &[State]| -> Vec<u64> { v.iter().flatten().map(|f| f.to_bits()).collect() };
+        Ok(bits(&x) == bits(&sx) && bits(&w) == bits(&sw))
+    }
 }
 
 #[cfg(target_arch = "x86_64")]

@@ -157,21 +157,34 @@ fn on_message(worker: &Rc<RefCell<Worker>>, data: JsValue) {
     }
 }
 
-/// `{"backend": "Simd128", "scalar_rk4_state": steps/s, "Simd128_state": ..., ...}` over
-/// 200 periods of `lanes::timing::points` for the scalar RK4 step and each available backend.
+/// `{"backend": "Simd128", "scalar_rk4_state": steps/s, "Simd128_state": ..., ...,
+/// "Simd128_bit_equal": true}`: lane-steps per second over 200 periods of
+/// `lanes::timing::points` for the scalar RK4 step and each available backend (best of 3
+/// rounds, the paths taking turns), and whether each backend's lanes equal the scalar step.
 fn bench_lanes() -> String {
-    use crate::integrate::lanes::timing::{lane_steps_per_second, Path};
+    use crate::integrate::lanes::timing::{agrees_with_scalar, lane_steps_per_second, Path};
     use crate::integrate::lanes::Backend;
     const PERIODS: usize = 200;
+    const ROUNDS: usize = 3;
     let mut paths = vec![("scalar_rk4".to_string(), Path::ScalarRk4)];
     for b in Backend::ALL.into_iter().filter(|b| b.available()) {
         paths.push((format!("{b:?}"), Path::Lanes(b)));
     }
+    let mut best = vec![[0.0f64; 2]; paths.len()];
+    for _ in 0..ROUNDS {
+        for (i, (_, path)) in paths.iter().enumerate() {
+            for (k, tangent) in [false, true].into_iter().enumerate() {
+                let rate = lane_steps_per_second(*path, tangent, PERIODS, &now_ms).unwrap_or(-1.0);
+                best[i][k] = best[i][k].max(rate);
+            }
+        }
+    }
     let mut fields = vec![format!("\"backend\":\"{:?}\"", Backend::best())];
-    for (name, path) in paths {
-        for (kind, tangent) in [("state", false), ("tangent", true)] {
-            let rate = lane_steps_per_second(path, tangent, PERIODS, &now_ms).unwrap_or(f64::NAN);
-            fields.push(format!("\"{name}_{kind}\":{}", if rate.is_finite() { rate } else { -1.0 }));
+    for ((name, path), [state, tangent]) in paths.iter().zip(&best) {
+        fields.push(format!("\"{name}_state\":{state},\"{name}_tangent\":{tangent}"));
+        if let Path::Lanes(b) = path {
+            let same = agrees_with_scalar(*b, 40).unwrap_or(false);
+            fields.push(format!("\"{name}_bit_equal\":{same}"));
         }
     }
     format!("{{{}}}", fields.join(","))

@@ -131,13 +131,13 @@ console.log(`| page load → first charts, median (max) | ${f(median(loadTimes))
 console.log(`| Fig. 4 sweep (1400 Ω, 300 + 100 periods, LLE), ${workers} workers, median of ${fig4.length} (max) | ${(median(fig4) / 1000).toFixed(2)} s (${(Math.max(...fig4) / 1000).toFixed(2)} s) | ≤ 15 s |`);
 console.log(`| … first columns on screen, median (max) | ${f(median(firstCols))} ms (${f(Math.max(...firstCols))} ms) | ≤ 300 ms |`);
 console.log(`| redraw of a ${benchPoints.toLocaleString('en')}-point bifurcation diagram, median of 10 | ${f(redraw500k)} ms | ≤ 50 ms |`);
-console.log(`| wasm lanes (${lanes.backend}), state only: scalar RK4 step → simd128 f64x2 | ${M(lanes.scalar_rk4_state)} → ${M(simd)} (${(simd / lanes.scalar_rk4_state).toFixed(2)}×; width-1 lanes ${M(lanes.Scalar_state)}) | ≥ 1.7× |`);
+console.log(`| wasm lanes (${lanes.backend}), state only: scalar RK4 step → simd128 f64x2 | ${M(lanes.scalar_rk4_state)} → ${M(simd)} (${(simd / lanes.scalar_rk4_state).toFixed(2)}×; width-1 lanes ${M(lanes.Scalar_state)}; lanes = scalar bit for bit: ${lanes.Simd128_bit_equal}) | ≥ 1.7× |`);
 console.log(`| wasm lanes, with the tangent: scalar RK4 step → simd128 f64x2 | ${M(lanes.scalar_rk4_tangent)} → ${M(simdT)} (${(simdT / lanes.scalar_rk4_tangent).toFixed(2)}×; width-1 lanes ${M(lanes.Scalar_tangent)}) | |`);
 console.log(`| wasm + JS shipped, gzipped | ${(gz / 1024).toFixed(0)} KiB (raw ${(raw / 1024).toFixed(0)} KiB) | ≤ 1024 KiB |`);
 console.log('');
 for (const l of files) console.log(`- ${l}`);
 const ok = median(redraw) <= 50 && median(loadTimes) <= 1000 && gz <= 1024 * 1024 &&
   median(fig4) <= 15000 && median(firstCols) <= 300 && redraw500k <= 50 &&
-  simd / lanes.scalar_rk4_state >= 1.7;
+  simd / lanes.scalar_rk4_state >= 1.7 && lanes.Simd128_bit_equal === true;
 console.log(`\nbench: ${ok ? 'within' : 'OVER'} budget`);
 process.exit(ok ? 0 : 1);

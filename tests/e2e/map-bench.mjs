@@ -15,6 +15,22 @@ const runs = Number(process.argv[3] || 1);
 const shots = path.join(here, 'screenshots');
 fs.mkdirSync(shots, { recursive: true });
 
+/** CPU seconds (user + system) used so far by every Chromium process of this test (Linux
+ * /proc; the machine may be shared, so CPU time tells the work apart from the waiting). */
+function chromiumCpu() {
+  let ticks = 0;
+  for (const pid of fs.readdirSync('/proc').filter((d) => /^\d+$/.test(d))) {
+    try {
+      const cmd = fs.readFileSync(`/proc/${pid}/cmdline`, 'utf8');
+      if (!cmd.includes('hcrg-e2e-')) continue;
+      const f = fs.readFileSync(`/proc/${pid}/stat`, 'utf8').split(') ')[1].split(' ');
+      ticks += Number(f[11]) + Number(f[12]);
+    } catch { /* gone */ }
+  }
+  return ticks / 100;
+}
+const loadavg = () => fs.readFileSync('/proc/loadavg', 'utf8').split(' ').slice(0, 3).join(' ');
+
 const { server, browser, page, errors } = await openPage(dist);
 await page.setViewportSize({ width: 1280, height: 720 });
 await page.goto(server.url);
@@ -22,10 +38,11 @@ await waitUpdate(page, 0);
 
 const status = (k) => page.getAttribute('#map-status', `data-${k}`);
 const done = [];
+const cpu = [];
 const coarse = [];
 const firstDrawn = [];
-let workers = 0;
 for (let i = 0; i < runs; i++) {
+  const cpu0 = chromiumCpu();
   // Pixels on screen over time (canvas data-drawn: coarse blocks count as drawn).
   await page.evaluate(() => {
     window.__mapTrace = [];
@@ -37,12 +54,12 @@ for (let i = 0; i < runs; i++) {
   });
   await page.waitForFunction(() => document.querySelector('#map-status')?.dataset.state === 'done', null, { timeout: 900000, polling: 500 });
   done.push(Number(await status('elapsed-ms')));
+  cpu.push(chromiumCpu() - cpu0);
   coarse.push(Number(await status('coarse-ms')));
   firstDrawn.push(await page.evaluate(() => {
     const t = window.__mapTrace.find(([, n]) => n > 0);
     return t ? t[0] - window.__mapT0 : NaN;
   }));
-  workers = Number(/(\d+) workers?/.exec(await page.textContent('#map-status'))?.[1] || workers);
   await page.locator('#map-section').scrollIntoViewIfNeeded();
   await page.screenshot({ path: path.join(shots, `map-bench-done-${i}.png`) });
 }
@@ -73,10 +90,11 @@ await server.close();
 
 const median = (xs) => { const s = [...xs].sort((a, b) => a - b); const m = s.length >> 1; return s.length % 2 ? s[m] : (s[m - 1] + s[m]) / 2; };
 const chrome = /Chrome\/([\d.]+)/.exec(ua)?.[1] || ua;
-console.log(`Headless Chromium ${chrome}, hardwareConcurrency ${hc}, ${workers || '?'} map workers, ${runs} run(s)\n`);
+console.log(`Headless Chromium ${chrome}, hardwareConcurrency ${hc}, ${runs} run(s), load average at the end ${loadavg()}\n`);
 console.log('| measure | result | budget |');
 console.log('|---|---|---|');
 console.log(`| 200 × 100 Ω × b map, 300 + 100 periods, Run → done, median (all) | ${(median(done) / 1000).toFixed(1)} s (${done.map((d) => (d / 1000).toFixed(1)).join(', ')}) | ≤ 30 s |`);
+console.log(`| … CPU time of all Chromium processes over the run (≈ wall × 2 on 2 idle cores) | ${median(cpu).toFixed(1)} s (≈ ${(median(cpu) / 2).toFixed(1)} s on 2 idle cores) | |`);
 console.log(`| … coarse 50 × 25 image complete | ${(median(coarse) / 1000).toFixed(2)} s | ≤ 2 s |`);
 console.log(`| … first pixels on screen | ${(median(firstDrawn) / 1000).toFixed(2)} s | |`);
 console.log(`| Cancel: click → data-state=cancelled (no pixel in the next 1 s: ${cancel.still}) | ${cancel.ms.toFixed(1)} ms | ≤ 200 ms |`);

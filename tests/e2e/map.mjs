@@ -153,6 +153,22 @@ try {
   const csv2 = fs.readFileSync(await download('#map-export-csv'), 'utf8');
   check('reload restores the map from the URL (same CSV as before the reload)', csv2 === csv && (await page.inputValue('#map-x-to')) === '2.5');
 
+  // 6b. A hand-edited hash (hashchange, no reload) with other map keys restarts the map as a
+  // fresh load does; a colouring alone in the hash only redraws.
+  const before = await page.evaluate(() => location.hash);
+  await page.evaluate((h) => { location.hash = h; }, before.replace('mnx=12', 'mnx=10'));
+  await page.waitForFunction(() => document.querySelector('#map-status')?.dataset.state === 'running' || Number(document.querySelector('#map')?.dataset.nx) === 10, null, { timeout: 10000 });
+  await waitState('done', 60000);
+  check('hashchange with other map keys restarts the map (10 x 6)', (await pixels()) === 60 && (await page.inputValue('#map-nx')) === '10' && Number(await page.getAttribute('#map', 'data-nx')) === 10,
+    `${await pixels()} pixels, nx field ${await page.inputValue('#map-nx')}`);
+  const restarted = await status('elapsed-ms');
+  await page.evaluate(() => { location.hash = `${location.hash}&mc=lle`; });
+  await page.waitForFunction(() => /λ = 0/.test(document.querySelector('#map-legend')?.textContent || ''), null, { timeout: 10000 });
+  check('hashchange of the colouring alone redraws without a new run', (await state()) === 'done' && (await status('elapsed-ms')) === restarted && (await page.inputValue('#map-colour')) === 'lle');
+  await page.evaluate((h) => { location.hash = h; }, before);
+  await waitState('done', 60000);
+  check('hashchange back to the first map gives it again (same CSV)', fs.readFileSync(await download('#map-export-csv'), 'utf8') === csv && (await page.inputValue('#map-colour')) === 'motion');
+
   // 7. Colourings: LLE (diverging, centred on 0) and impact, with legends in words.
   await page.selectOption('#map-colour', 'lle');
   const lleLegend = await page.textContent('#map-legend');
@@ -160,6 +176,38 @@ try {
   await shot('lle');
   await page.selectOption('#map-colour', 'impact');
   check('colour by impact: legend', /double-sided/.test(await page.textContent('#map-legend')));
+  // Colour by K_v: a sequential map over the shown range, its stops labelled by value; the
+  // hover's K_v is the CSV's dynamic_factor (the CLI's, by the parity check above).
+  await page.selectOption('#map-colour', 'kv');
+  const kvLegend = await page.textContent('#map-legend');
+  const header = csv.split('\n').find((l) => l.startsWith('x,y,'));
+  const kvCol = header.split(',').indexOf('dynamic_factor');
+  const kvs = csv.split('\n').filter((l) => l && !l.startsWith('#') && !l.startsWith('x,')).map((l) => Number(l.split(',')[kvCol]));
+  const lo = Math.min(...kvs.filter((v) => v > 0));
+  const hi = Math.max(...kvs);
+  check('colour by K_v: legend from the smallest to the largest K_v of the map', kvCol === 8 && kvLegend.includes(`K_v = ${lo.toFixed(3)}`) && kvLegend.includes(`K_v = ${hi.toFixed(3)}`) &&
+    /diverged/.test(kvLegend) && (await page.evaluate(() => location.hash)).includes('mc=kv'), `${kvLegend.trim().slice(0, 120)} | CSV K_v ${lo}..${hi}`);
+  const pHover = await pixelPoint(5, 2);
+  await page.mouse.move(pHover.x, pHover.y);
+  const kvHover = /K_v (\d+\.\d+)/.exec(await page.textContent('#map-hover'))?.[1];
+  check('hover shows the pixel\'s K_v (the CSV\'s dynamic_factor)', kvHover === kvs[2 * SMALL.nx + 5].toFixed(4), `${kvHover} vs ${kvs[2 * SMALL.nx + 5]}`);
+  const kvColours = await page.evaluate(() => {
+    const c = document.querySelector('#map');
+    const d = c.dataset;
+    const g = c.getContext('2d');
+    const seen = new Set();
+    for (let i = 0; i < 12; i++) {
+      for (let j = 0; j < 6; j++) {
+        const x = Number(d.left) + (i + 0.5) * Number(d.width) / 12;
+        const y = Number(d.top) + (j + 0.5) * Number(d.height) / 6;
+        const p = g.getImageData(Math.round(x * devicePixelRatio), Math.round(y * devicePixelRatio), 1, 1).data;
+        seen.add(`${p[0]},${p[1]},${p[2]}`);
+      }
+    }
+    return seen.size;
+  });
+  check('colour by K_v: the pixels take several colours of the scale', kvColours >= 4, `${kvColours} colours`);
+  await shot('kv');
   await page.selectOption('#map-colour', 'motion');
   const legend = await page.textContent('#map-legend');
   check('colour by motion: legend names every class', ['period-1', 'period-2', 'period ≥ 3', 'quasi-periodic', 'chaotic', 'diverged'].every((w) => legend.includes(w)), legend);
@@ -184,13 +232,26 @@ try {
   await page.fill('#map-nx', '60');
   await page.fill('#map-ny', '30');
   await page.evaluate(() => { location.hash = ''; });
+  // The coarse 15 x 8 image is dispatched first and on screen within 2 s of Run.
+  const coarseSeen = page.evaluate(() => new Promise((resolve) => {
+    const st = document.querySelector('#map-status');
+    const c = document.querySelector('#map');
+    const ob = new MutationObserver(() => {
+      if (st.dataset.coarseMs) { ob.disconnect(); resolve({ ms: Number(st.dataset.coarseMs), full: Number(st.dataset.pixels), drawn: Number(c.dataset.drawn) }); }
+    });
+    ob.observe(st, { attributes: true });
+  }));
   await page.click('#map-run');
-  await page.waitForFunction(() => Number(document.querySelector('#map-status')?.dataset.coarse || 0) >= 1, null, { timeout: 60000 });
+  const cs = await coarseSeen;
+  check('coarse image first, on screen within 2 s of Run (60 x 30 at 300 + 100 periods)', cs.ms <= 2000 && cs.full === 0 && cs.drawn === 60 * 30,
+    `coarse complete after ${cs.ms.toFixed(0)} ms, ${cs.full} full pixels then, ${cs.drawn} pixels drawn (blocks)`);
+  await page.waitForFunction(() => Number(document.querySelector('#map-status')?.dataset.pixels || 0) >= 1, null, { timeout: 60000 });
   const tc = await page.evaluate(async () => {
+    const st = document.querySelector('#map-status');
     const t = performance.now();
     document.querySelector('#map-cancel').click();
-    await new Promise((r) => setTimeout(r, 0));
-    return { ms: performance.now() - t, state: document.querySelector('#map-status').dataset.state };
+    while (st.dataset.state !== 'cancelled' && performance.now() - t < 5000) await new Promise((r) => requestAnimationFrame(r));
+    return { ms: performance.now() - t, state: st.dataset.state };
   });
   const frozen = await pixels();
   const coarseFrozen = Number(await status('coarse'));
