@@ -231,7 +231,8 @@ fn observed_lanes_see_the_scalar_steps_states_bit_for_bit() {
                 let mut seen: Vec<Vec<(usize, [u64; 6])>> = vec![Vec::new(); 5];
                 let mut observe = |l: usize, k: usize, s: &State| seen[l].push((k, bits(s)));
                 let t = if tangent { Some(&mut w[..]) } else { None };
-                set.period_observed(&mut lanes, t, None, &mut observe).unwrap();
+                set.period_observed(&mut lanes, t, None, &mut observe)
+                    .unwrap();
                 for (l, sys) in systems.iter().enumerate() {
                     let mut want = Vec::new();
                     if tangent {
@@ -242,7 +243,10 @@ fn observed_lanes_see_the_scalar_steps_states_bit_for_bit() {
                         rk4::period(sys, &mut scalar[l], |k, s| want.push((k, bits(s))));
                     }
                     assert_eq!(want.len(), 32);
-                    assert_eq!(seen[l], want, "{backend:?}, tangent {tangent}, lane {l}, period {p}");
+                    assert_eq!(
+                        seen[l], want,
+                        "{backend:?}, tangent {tangent}, lane {l}, period {p}"
+                    );
                     assert_eq!(bits(&lanes[l]), bits(&scalar[l]));
                 }
             }
@@ -259,14 +263,20 @@ fn the_timing_harness_counts_lane_steps_of_every_path() {
         t.set(t.get() + 1.0);
         t.get()
     };
-    for path in [Path::ScalarRk4, Path::Lanes(Backend::Scalar), Path::Lanes(Backend::best())] {
+    for path in [
+        Path::ScalarRk4,
+        Path::Lanes(Backend::Scalar),
+        Path::Lanes(Backend::best()),
+    ] {
         for tangent in [false, true] {
             let rate = lane_steps_per_second(path, tangent, 3, &clock).unwrap();
             assert_eq!(rate, (3 * POINTS * STEPS) as f64 * 1000.0, "{path:?}");
         }
     }
-    assert!(lane_steps_per_second(Path::Lanes(Backend::Simd128), false, 1, &clock).is_err()
-        || Backend::Simd128.available());
+    assert!(
+        lane_steps_per_second(Path::Lanes(Backend::Simd128), false, 1, &clock).is_err()
+            || Backend::Simd128.available()
+    );
 }
 
 #[test]
@@ -281,7 +291,14 @@ fn the_timing_points_agree_with_the_scalar_step_on_every_backend() {
 fn the_dead_zone_by_comparisons_is_the_max_min_clamp_for_every_number() {
     use hcrg::model::clearance::dead_zone;
     let mut rng = Rng(99);
-    let mut xs: Vec<f64> = vec![0.0, -0.0, f64::INFINITY, f64::NEG_INFINITY, f64::MIN_POSITIVE, -f64::MIN_POSITIVE];
+    let mut xs: Vec<f64> = vec![
+        0.0,
+        -0.0,
+        f64::INFINITY,
+        f64::NEG_INFINITY,
+        f64::MIN_POSITIVE,
+        -f64::MIN_POSITIVE,
+    ];
     for c in [0.0, -0.0, 0.5, 1.0, 4.0] {
         for x in [c, -c, c + 1e-12, -c - 1e-12, c - 1e-12, 2.0 * c, -2.0 * c] {
             xs.push(x);

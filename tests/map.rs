@@ -380,9 +380,8 @@ fn mesh_force_peaks_observed_on_lanes_equal_the_scalar_run_s() {
     for (transient, sampled) in [(30, 10), (0, 6), (5, 0)] {
         let mut lanes: Vec<MeshForcePeaks> =
             systems.iter().map(MeshForcePeaks::of_system).collect();
-        let runs =
-            map::steady_runs_observed(&refs, &starts, transient, sampled, true, &mut lanes)
-                .unwrap();
+        let runs = map::steady_runs_observed(&refs, &starts, transient, sampled, true, &mut lanes)
+            .unwrap();
         let n = 64 * sampled;
         for l in 0..5 {
             let mut scalar = MeshForcePeaks::of_system(&systems[l]);
@@ -405,7 +404,11 @@ fn mesh_force_peaks_observed_on_lanes_equal_the_scalar_run_s() {
             assert_eq!(lanes[l].samples(), scalar.samples(), "{what}");
             let (a, b) = (lanes[l].finish(n), scalar.finish(n));
             assert_eq!(a.state, b.state, "{what}");
-            assert_eq!(a.dynamic_factor.to_bits(), b.dynamic_factor.to_bits(), "{what}");
+            assert_eq!(
+                a.dynamic_factor.to_bits(),
+                b.dynamic_factor.to_bits(),
+                "{what}"
+            );
             assert_eq!(
                 a.mesh_force_min_ratio.to_bits(),
                 b.mesh_force_min_ratio.to_bits(),

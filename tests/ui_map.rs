@@ -713,7 +713,11 @@ fn colour_by_k_v_is_sequential_over_the_shown_range_with_a_valued_legend() {
     let scale = [1.2, 2.0];
     assert_eq!(kv_rgb(1.2, scale), KV_STOPS[0]);
     assert_eq!(kv_rgb(2.0, scale), KV_STOPS[4]);
-    assert_eq!(kv_rgb(1.6, scale), KV_STOPS[2], "the middle stop at the middle");
+    assert_eq!(
+        kv_rgb(1.6, scale),
+        KV_STOPS[2],
+        "the middle stop at the middle"
+    );
     assert_eq!(kv_rgb(9.0, scale), KV_STOPS[4], "clamped");
     assert_eq!(kv_rgb(0.0, scale), KV_NONE, "a diverged pixel has K_v 0");
     assert_eq!(kv_rgb(f64::NAN, scale), KV_NONE);
@@ -746,7 +750,11 @@ fn colour_by_k_v_is_sequential_over_the_shown_range_with_a_valued_legend() {
     for (row, r) in run.rows().iter().enumerate() {
         for (col, p) in r.as_ref().unwrap().iter().enumerate() {
             let at = ((3 - row) * 6 + col) * 4;
-            assert_eq!(bytes[at..at + 3], kv_rgb(p.dynamic_factor, k), "({col}, {row})");
+            assert_eq!(
+                bytes[at..at + 3],
+                kv_rgb(p.dynamic_factor, k),
+                "({col}, {row})"
+            );
         }
     }
     let l = legend_of(Colour::DynamicFactor, Some(run));

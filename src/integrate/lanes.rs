@@ -356,13 +356,9 @@ impl LaneSet {
             Backend::Avx => unsafe { x86::run_avx(self, states, tangents, u_range, observe) },
             #[cfg(target_arch = "x86_64")]
             // SAFETY: `with_backend` checked that the CPU has AVX-512F.
-            Backend::Avx512 => unsafe {
-                x86::run_avx512(self, states, tangents, u_range, observe)
-            },
+            Backend::Avx512 => unsafe { x86::run_avx512(self, states, tangents, u_range, observe) },
             #[cfg(all(target_arch = "wasm32", target_feature = "simd128"))]
-            Backend::Simd128 => {
-                run_groups::<wasm::F64x2>(self, states, tangents, u_range, observe)
-            }
+            Backend::Simd128 => run_groups::<wasm::F64x2>(self, states, tangents, u_range, observe),
             _ => run_groups::<f64>(self, states, tangents, u_range, observe),
         }
     }

@@ -4,12 +4,12 @@
 /// clearance `c ≥ 0` (Eq. 9 for the backlash b, Eq. 10 for the bearings b̄_i).
 #[inline(always)]
 pub fn dead_zone(x: f64, half_clearance: f64) -> f64 {
-    // x − clamp(x, −c, c), the clamp by comparisons (x itself inside, and for NaN): the same
-    // number as `x.max(−c).min(c)` for every x, but compiled to compare-and-select (maxsd /
-    // minsd natively; on wasm32 f64::max/min are calls to a software fmax/fmin)
+    // x − clamp(x, −c, c), the clamp by comparisons in the order of x86 maxsd / minsd, so the
+    // result has the bits of `x.max(−c).min(c)` (signed zeros included) for every number x,
+    // compiled to compare-and-select (on wasm32 f64::max/min are calls to a software fmax/fmin)
     let c = half_clearance;
-    let above = if x < -c { -c } else { x };
-    x - if above > c { c } else { above }
+    let above = if x > -c { x } else { -c };
+    x - if above < c { above } else { c }
 }
 
 /// Derivative of [`dead_zone`] almost everywhere: 1 outside the clearance, 0 inside.

@@ -232,9 +232,17 @@ impl MapRun {
         let coarse = coarse_spec(&spec);
         let mut plan: Vec<Job> = Vec::new();
         if let Some(c) = &coarse {
-            plan.extend(row_groups(c.y.count).into_iter().map(|(a, b)| Job::Coarse(a, b)));
+            plan.extend(
+                row_groups(c.y.count)
+                    .into_iter()
+                    .map(|(a, b)| Job::Coarse(a, b)),
+            );
         }
-        plan.extend(row_groups(spec.y.count).into_iter().map(|(a, b)| Job::Fine(a, b)));
+        plan.extend(
+            row_groups(spec.y.count)
+                .into_iter()
+                .map(|(a, b)| Job::Fine(a, b)),
+        );
         Self {
             spec,
             base,

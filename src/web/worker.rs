@@ -181,7 +181,9 @@ fn bench_lanes() -> String {
     }
     let mut fields = vec![format!("\"backend\":\"{:?}\"", Backend::best())];
     for ((name, path), [state, tangent]) in paths.iter().zip(&best) {
-        fields.push(format!("\"{name}_state\":{state},\"{name}_tangent\":{tangent}"));
+        fields.push(format!(
+            "\"{name}_state\":{state},\"{name}_tangent\":{tangent}"
+        ));
         if let Path::Lanes(b) = path {
             let same = agrees_with_scalar(*b, 40).unwrap_or(false);
             fields.push(format!("\"{name}_bit_equal\":{same}"));

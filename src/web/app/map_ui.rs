@@ -126,6 +126,11 @@ fn render_legend(colour: Colour, run: Option<&MapRun>) {
 
 /// Wire the panel's events (once, at start).
 pub fn build() {
+    if let Some(section) = by_id("map-section") {
+        for kind in ["pointerover", "focusin"] {
+            listen(&section, kind, |_| with_app(|app| app.ensure_map_pool()));
+        }
+    }
     if let Some(b) = by_id("map-run") {
         listen(&b, "click", |_| with_app(|app| app.run_map_from_form()));
     }
@@ -271,7 +276,9 @@ impl App {
         self.map_start(spec, window);
     }
 
-    fn map_start(&mut self, spec: crate::analysis::map::MapSpec, window: crate::analysis::Window) {
+    /// Start the map's workers if they are not running: at the first map, or earlier when
+    /// the pointer or focus enters the panel, so their wasm has loaded by the time of Run.
+    pub(super) fn ensure_map_pool(&mut self) {
         if self.mp.pool.is_none() {
             let sink = |i: usize| -> Rc<dyn Fn(WorkerEvent)> {
                 Rc::new(move |ev| with_app(move |a| a.on_map_pool(i, ev)))
@@ -281,6 +288,10 @@ impl App {
                 Err(e) => show_banner(&format!("map workers: {e}"), true),
             }
         }
+    }
+
+    fn map_start(&mut self, spec: crate::analysis::map::MapSpec, window: crate::analysis::Window) {
+        self.ensure_map_pool();
         // The map's workers use the stiffness in use now; its CSV records the same pair.
         let source = self.st.applied.clone();
         let params = StiffnessResult::apply(0, &source)
