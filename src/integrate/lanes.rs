@@ -479,9 +479,9 @@ fn run_groups<V: Lane>(
                 for (d, v) in x.iter().enumerate() {
                     v.store(&mut lanes_x[d]);
                 }
-                for l in 0..used {
+                for (l, lane) in lanes.clone().enumerate() {
                     let state: State = std::array::from_fn(|d| lanes_x[d][l]);
-                    f(lanes.start + l, k, &state);
+                    f(lane, k, &state);
                 }
             }
         }
