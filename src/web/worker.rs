@@ -158,14 +158,15 @@ fn on_message(worker: &Rc<RefCell<Worker>>, data: JsValue) {
 }
 
 /// `{"backend": "Simd128", "scalar_rk4_state": steps/s, "Simd128_state": ..., ...,
-/// "Simd128_bit_equal": true}`: lane-steps per second over 200 periods of
-/// `lanes::timing::points` for the scalar RK4 step and each available backend (best of 3
+/// "Simd128_bit_equal": true}`: lane-steps per second over 300 periods of
+/// `lanes::timing::points` for the scalar RK4 step and each available backend (best of 9
 /// rounds, the paths taking turns), and whether each backend's lanes equal the scalar step.
 fn bench_lanes() -> String {
     use crate::integrate::lanes::timing::{agrees_with_scalar, lane_steps_per_second, Path};
     use crate::integrate::lanes::Backend;
-    const PERIODS: usize = 200;
-    const ROUNDS: usize = 3;
+    const PERIODS: usize = 300;
+    // best of many short rounds: on a shared machine a round can lose its core
+    const ROUNDS: usize = 9;
     let mut paths = vec![("scalar_rk4".to_string(), Path::ScalarRk4)];
     for b in Backend::ALL.into_iter().filter(|b| b.available()) {
         paths.push((format!("{b:?}"), Path::Lanes(b)));
