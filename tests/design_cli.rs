@@ -395,7 +395,7 @@ fn units_physical_converts_the_bifurcation_csv_summary_and_svg() {
             "--svg",
             svg.to_str().unwrap(),
         ]));
-        let read = |p: &PathBuf| std::fs::read_to_string(p).unwrap();
+        let read = |p: &std::path::PathBuf| std::fs::read_to_string(p).unwrap();
         (read(&csv), read(&summary), read(&svg))
     };
 

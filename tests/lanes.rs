@@ -217,3 +217,99 @@ fn lane_sets_refuse_what_cannot_share_lanes() {
         );
     }
 }
+
+#[test]
+fn observed_lanes_see_the_scalar_steps_states_bit_for_bit() {
+    for backend in backends() {
+        let (systems, starts) = systems(5, 5, 32);
+        let refs: Vec<&GearSystem> = systems.iter().collect();
+        let set = LaneSet::with_backend(&refs, backend).unwrap();
+        for tangent in [false, true] {
+            let (mut lanes, mut w) = (starts.clone(), vec![[0.5; 6]; 5]);
+            let (mut scalar, mut sw) = (starts.clone(), w.clone());
+            for p in 0..4 {
+                let mut seen: Vec<Vec<(usize, [u64; 6])>> = vec![Vec::new(); 5];
+                let mut observe = |l: usize, k: usize, s: &State| seen[l].push((k, bits(s)));
+                let t = if tangent { Some(&mut w[..]) } else { None };
+                set.period_observed(&mut lanes, t, None, &mut observe)
+                    .unwrap();
+                for (l, sys) in systems.iter().enumerate() {
+                    let mut want = Vec::new();
+                    if tangent {
+                        rk4::period_with_tangent(sys, &mut scalar[l], &mut sw[l], |k, s| {
+                            want.push((k, bits(s)))
+                        });
+                    } else {
+                        rk4::period(sys, &mut scalar[l], |k, s| want.push((k, bits(s))));
+                    }
+                    assert_eq!(want.len(), 32);
+                    assert_eq!(
+                        seen[l], want,
+                        "{backend:?}, tangent {tangent}, lane {l}, period {p}"
+                    );
+                    assert_eq!(bits(&lanes[l]), bits(&scalar[l]));
+                }
+            }
+        }
+    }
+}
+
+#[test]
+fn the_timing_harness_counts_lane_steps_of_every_path() {
+    use hcrg::integrate::lanes::timing::{lane_steps_per_second, Path, POINTS, STEPS};
+    // a clock that advances 1 ms per reading: the rate is lane-steps per 1 ms
+    let t = std::cell::Cell::new(0.0);
+    let clock = || {
+        t.set(t.get() + 1.0);
+        t.get()
+    };
+    for path in [
+        Path::ScalarRk4,
+        Path::Lanes(Backend::Scalar),
+        Path::Lanes(Backend::best()),
+    ] {
+        for tangent in [false, true] {
+            let rate = lane_steps_per_second(path, tangent, 3, &clock).unwrap();
+            assert_eq!(rate, (3 * POINTS * STEPS) as f64 * 1000.0, "{path:?}");
+        }
+    }
+    assert!(
+        lane_steps_per_second(Path::Lanes(Backend::Simd128), false, 1, &clock).is_err()
+            || Backend::Simd128.available()
+    );
+}
+
+#[test]
+fn the_timing_points_agree_with_the_scalar_step_on_every_backend() {
+    use hcrg::integrate::lanes::timing::agrees_with_scalar;
+    for backend in backends() {
+        assert!(agrees_with_scalar(backend, 30).unwrap(), "{backend:?}");
+    }
+}
+
+#[test]
+fn the_dead_zone_by_comparisons_is_the_max_min_clamp_for_every_number() {
+    use hcrg::model::clearance::dead_zone;
+    let mut rng = Rng(99);
+    let mut xs: Vec<f64> = vec![
+        0.0,
+        -0.0,
+        f64::INFINITY,
+        f64::NEG_INFINITY,
+        f64::MIN_POSITIVE,
+        -f64::MIN_POSITIVE,
+    ];
+    for c in [0.0, -0.0, 0.5, 1.0, 4.0] {
+        for x in [c, -c, c + 1e-12, -c - 1e-12, c - 1e-12, 2.0 * c, -2.0 * c] {
+            xs.push(x);
+        }
+    }
+    xs.extend((0..2000).map(|_| rng.range(-12.0, 12.0)));
+    for c in [0.0, 0.5, 1.0, 4.0, 1e-9] {
+        for &x in &xs {
+            let clamp = x - x.max(-c).min(c);
+            assert_eq!(dead_zone(x, c).to_bits(), clamp.to_bits(), "x {x:e}, c {c}");
+        }
+        assert!(dead_zone(f64::NAN, c).is_nan());
+    }
+}

@@ -945,6 +945,7 @@ impl App {
         if story != self.stories.link() {
             self.story(crate::ui::stories::Msg::FromLink(story));
         }
+        self.map_from_hashchange(&hash);
         self.written_hash.clear();
         self.write_hash();
     }

@@ -22,7 +22,9 @@ use crate::model::GearPairParams;
 use crate::protocol::{Request, Response, StiffnessResult, StiffnessSource};
 use crate::ui::controls::fmt_value;
 use crate::ui::map_link::{self, MapLink};
-use crate::ui::map_panel::{legend, presets, Colour, Effect, Form, MapPanel, Msg, Status, FIELDS};
+use crate::ui::map_panel::{
+    legend_of, presets, Colour, Effect, Form, MapPanel, MapRun, Msg, Phase, Status, FIELDS,
+};
 use crate::ui::sweep_panel::default_range;
 
 use super::super::charts::map::{self as chart, Geom};
@@ -90,12 +92,12 @@ fn offset(e: &web_sys::Event) -> Option<(f64, f64)> {
         .map(|m| (m.offset_x() as f64, m.offset_y() as f64))
 }
 
-fn render_legend(colour: Colour) {
+fn render_legend(colour: Colour, run: Option<&MapRun>) {
     let Some(box_) = by_id("map-legend") else {
         return;
     };
     box_.set_inner_html("");
-    for (label, c) in legend(colour) {
+    for (label, c) in legend_of(colour, run) {
         let item = el("span", "item", None);
         let sw = el("span", "sw", None);
         let _ = sw.set_attribute(
@@ -103,7 +105,7 @@ fn render_legend(colour: Colour) {
             &format!("background: rgb({}, {}, {})", c[0], c[1], c[2]),
         );
         let _ = item.append_child(&sw);
-        let _ = item.append_child(&el("span", "label", Some(label)));
+        let _ = item.append_child(&el("span", "label", Some(&label)));
         let _ = box_.append_child(&item);
     }
     if colour == Colour::Lle {
@@ -113,10 +115,22 @@ fn render_legend(colour: Colour) {
             Some("diverging scale centred on λ = 0, ± the largest |λ| shown"),
         ));
     }
+    if colour == Colour::DynamicFactor {
+        let _ = box_.append_child(&el(
+            "span",
+            "hint",
+            Some("dynamic factor K_v = max F_d / F_m, sequential from the smallest to the largest shown"),
+        ));
+    }
 }
 
 /// Wire the panel's events (once, at start).
 pub fn build() {
+    if let Some(section) = by_id("map-section") {
+        for kind in ["pointerover", "focusin"] {
+            listen(&section, kind, |_| with_app(|app| app.ensure_map_pool()));
+        }
+    }
     if let Some(b) = by_id("map-run") {
         listen(&b, "click", |_| with_app(|app| app.run_map_from_form()));
     }
@@ -203,7 +217,7 @@ pub fn build() {
             })
         });
     }
-    render_legend(Colour::default());
+    render_legend(Colour::default(), None);
 }
 
 impl App {
@@ -216,11 +230,30 @@ impl App {
         if let Some(l) = link {
             self.mp.panel.set_colour(l.colour);
             set_value("map-colour", l.colour.name());
-            render_legend(l.colour);
+            render_legend(l.colour, None);
             fill_form(&l.spec);
             self.map_start(l.spec, l.window);
         } else {
             self.draw_map();
+        }
+    }
+
+    /// A hash edited by hand or reached by history (`hashchange`): a map in it that is not
+    /// the map shown (its axes, window or fixed controls differ) is started as a fresh load
+    /// starts it ([`Self::start_map_from_link`]); only a different colouring redraws.
+    pub(super) fn map_from_hashchange(&mut self, hash: &str) {
+        let (Some(link), _) = map_link::parse(hash, &self.state.controls) else {
+            return;
+        };
+        let same = self.mp.panel.run().is_some_and(|r| {
+            (r.spec, r.window, r.base) == (link.spec, link.window, self.state.controls)
+        }) && self.mp.panel.phase() != Phase::Cancelled;
+        if !same {
+            self.start_map_from_link(hash);
+        } else if link.colour != self.mp.panel.colour() {
+            set_value("map-colour", link.colour.name());
+            render_legend(link.colour, None);
+            self.map(Msg::Colour(link.colour));
         }
     }
 
@@ -243,7 +276,9 @@ impl App {
         self.map_start(spec, window);
     }
 
-    fn map_start(&mut self, spec: crate::analysis::map::MapSpec, window: crate::analysis::Window) {
+    /// Start the map's workers if they are not running: at the first map, or earlier when
+    /// the pointer or focus enters the panel, so their wasm has loaded by the time of Run.
+    pub(super) fn ensure_map_pool(&mut self) {
         if self.mp.pool.is_none() {
             let sink = |i: usize| -> Rc<dyn Fn(WorkerEvent)> {
                 Rc::new(move |ev| with_app(move |a| a.on_map_pool(i, ev)))
@@ -253,6 +288,10 @@ impl App {
                 Err(e) => show_banner(&format!("map workers: {e}"), true),
             }
         }
+    }
+
+    fn map_start(&mut self, spec: crate::analysis::map::MapSpec, window: crate::analysis::Window) {
+        self.ensure_map_pool();
         // The map's workers use the stiffness in use now; its CSV records the same pair.
         let source = self.st.applied.clone();
         let params = StiffnessResult::apply(0, &source)
@@ -409,7 +448,7 @@ impl App {
             return;
         };
         let colour = self.mp.panel.colour();
-        render_legend(colour);
+        render_legend(colour, self.mp.panel.run());
         match chart::draw(&canvas, self.mp.panel.run(), colour) {
             Ok((g, drawn)) => {
                 for (k, v) in [

@@ -979,14 +979,7 @@ impl App {
                 // The same pair as the chart's ISO curve: the one the stiffness panel applied.
                 let (params, pair) = self.st.applied_pair()?;
                 let grade = self.state.iso_grade;
-                kv_csv(
-                    run,
-                    self.state.kv_axis,
-                    &params,
-                    &pair,
-                    grade,
-                    stiffness,
-                )
+                kv_csv(run, self.state.kv_axis, &params, &pair, grade, stiffness)
             } else if chart.is_sweep() {
                 let run = self.sw.panel.run().ok_or("no sweep to export yet")?;
                 let units = crate::export::CsvUnits {
