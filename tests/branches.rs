@@ -718,3 +718,60 @@ fn a_fold_needs_a_real_multiplier_near_plus_one_at_the_refined_end() {
         "{fd:?} vs {mu:?}"
     );
 }
+
+/// A crisis at a position known independently: on an up sweep over Ω 0.85..1.05 (101 values;
+/// on some grids the refined end shows a real multiplier above 0.9 and is a fold) the small
+/// period-1 orbit is lost near Ω ≈ 1.000 with no real multiplier near +1,
+/// and the attractor's u range widens about sixfold: a `crisis`. The reference is plain time
+/// integration, no Newton and no events code: from the branch's state at the last grid value
+/// before the event, Ω is raised in steps of 5e-5, each value integrated from the previous
+/// value's final state, and the u range's width measured; the first width jump by
+/// [`events::CRISIS_RATIO`] must lie within the refinement tolerance (plus one step) of the
+/// detected crisis.
+#[test]
+fn crisis_position_agrees_with_a_brute_force_size_sweep() {
+    let params = paper();
+    let window = Window::default();
+    let b = sweep(&params, 0.85, 1.05, 101, &[Direction::Up]);
+    let f = family(&params, Controls::default(), SweepParam::Omega, 256);
+    let ev = events::detect(&f, &b[0], &window).unwrap();
+    let crises: Vec<_> = ev.iter().filter(|e| e.kind == EventKind::Crisis).collect();
+    assert_eq!(crises.len(), 1, "{ev:?}");
+    let crisis = crises[0];
+    let Detail::Sizes([before_w, after_w]) = crisis.detail else {
+        panic!("crisis detail {:?}", crisis.detail)
+    };
+    assert!(after_w > events::CRISIS_RATIO * before_w, "{crisis:?}");
+
+    let start = b[0]
+        .points
+        .iter()
+        .rev()
+        .find(|p| p.point.value < crisis.value)
+        .unwrap();
+    let step = 5e-5;
+    let mut x = start.exit.state;
+    let mut width0 = None;
+    let mut jump = None;
+    for k in 0.. {
+        let v = start.point.value + k as f64 * step;
+        if v > crisis.value + 2e-3 {
+            break;
+        }
+        let sys = f.system_at(v).unwrap();
+        let r = run(&sys, x, 200, 50, Record::SECTION_ONLY);
+        x = r.final_state;
+        let w = r.u_max - r.u_min;
+        let w0 = *width0.get_or_insert(w);
+        if w > events::CRISIS_RATIO * w0 {
+            jump = Some(v);
+            break;
+        }
+    }
+    let jump = jump.expect("the brute-force sweep finds the size jump");
+    assert!(
+        (jump - crisis.value).abs() <= events::REFINE_TOLERANCE + step,
+        "crisis detected at {} but the u range jumps at {jump}",
+        crisis.value
+    );
+}
