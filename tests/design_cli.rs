@@ -471,3 +471,91 @@ fn units_physical_converts_the_bifurcation_csv_summary_and_svg() {
     let err = String::from_utf8_lossy(&bad.stderr);
     assert!(err.contains("--units"), "{err}");
 }
+
+/// Issue 11 item 3 for `hcrg figures`: with `--units physical` a sweep figure's CSV carries the
+/// units line and its values are the dimensionless file's times b_c (computed here from the
+/// pair's data, not from the library's scales), and the SVG axes of the sweep and of a response
+/// figure read in µm, mm/s, ms, Hz and 1/s; without it they stay the paper's. An unknown value is
+/// one line and exit 2.
+#[test]
+fn figures_take_units_physical_for_their_axes_and_csvs() {
+    let p = GearPairParams::paper();
+    let bc = p.nominal_dimension_m;
+    let wn = (p.stiffness.k0_n_per_m / p.equivalent_mass_kg()).sqrt();
+    let close = |a: f64, b: f64| (a - b).abs() <= 1e-12 * a.abs().max(b.abs()).max(1e-300);
+    let figures = |units: &str| {
+        let dir = tmp(&format!("figures-{units}"));
+        stdout(&hcrg(&[
+            "figures",
+            "--out",
+            dir.to_str().unwrap(),
+            "--only",
+            "fig10,fig19a",
+            "--density",
+            "0.03",
+            "--periods",
+            "8",
+            "--transient",
+            "20",
+            "--steps",
+            "64",
+            "--units",
+            units,
+        ]));
+        let read = |f: &str| std::fs::read_to_string(dir.join(f)).unwrap();
+        (read("fig19a.csv"), read("fig19a.svg"), read("fig10.svg"))
+    };
+    let (dc, dsweep, dresp) = figures("dimensionless");
+    let (pc, psweep, presp) = figures("physical");
+
+    assert!(pc.lines().any(|l| l.starts_with("# units = physical")));
+    assert!(!dc.contains("# units"));
+    let (dh, dr) = text_table(&dc);
+    let (ph, pr) = text_table(&pc);
+    assert_eq!(dh, ["direction", "value", "u", "du"]);
+    assert!(ph[1].ends_with("_um"), "the clearance in µm: {ph:?}");
+    assert_eq!(ph[2..], ["delta_um", "ddelta_mm_s"]);
+    assert!(!dr.is_empty());
+    assert_eq!(dr.len(), pr.len());
+    let num = |s: &String| s.parse::<f64>().unwrap();
+    for (d, q) in dr.iter().zip(&pr) {
+        assert_eq!(d[0], q[0]);
+        assert!(close(num(&q[1]), num(&d[1]) * bc * 1e6), "{q:?} vs {d:?}");
+        assert!(close(num(&q[2]), num(&d[2]) * bc * 1e6), "{q:?} vs {d:?}");
+        assert!(
+            close(num(&q[3]), num(&d[3]) * wn * bc * 1e3),
+            "{q:?} vs {d:?}"
+        );
+    }
+
+    // plotters writes each text on its own line
+    for title in ["δ (µm)", "λ (1/s)"] {
+        assert!(psweep.contains(title), "sweep figure: {title}");
+    }
+    assert!(psweep.contains("(µm)") && !dsweep.contains("µm"));
+    assert!(dsweep.contains("λ (per τ)") && !psweep.contains("per τ"));
+    for title in [
+        "t (ms) (from start of window)",
+        "δ (µm)",
+        "δ̇ (mm/s)",
+        "f (Hz)",
+        "LLE λ (1/s)",
+    ] {
+        assert!(presp.contains(title), "response figure: {title}");
+    }
+    for unit in ["µm", "mm/s", "ms)", "Hz", "1/s"] {
+        assert!(
+            !dresp.contains(unit),
+            "dimensionless response figure has {unit}"
+        );
+    }
+    assert!(dresp.lines().any(|l| l == "u") && dresp.contains("ω/ω_n"));
+
+    let dir = tmp("figures-bad");
+    let bad = hcrg(&["figures", "--out", dir.to_str().unwrap(), "--units", "si"]);
+    let line = refusal(&bad, "figures --units si");
+    assert!(
+        line.contains("--units") && line.contains("physical"),
+        "{line}"
+    );
+}

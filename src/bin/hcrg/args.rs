@@ -142,6 +142,11 @@ pub enum Command {
         /// Also write a PNG copy (2×) of every figure, text in the system fonts.
         #[arg(long)]
         png: bool,
+        /// Units of the figures' axes and the sweeps' CSVs: the paper's dimensionless values,
+        /// or physical ones (a `# units = physical` line; Ω as pinion rpm, u as δ in µm, u′ in
+        /// mm/s, τ in ms, ω/ω_n in Hz, the exponent in 1/s), as `bifurcation --units`.
+        #[arg(long, default_value = "dimensionless", value_parser = units_parser())]
+        units: Units,
         #[command(flatten)]
         window: WindowArgs,
     },

@@ -16,9 +16,7 @@ use hcrg::analysis::spectrum::SpectrumPlan;
 use hcrg::analysis::steady::{run, run_observed, Record, SampleObserver};
 use hcrg::analysis::sweep::{family, run_branches, Direction, SweepParam, SweepPoint, SweepSpec};
 use hcrg::analysis::Window;
-use hcrg::export::{
-    bifurcation_rows, bifurcation_rows_in, settings_header, summary_rows_in, tvms_rows, CsvUnits,
-};
+use hcrg::export::{bifurcation_rows_in, settings_header, summary_rows_in, tvms_rows, CsvUnits};
 use hcrg::model::units::{column_name, units_line, PhysicalScales, Quantity, Units};
 use hcrg::model::{Controls, GearPairParams, GearSystem, REST};
 use hcrg::presets::presets;
@@ -580,7 +578,14 @@ pub fn write_figure(path: &Path, svg: &str, png: bool) -> Result<()> {
     Ok(())
 }
 
-pub fn figures(out: &Path, only: &[String], density: f64, png: bool, w: &WindowArgs) -> Result<()> {
+pub fn figures(
+    out: &Path,
+    only: &[String],
+    density: f64,
+    png: bool,
+    units: Units,
+    w: &WindowArgs,
+) -> Result<()> {
     if !(density > 0.0 && density <= 1.0) {
         return fail(format!("--density: must be in (0, 1], got {density}"));
     }
@@ -599,6 +604,10 @@ pub fn figures(out: &Path, only: &[String], density: f64, png: bool, w: &WindowA
     }
     fs::create_dir_all(out).map_err(|e| UserError(format!("--out {}: {e}", out.display())))?;
     let params = GearPairParams::paper();
+    let in_units = CsvUnits {
+        units,
+        scales: PhysicalScales::of(&params),
+    };
     for preset in all
         .iter()
         .filter(|p| only.is_empty() || only.contains(&p.id))
@@ -615,7 +624,7 @@ pub fn figures(out: &Path, only: &[String], density: f64, png: bool, w: &WindowA
                     &spec,
                     &preset.id,
                 )?);
-                let axes = plot::SweepAxes::new(param, &CsvUnits::dimensionless(&params));
+                let axes = plot::SweepAxes::new(param, &in_units);
                 let svg = plot::bifurcation_svg(&pts, &axes, &preset.caption);
                 write_figure(&path, &svg, png)?;
                 let header = settings_header(
@@ -626,7 +635,7 @@ pub fn figures(out: &Path, only: &[String], density: f64, png: bool, w: &WindowA
                 );
                 write_file(
                     &out.join(format!("{}.csv", preset.id)),
-                    &(header + &bifurcation_rows(&pts)),
+                    &(header + &units_line(units) + &bifurcation_rows_in(&pts, param, &in_units)),
                 )?;
             }
             None => {
@@ -646,7 +655,7 @@ pub fn figures(out: &Path, only: &[String], density: f64, png: bool, w: &WindowA
                         hcrg::analysis::live::spectrum_limit(sys.constants.omega),
                     )
                 };
-                let svg = plot::response_svg(&sys, &a, &spec, &preset.caption);
+                let svg = plot::response_svg(&sys, &a, &spec, &preset.caption, &in_units);
                 write_figure(&path, &svg, png)?;
             }
         }
@@ -699,7 +708,8 @@ pub fn dispatch(cli: Cli) -> Result<()> {
             only,
             density,
             png,
+            units,
             window,
-        } => figures(&out, &only, density, png, &window),
+        } => figures(&out, &only, density, png, units, &window),
     }
 }

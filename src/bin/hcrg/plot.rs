@@ -12,7 +12,7 @@ use hcrg::analysis::point::PointAnalysis;
 use hcrg::analysis::sweep::{Direction, SweepParam, SweepPoint};
 use hcrg::export::{param_quantity, param_title, CsvUnits};
 use hcrg::gear::TvmsReport;
-use hcrg::model::units::{label, Quantity};
+use hcrg::model::units::{label, Quantity, Units};
 use hcrg::model::GearSystem;
 
 const UP: RGBColor = RGBColor(20, 70, 160);
@@ -212,14 +212,32 @@ pub fn response_svg(
     a: &PointAnalysis,
     spectrum: &(Vec<f64>, Vec<f64>),
     title: &str,
+    units: &CsvUnits,
 ) -> String {
+    let u = units.units;
+    let factor = |q: Quantity| units.scales.factor(Some(q), u);
+    let (st, su, sv, sf) = (
+        factor(Quantity::Time),
+        factor(Quantity::Deflection),
+        factor(Quantity::Velocity),
+        factor(Quantity::Frequency),
+    );
+    let (u_title, du_title) = (label(Quantity::Deflection, u), label(Quantity::Velocity, u));
+    let lle = match u {
+        Units::Dimensionless => format!("LLE = {:.5}", a.lle),
+        Units::Physical => format!(
+            "LLE {} = {:.2}",
+            label(Quantity::Rate, u),
+            units.to(Some(Quantity::Rate), a.lle)
+        ),
+    };
     let mut s = String::new();
     {
         let root = SVGBackend::with_string(&mut s, (1500, 520)).into_drawing_area();
         let _ = root.fill(&WHITE);
         let root = root
             .titled(
-                &format!("{title} — {}, LLE = {:.5}", a.motion.label(), a.lle),
+                &format!("{title} — {}, {lle}", a.motion.label()),
                 ("sans-serif", 22),
             )
             .unwrap_or(root);
@@ -229,29 +247,30 @@ pub fn response_svg(
         let keep = (20 * n).min(a.run.u.len());
         let start = a.run.u.len() - keep;
         let wave: Vec<(f64, f64)> = (start..a.run.u.len())
-            .map(|i| (i as f64 * h, a.run.u[i]))
+            .map(|i| (i as f64 * h * st, a.run.u[i] * su))
             .collect();
         let (t0, t1) = range(wave.iter().map(|p| p.0));
-        let (u0, u1) = range(a.run.u.iter().copied());
+        let (u0, u1) = range(a.run.u.iter().map(|x| x * su));
+        let t_title = format!("{} (from start of window)", label(Quantity::Time, u));
         if let Some(mut c) = framed(
             &panels[0],
             PANEL,
             Some(("time waveform", 18)),
             (t0..t1, u0..u1),
-            ("τ (from start of window)", "u"),
+            (&t_title, u_title),
         ) {
             let _ = c.draw_series(LineSeries::new(wave, UP.stroke_width(1)));
         }
-        let (v0, v1) = range(a.run.du.iter().copied());
+        let (v0, v1) = range(a.run.du.iter().map(|x| x * sv));
         if let Some(mut c) = framed(
             &panels[1],
             PANEL,
             Some(("phase portrait + Poincaré map", 18)),
             (u0..u1, v0..v1),
-            ("u", "u'"),
+            (u_title, du_title),
         ) {
             let phase: Vec<(f64, f64)> = (start..a.run.u.len())
-                .map(|i| (a.run.u[i], a.run.du[i]))
+                .map(|i| (a.run.u[i] * su, a.run.du[i] * sv))
                 .collect();
             let _ = c.draw_series(LineSeries::new(
                 phase,
@@ -261,19 +280,26 @@ pub fn response_svg(
                 a.run
                     .poincare
                     .iter()
-                    .map(|p| Circle::new((p[2], p[5]), 3, DOWN.filled())),
+                    .map(|p| Circle::new((p[2] * su, p[5] * sv), 3, DOWN.filled())),
             );
         }
         let (f, amp) = spectrum;
-        let limit = hcrg::analysis::live::spectrum_limit(sys.constants.omega);
-        let line: Vec<(f64, f64)> = f.iter().zip(amp).map(|(w, a)| (*w, *a)).collect();
+        let limit = hcrg::analysis::live::spectrum_limit(sys.constants.omega) * sf;
+        let line: Vec<(f64, f64)> = f.iter().zip(amp).map(|(w, a)| (w * sf, a * su)).collect();
         let (a0, a1) = range(line.iter().map(|p| p.1).chain([0.0]));
+        let (spectrum_title, amp_title) = match u {
+            Units::Dimensionless => ("FFT spectrum of u".to_string(), "amplitude".to_string()),
+            Units::Physical => (
+                "FFT spectrum of δ".to_string(),
+                format!("amplitude {}", label(Quantity::Deflection, u)),
+            ),
+        };
         if let Some(mut c) = framed(
             &panels[2],
             PANEL,
-            Some(("FFT spectrum of u", 18)),
+            Some((&spectrum_title, 18)),
             (0.0..limit, a0.max(0.0)..a1),
-            ("ω/ω_n", "amplitude"),
+            (label(Quantity::Frequency, u), &amp_title),
         ) {
             let _ = c.draw_series(LineSeries::new(line, UP.stroke_width(1)));
         }
