@@ -775,3 +775,61 @@ fn crisis_position_agrees_with_a_brute_force_size_sweep() {
         crisis.value
     );
 }
+
+/// The converged largest exponent from `x0` after a 300-period transient: batch means of the
+/// tangent flow to 5 % statistical error (`lyapunov::SINGLE_POINT`), with no classification
+/// and no events code on the way.
+fn converged_lle(sys: &GearSystem, x0: State) -> hcrg::analysis::lyapunov::ExponentEstimate {
+    use hcrg::analysis::lyapunov;
+    let mut x = run(sys, x0, 300, 1, Record::SECTION_ONLY).final_state;
+    let mut w = lyapunov::initial_tangent();
+    for _ in 0..20 {
+        rk4::period_with_tangent(sys, &mut x, &mut w, |_, _| {});
+        lyapunov::renormalise(&mut w);
+    }
+    lyapunov::converged_exponent(
+        |x, w| rk4::period_with_tangent(sys, x, w, |_, _| {}),
+        &mut x,
+        &mut w,
+        sys.step() * sys.steps_per_period() as f64,
+        lyapunov::ExponentSum::EMPTY,
+        &lyapunov::SINGLE_POINT,
+    )
+}
+
+/// Chaos onset at a position known independently: the up sweep's refined onset near the
+/// paper's 1.686 lies between a value where the converged exponent (batch means, error bar
+/// included) is negative and one where it is positive, each 2 refinement tolerances from it,
+/// both integrated from the branch's state at the last grid value before the onset.
+#[test]
+fn chaos_onset_lies_where_the_converged_exponent_turns_positive() {
+    let params = paper();
+    let window = Window::default();
+    let b = sweep(&params, 1.675, 1.695, 6, &[Direction::Up]);
+    let f = family(&params, Controls::default(), SweepParam::Omega, 256);
+    let ev = events::detect(&f, &b[0], &window).unwrap();
+    let onset = ev
+        .iter()
+        .find(|e| e.kind == EventKind::ChaosOnset)
+        .unwrap_or_else(|| panic!("no chaos onset in {ev:?}"))
+        .value;
+    let start = b[0]
+        .points
+        .iter()
+        .rev()
+        .find(|p| p.point.value < onset)
+        .unwrap();
+    let d = 2.0 * events::REFINE_TOLERANCE;
+    let lle = |v: f64| converged_lle(&f.system_at(v).unwrap(), start.exit.state);
+    let (below, above) = (lle(onset - d), lle(onset + d));
+    assert!(
+        below.rate + 2.0 * below.error < 0.0,
+        "{} below the onset {onset}: {below:?}",
+        onset - d
+    );
+    assert!(
+        above.rate - 2.0 * above.error > 0.0,
+        "{} above the onset {onset}: {above:?}",
+        onset + d
+    );
+}
