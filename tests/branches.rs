@@ -718,3 +718,118 @@ fn a_fold_needs_a_real_multiplier_near_plus_one_at_the_refined_end() {
         "{fd:?} vs {mu:?}"
     );
 }
+
+/// A crisis at a position known independently: on an up sweep over Ω 0.85..1.05 (101 values;
+/// on some grids the refined end shows a real multiplier above 0.9 and is a fold) the small
+/// period-1 orbit is lost near Ω ≈ 1.000 with no real multiplier near +1,
+/// and the attractor's u range widens about sixfold: a `crisis`. The reference is plain time
+/// integration, no Newton and no events code: from the branch's state at the last grid value
+/// before the event, Ω is raised in steps of 5e-5, each value integrated from the previous
+/// value's final state, and the u range's width measured; the first width jump by
+/// [`events::CRISIS_RATIO`] must lie within the refinement tolerance (plus one step) of the
+/// detected crisis.
+#[test]
+fn crisis_position_agrees_with_a_brute_force_size_sweep() {
+    let params = paper();
+    let window = Window::default();
+    let b = sweep(&params, 0.85, 1.05, 101, &[Direction::Up]);
+    let f = family(&params, Controls::default(), SweepParam::Omega, 256);
+    let ev = events::detect(&f, &b[0], &window).unwrap();
+    let crises: Vec<_> = ev.iter().filter(|e| e.kind == EventKind::Crisis).collect();
+    assert_eq!(crises.len(), 1, "{ev:?}");
+    let crisis = crises[0];
+    let Detail::Sizes([before_w, after_w]) = crisis.detail else {
+        panic!("crisis detail {:?}", crisis.detail)
+    };
+    assert!(after_w > events::CRISIS_RATIO * before_w, "{crisis:?}");
+
+    let start = b[0]
+        .points
+        .iter()
+        .rev()
+        .find(|p| p.point.value < crisis.value)
+        .unwrap();
+    let step = 5e-5;
+    let mut x = start.exit.state;
+    let mut width0 = None;
+    let mut jump = None;
+    for k in 0.. {
+        let v = start.point.value + k as f64 * step;
+        if v > crisis.value + 2e-3 {
+            break;
+        }
+        let sys = f.system_at(v).unwrap();
+        let r = run(&sys, x, 200, 50, Record::SECTION_ONLY);
+        x = r.final_state;
+        let w = r.u_max - r.u_min;
+        let w0 = *width0.get_or_insert(w);
+        if w > events::CRISIS_RATIO * w0 {
+            jump = Some(v);
+            break;
+        }
+    }
+    let jump = jump.expect("the brute-force sweep finds the size jump");
+    assert!(
+        (jump - crisis.value).abs() <= events::REFINE_TOLERANCE + step,
+        "crisis detected at {} but the u range jumps at {jump}",
+        crisis.value
+    );
+}
+
+/// The converged largest exponent from `x0` after a 300-period transient: batch means of the
+/// tangent flow to 5 % statistical error (`lyapunov::SINGLE_POINT`), with no classification
+/// and no events code on the way.
+fn converged_lle(sys: &GearSystem, x0: State) -> hcrg::analysis::lyapunov::ExponentEstimate {
+    use hcrg::analysis::lyapunov;
+    let mut x = run(sys, x0, 300, 1, Record::SECTION_ONLY).final_state;
+    let mut w = lyapunov::initial_tangent();
+    for _ in 0..20 {
+        rk4::period_with_tangent(sys, &mut x, &mut w, |_, _| {});
+        lyapunov::renormalise(&mut w);
+    }
+    lyapunov::converged_exponent(
+        |x, w| rk4::period_with_tangent(sys, x, w, |_, _| {}),
+        &mut x,
+        &mut w,
+        sys.step() * sys.steps_per_period() as f64,
+        lyapunov::ExponentSum::EMPTY,
+        &lyapunov::SINGLE_POINT,
+    )
+}
+
+/// Chaos onset at a position known independently: the up sweep's refined onset near the
+/// paper's 1.686 lies between a value where the converged exponent (batch means, error bar
+/// included) is negative and one where it is positive, each 2 refinement tolerances from it,
+/// both integrated from the branch's state at the last grid value before the onset.
+#[test]
+fn chaos_onset_lies_where_the_converged_exponent_turns_positive() {
+    let params = paper();
+    let window = Window::default();
+    let b = sweep(&params, 1.675, 1.695, 6, &[Direction::Up]);
+    let f = family(&params, Controls::default(), SweepParam::Omega, 256);
+    let ev = events::detect(&f, &b[0], &window).unwrap();
+    let onset = ev
+        .iter()
+        .find(|e| e.kind == EventKind::ChaosOnset)
+        .unwrap_or_else(|| panic!("no chaos onset in {ev:?}"))
+        .value;
+    let start = b[0]
+        .points
+        .iter()
+        .rev()
+        .find(|p| p.point.value < onset)
+        .unwrap();
+    let d = 2.0 * events::REFINE_TOLERANCE;
+    let lle = |v: f64| converged_lle(&f.system_at(v).unwrap(), start.exit.state);
+    let (below, above) = (lle(onset - d), lle(onset + d));
+    assert!(
+        below.rate + 2.0 * below.error < 0.0,
+        "{} below the onset {onset}: {below:?}",
+        onset - d
+    );
+    assert!(
+        above.rate - 2.0 * above.error > 0.0,
+        "{} above the onset {onset}: {above:?}",
+        onset + d
+    );
+}
