@@ -19,7 +19,7 @@ use crate::ui::url_state::{Extras, SweepLink};
 
 use super::super::charts;
 use super::super::dom::{self, by_id, el, html, set_attr, set_disabled, set_text, show_banner};
-use super::{after_ms, checkbox, listen, listen_capture, with_app, App};
+use super::{after_ms, checkbox, listen, listen_capture, select_chart_tab, with_app, App, CHART_TABS};
 
 /// How often the pointer follows its target while a story is open [ms]: the diagram is
 /// redrawn as a sweep's columns stream in and the page scrolls; a layout read this often
@@ -359,6 +359,7 @@ impl App {
             Some((p, e)) => {
                 let _ = e.set_attribute(TARGET_ATTR, "");
                 set_text("story-callout", p.label);
+                self.show_chart_tab_of(&e);
                 scroll_into_view(&e);
                 self.stories.settle = SETTLE_TICKS;
             }
@@ -371,6 +372,18 @@ impl App {
         if self.stories.point.is_some() && !self.stories.following {
             self.stories.following = true;
             after_ms(FOLLOW_MS, || with_app(|app| app.follow_tick()));
+        }
+    }
+
+    /// On a phone the live charts are tabs (one shown): a pointed element in a live chart
+    /// selects that chart's tab first, so the pointer is never on a hidden chart.
+    fn show_chart_tab_of(&mut self, e: &Element) {
+        let fig = e.closest("#charts > .chart").ok().flatten();
+        let id = fig.map(|f| f.id()).unwrap_or_default();
+        let tab = id.strip_prefix("fig-").and_then(|n| CHART_TABS.into_iter().find(|t| *t == n));
+        if let Some(tab) = tab {
+            select_chart_tab(tab);
+            self.schedule_redraw();
         }
     }
 
