@@ -239,6 +239,10 @@ try {
         if (b.width && (b.right > f.right + 0.5 || b.bottom > f.bottom + 0.5)) out.clipped.push(`${e.id || e.className || e.tagName}: “${e.textContent.slice(0, 24)}”`);
       }
     }
+    // The title whole beside the buttons (its overflow is visible: text past its box would
+    // run under the buttons unnoticed by the check above).
+    const h1 = document.querySelector('.top h1');
+    if (h1.scrollWidth > h1.clientWidth + 1 || r(h1).right > r(document.querySelector('.top .actions')).left + 0.5) out.cut.push(`h1 under the buttons: ${h1.scrollWidth} > ${h1.clientWidth}`);
     const p = document.querySelector('.layout > .panel');
     out.panel = [p.scrollHeight, p.clientHeight];
     out.layoutBottom = r(document.querySelector('.layout')).bottom;

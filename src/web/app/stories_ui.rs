@@ -19,7 +19,9 @@ use crate::ui::url_state::{Extras, SweepLink};
 
 use super::super::charts;
 use super::super::dom::{self, by_id, el, html, set_attr, set_disabled, set_text, show_banner};
-use super::{after_ms, checkbox, listen, listen_capture, select_chart_tab, with_app, App, CHART_TABS};
+use super::{
+    after_ms, checkbox, listen, listen_capture, select_chart_tab, with_app, App, CHART_TABS,
+};
 
 /// How often the pointer follows its target while a story is open [ms]: the diagram is
 /// redrawn as a sweep's columns stream in and the page scrolls; a layout read this often
@@ -380,7 +382,9 @@ impl App {
     fn show_chart_tab_of(&mut self, e: &Element) {
         let fig = e.closest("#charts > .chart").ok().flatten();
         let id = fig.map(|f| f.id()).unwrap_or_default();
-        let tab = id.strip_prefix("fig-").and_then(|n| CHART_TABS.into_iter().find(|t| *t == n));
+        let tab = id
+            .strip_prefix("fig-")
+            .and_then(|n| CHART_TABS.into_iter().find(|t| *t == n));
         if let Some(tab) = tab {
             select_chart_tab(tab);
             self.schedule_redraw();
