@@ -5,15 +5,24 @@
 //! them), a `# shard: i/K` line in a shard's file, the header [`HEADER`], then one line per
 //! pixel, rows in (y, x) order. Numbers are written with Rust's shortest round-trip form, so
 //! a value read back is the value computed.
+//!
+//! In physical units ([`write_in`]) the settings end in the [`units_line`] (so shards of
+//! different units never merge), x and y are in their controls' units ([`axis_column`]), the
+//! exponent is per second and the u range is δ in µm ([`header`]).
 
 use crate::analysis::map::{MapSpec, Pixel, Shard};
+use crate::analysis::sweep::SweepParam;
 use crate::analysis::Window;
+use crate::export::{param_quantity, value_column, CsvUnits};
+use crate::model::units::{column_name, units_line, Quantity, Units};
 use crate::model::{Controls, GearPairParams};
 
 /// First line of every map file.
 pub const MAGIC: &str = "# hcrg map";
-/// Column header.
+/// Column header (dimensionless units; [`header`] for either).
 pub const HEADER: &str = "x,y,motion,period,lle,impact,u_min,u_max,dynamic_factor";
+/// Prefix of the [`units_line`] of a physical file.
+const UNITS_PREFIX: &str = "# units = ";
 /// Prefix of the line that says which shard a file holds.
 const SHARD_PREFIX: &str = "# shard: ";
 /// Columns per data line.
@@ -59,6 +68,55 @@ pub fn settings_lines(s: &MapSettings) -> String {
     )
 }
 
+/// [`settings_lines`] in `units`: in physical units followed by the [`units_line`].
+pub fn settings_lines_in(s: &MapSettings, units: Units) -> String {
+    settings_lines(s) + &units_line(units)
+}
+
+/// The column of a mapped parameter (`x` or `y` as `dimensionless`): in physical units its
+/// value column as the sweeps name it ([`value_column`]: `n1_rpm`, `b_n_um`, `e_a_um`,
+/// `b_bearing_um`); ζ_m, a ratio in both, keeps `dimensionless`.
+pub fn axis_column(param: SweepParam, units: Units, dimensionless: &str) -> String {
+    match (units, param_quantity(param)) {
+        (Units::Physical, Some(_)) => value_column(param, units),
+        _ => dimensionless.to_string(),
+    }
+}
+
+/// The column header of a map over `x` × `y` in `units` ([`HEADER`] when dimensionless;
+/// physical: the axes' columns, `lle_per_s`, `u_min_um`, `u_max_um`).
+pub fn header(x: SweepParam, y: SweepParam, units: Units) -> String {
+    if units == Units::Dimensionless {
+        return HEADER.to_string();
+    }
+    let (rate, d) = (Some(Quantity::Rate), Some(Quantity::Deflection));
+    format!(
+        "{},{},motion,period,{},impact,{},{},dynamic_factor",
+        axis_column(x, units, "x"),
+        axis_column(y, units, "y"),
+        column_name(rate, units, "lle", "lle"),
+        column_name(d, units, "u_min", "u_min"),
+        column_name(d, units, "u_max", "u_max"),
+    )
+}
+
+/// [`pixel_line`] in `units` for a map of `spec`: x, y in their controls' units, the
+/// exponent per second, u_min and u_max as δ in µm.
+pub fn pixel_line_in(p: &Pixel, spec: &MapSpec, units: &CsvUnits) -> String {
+    if units.units == Units::Dimensionless {
+        return pixel_line(p);
+    }
+    let d = Some(Quantity::Deflection);
+    pixel_line(&Pixel {
+        x: units.to(param_quantity(spec.x.param), p.x),
+        y: units.to(param_quantity(spec.y.param), p.y),
+        lle: units.to(Some(Quantity::Rate), p.lle),
+        u_min: units.to(d, p.u_min),
+        u_max: units.to(d, p.u_max),
+        ..*p
+    })
+}
+
 /// One data line (with its newline).
 pub fn pixel_line(p: &Pixel) -> String {
     let period = p.motion.period().map(|n| n.to_string()).unwrap_or_default();
@@ -78,14 +136,24 @@ pub fn pixel_line(p: &Pixel) -> String {
 /// The CSV of `rows` (a shard's rows in ascending order, each in ascending x; all rows for
 /// [`Shard::WHOLE`], whose file has no shard line).
 pub fn write(settings: &MapSettings, shard: Shard, rows: &[Vec<Pixel>]) -> String {
-    let mut out = settings_lines(settings);
+    write_in(settings, shard, rows, Units::Dimensionless)
+}
+
+/// [`write`] in `units` (the pair's scales from `settings.params`); dimensionless is
+/// [`write`]'s file byte for byte.
+pub fn write_in(settings: &MapSettings, shard: Shard, rows: &[Vec<Pixel>], units: Units) -> String {
+    let csv_units = CsvUnits {
+        units,
+        ..CsvUnits::dimensionless(&settings.params)
+    };
+    let mut out = settings_lines_in(settings, units);
     if shard != Shard::WHOLE {
         out.push_str(&format!("{SHARD_PREFIX}{shard}\n"));
     }
-    out.push_str(HEADER);
+    out.push_str(&header(settings.spec.x.param, settings.spec.y.param, units));
     out.push('\n');
     for p in rows.iter().flatten() {
-        out.push_str(&pixel_line(p));
+        out.push_str(&pixel_line_in(p, &settings.spec, &csv_units));
     }
     out
 }
@@ -98,6 +166,13 @@ pub enum MergeError {
     NoFiles,
     /// Not a map shard written by [`write`].
     Foreign { file: String, reason: String },
+    /// In other units than the first file.
+    UnitsDiffer {
+        file: String,
+        units: Units,
+        first: String,
+        first_units: Units,
+    },
     /// Settings differ from the first file's.
     SettingsDiffer { file: String, first: String },
     /// A different number of shards than the first file's.
@@ -129,6 +204,17 @@ impl std::fmt::Display for MergeError {
             MergeError::Foreign { file, reason } => {
                 write!(f, "{file}: not a map shard ({reason})")
             }
+            MergeError::UnitsDiffer {
+                file,
+                units,
+                first,
+                first_units,
+            } => write!(
+                f,
+                "{file}: map in {} units, but {first} is in {} units (--units)",
+                units.key(),
+                first_units.key()
+            ),
             MergeError::SettingsDiffer { file, first } => {
                 write!(f, "{file}: map settings differ from {first}'s")
             }
@@ -162,6 +248,8 @@ impl std::error::Error for MergeError {}
 struct ShardFile<'a> {
     settings: String,
     shard: Shard,
+    units: Units,
+    header: String,
     nx: usize,
     ny: usize,
     lines: Vec<&'a str>,
@@ -178,6 +266,20 @@ fn axis_count(settings: &str, prefix: &str) -> Option<usize> {
         .ok()
 }
 
+/// The units a file's settings name (its [`units_line`]; none: dimensionless).
+fn settings_units(settings: &str) -> Option<Units> {
+    match settings.lines().find_map(|l| l.strip_prefix(UNITS_PREFIX)) {
+        None => Some(Units::Dimensionless),
+        Some(rest) => Units::from_key(rest.split(' ').next()?),
+    }
+}
+
+/// The mapped parameter named on a `# x: P from ...` settings line.
+fn axis_param(settings: &str, prefix: &str) -> Option<SweepParam> {
+    let line = settings.lines().find_map(|l| l.strip_prefix(prefix))?;
+    SweepParam::parse(line.split(' ').next()?)
+}
+
 fn parse_shard<'a>(name: &str, text: &'a str) -> Result<ShardFile<'a>, MergeError> {
     let foreign = |reason: &str| MergeError::Foreign {
         file: name.to_string(),
@@ -188,6 +290,7 @@ fn parse_shard<'a>(name: &str, text: &'a str) -> Result<ShardFile<'a>, MergeErro
     }
     let mut settings = String::new();
     let mut shard = None;
+    let mut header_line = None;
     let mut lines = text.lines();
     for line in lines.by_ref() {
         if let Some(s) = line.strip_prefix(SHARD_PREFIX) {
@@ -195,11 +298,17 @@ fn parse_shard<'a>(name: &str, text: &'a str) -> Result<ShardFile<'a>, MergeErro
         } else if line.starts_with('#') {
             settings.push_str(line);
             settings.push('\n');
-        } else if line == HEADER {
-            break;
         } else {
-            return Err(foreign("no column header"));
+            header_line = Some(line);
+            break;
         }
+    }
+    let units = settings_units(&settings).ok_or_else(|| foreign("unknown `# units` line"))?;
+    let x = axis_param(&settings, "# x: ").ok_or_else(|| foreign("no `# x:` parameter"))?;
+    let y = axis_param(&settings, "# y: ").ok_or_else(|| foreign("no `# y:` parameter"))?;
+    let header = header(x, y, units);
+    if header_line != Some(header.as_str()) {
+        return Err(foreign("no column header"));
     }
     let shard = shard.ok_or_else(|| foreign("no `# shard: i/K` line, an unsharded map?"))?;
     let nx = axis_count(&settings, "# x: ").ok_or_else(|| foreign("no `# x:` line"))?;
@@ -221,6 +330,8 @@ fn parse_shard<'a>(name: &str, text: &'a str) -> Result<ShardFile<'a>, MergeErro
     Ok(ShardFile {
         settings,
         shard,
+        units,
+        header,
         nx,
         ny,
         lines,
@@ -239,6 +350,14 @@ pub fn merge(files: &[(&str, &str)]) -> Result<String, MergeError> {
     let count = first.shard.count;
     let mut by_index: Vec<Option<usize>> = vec![None; count];
     for (i, f) in parsed.iter().enumerate() {
+        if f.units != first.units {
+            return Err(MergeError::UnitsDiffer {
+                file: files[i].0.to_string(),
+                units: f.units,
+                first: files[0].0.to_string(),
+                first_units: first.units,
+            });
+        }
         if f.settings != first.settings {
             return Err(MergeError::SettingsDiffer {
                 file: files[i].0.to_string(),
@@ -273,7 +392,7 @@ pub fn merge(files: &[(&str, &str)]) -> Result<String, MergeError> {
     }
     let (nx, ny) = (first.nx, first.ny);
     let mut out = first.settings.clone();
-    out.push_str(HEADER);
+    out.push_str(&first.header);
     out.push('\n');
     for row in 0..ny {
         let f = &parsed[by_index[Shard::of_row(row, count) - 1].unwrap_or(0)];

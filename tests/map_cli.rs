@@ -284,3 +284,186 @@ fn a_slurm_job_array_merges_into_the_unsharded_map() {
     // each task wrote its own rows: shard files are not all the same
     assert_ne!(read(&d.join("part-5.csv")), read(&d.join("part-6.csv")));
 }
+
+/// The pair's scales, computed here from its data (not from `model::units`): b_c in µm per
+/// unit u, pinion rpm per unit Ω, and ω_n (1/s per unit rate in τ).
+fn scales() -> (f64, f64, f64) {
+    let p = GearPairParams::default();
+    let wn = (p.stiffness.k0_n_per_m / p.equivalent_mass_kg()).sqrt();
+    let um = p.nominal_dimension_m * 1e6;
+    let rpm = wn / p.teeth[0] as f64 * 60.0 / (2.0 * std::f64::consts::PI);
+    (um, rpm, wn)
+}
+
+fn close(a: f64, b: f64) -> bool {
+    (a.is_nan() && b.is_nan()) || (a - b).abs() <= 1e-12 * a.abs().max(b.abs()).max(1e-300)
+}
+
+/// Issue 11 item 3 for `hcrg map`: with `--units physical` the settings end in the units
+/// line, the header names the units, and every row is the dimensionless row with x as
+/// pinion rpm, y (b) and the u range in µm and the exponent per second; the default is
+/// today's file byte for byte.
+#[test]
+fn physical_map_rows_are_the_dimensionless_rows_in_physical_units() {
+    let d = dir("units");
+    let text = whole(&d);
+    let f = d.join("default.csv");
+    ok(&run(&with(&[
+        "--units",
+        "dimensionless",
+        "--csv",
+        f.to_str().unwrap(),
+    ])));
+    assert_eq!(read(&f), text);
+    let f = d.join("physical.csv");
+    ok(&run(&with(&[
+        "--units",
+        "physical",
+        "--csv",
+        f.to_str().unwrap(),
+    ])));
+    let phys = read(&f);
+    let comments = |t: &str| -> Vec<String> {
+        t.lines()
+            .filter(|l| l.starts_with('#'))
+            .map(str::to_string)
+            .collect()
+    };
+    let (c0, c1) = (comments(&text), comments(&phys));
+    assert_eq!(c1.len(), c0.len() + 1);
+    assert_eq!(c1[..c0.len()], c0[..]);
+    assert!(
+        c1[c0.len()].starts_with("# units = physical ("),
+        "{}",
+        c1[c0.len()]
+    );
+    let (dl, pl) = (data_lines(&text), data_lines(&phys));
+    assert_eq!(
+        pl[0],
+        "n1_rpm,b_n_um,motion,period,lle_per_s,impact,u_min_um,u_max_um,dynamic_factor"
+    );
+    assert_eq!(pl.len(), dl.len());
+    let (um, rpm, wn) = scales();
+    let scale = [rpm, um, 1.0, 1.0, wn, 1.0, um, um, 1.0];
+    let mut chaotic_or_lle = 0;
+    for (a, b) in dl[1..].iter().zip(&pl[1..]) {
+        let (a, b): (Vec<&str>, Vec<&str>) = (a.split(',').collect(), b.split(',').collect());
+        assert_eq!(a.len(), 9);
+        assert_eq!(b.len(), 9);
+        for k in 0..9 {
+            if matches!(k, 2 | 3 | 5 | 8) {
+                assert_eq!(a[k], b[k], "column {k}");
+                continue;
+            }
+            let (x, y): (f64, f64) = (a[k].parse().unwrap(), b[k].parse().unwrap());
+            assert!(
+                close(x * scale[k], y),
+                "column {k}: {x} × {} vs {y}",
+                scale[k]
+            );
+        }
+        if a[4].parse::<f64>().unwrap() != 0.0 {
+            chaotic_or_lle += 1;
+        }
+    }
+    assert!(chaotic_or_lle > 0, "some pixel has a nonzero exponent");
+    // the x range ends: Ω = 0.6 and 2.1 as rpm, b = 0.5 and 4 in µm
+    let first: Vec<&str> = pl[1].split(',').collect();
+    assert!(close(first[0].parse().unwrap(), 0.6 * rpm));
+    assert!(close(first[1].parse().unwrap(), 0.5 * um));
+
+    // the PNG is drawn in both units, and its axes differ (titles and ticks)
+    let (p0, p1) = (d.join("d.png"), d.join("p.png"));
+    ok(&run(&with(&["--png", p0.to_str().unwrap()])));
+    ok(&run(&with(&[
+        "--units",
+        "physical",
+        "--png",
+        p1.to_str().unwrap(),
+    ])));
+    let (b0, b1) = (std::fs::read(&p0).unwrap(), std::fs::read(&p1).unwrap());
+    assert_eq!(&b1[..8], b"\x89PNG\r\n\x1a\n");
+    assert_ne!(b0, b1);
+}
+
+/// Every mapped parameter's physical column: F_e as `e_a_um`, b̄ as `b_bearing_um`, ζ_m a
+/// ratio under its dimensionless name.
+#[test]
+fn physical_map_headers_name_each_parameters_unit() {
+    let header = |x: &str, xr: [&str; 2], y: &str, yr: [&str; 2]| {
+        let o = hcrg(&[
+            "map",
+            "--x",
+            x,
+            "--x-from",
+            xr[0],
+            "--x-to",
+            xr[1],
+            "--nx",
+            "2",
+            "--y",
+            y,
+            "--y-from",
+            yr[0],
+            "--y-to",
+            yr[1],
+            "--ny",
+            "2",
+            "--transient",
+            "10",
+            "--periods",
+            "8",
+            "--steps",
+            "32",
+            "--units",
+            "physical",
+        ]);
+        ok(&o);
+        data_lines(&String::from_utf8(o.stdout).unwrap())[0].clone()
+    };
+    assert_eq!(
+        header("zeta", ["0.05", "0.1"], "fe", ["0.1", "0.2"]),
+        "x,e_a_um,motion,period,lle_per_s,impact,u_min_um,u_max_um,dynamic_factor"
+    );
+    assert_eq!(
+        header("bearing", ["0.5", "1"], "zeta", ["0.05", "0.1"]),
+        "b_bearing_um,y,motion,period,lle_per_s,impact,u_min_um,u_max_um,dynamic_factor"
+    );
+}
+
+/// Physical shards merge into exactly the unsharded physical file; shards of different
+/// units are refused (one line naming the units, exit 2); an unknown unit is one line.
+#[test]
+fn physical_shards_merge_and_mixed_units_are_refused() {
+    let d = dir("units-merge");
+    let phys = d.join("whole.csv");
+    ok(&run(&with(&[
+        "--units",
+        "physical",
+        "--csv",
+        phys.to_str().unwrap(),
+    ])));
+    let shard = |i: usize, units: &str| {
+        let f = d.join(format!("{units}-{i}.csv"));
+        ok(&run(&with(&[
+            "--units",
+            units,
+            "--shard",
+            &format!("{i}/2"),
+            "--csv",
+            f.to_str().unwrap(),
+        ])));
+        f.to_str().unwrap().to_string()
+    };
+    let (p1, p2) = (shard(1, "physical"), shard(2, "physical"));
+    let d2 = shard(2, "dimensionless");
+    let out = d.join("merged.csv");
+    let out = out.to_str().unwrap();
+    ok(&hcrg(&["merge", "--csv", out, &p2, &p1]));
+    assert_eq!(read(Path::new(out)), read(&phys));
+    let o = hcrg(&["merge", "--csv", out, &p1, &d2]);
+    refused(&o, "units");
+    let o = hcrg(&["merge", "--csv", out, &d2, &p1]);
+    refused(&o, "physical units");
+    refused(&run(&with(&["--units", "si"])), "--units");
+}

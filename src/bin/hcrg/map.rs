@@ -10,9 +10,11 @@ use indicatif::{ProgressBar, ProgressStyle};
 use hcrg::analysis::classify::Motion;
 use hcrg::analysis::map::{self, Axis, MapSpec, Pixel, Shard};
 use hcrg::analysis::sweep::{Direction, SweepParam};
+use hcrg::export::{param_quantity, param_title, CsvUnits};
 use hcrg::map_csv::{self, MapSettings};
+use hcrg::model::units::Units;
 
-use crate::args::{sweep_param_parser, IntegratorArg, ModelArgs};
+use crate::args::{sweep_param_parser, units_parser, IntegratorArg, ModelArgs};
 use crate::cli::{fail, Result, UserError};
 
 /// Direction of each row's continuation in x.
@@ -63,6 +65,12 @@ pub struct MapArgs {
     /// PNG image of the map coloured by motion, with a legend (whole maps only).
     #[arg(long)]
     pub png: Option<PathBuf>,
+    /// Units of the CSV and the PNG's axes: the paper's dimensionless values, or physical ones
+    /// (a `# units = physical` line; x and y in their controls' units — Ω as pinion rpm
+    /// `n1_rpm`, b as `b_n_um`, F_e as `e_a_um`, b̄ as `b_bearing_um`, ζ_m a ratio —,
+    /// `lle_per_s`, `u_min_um`, `u_max_um`), as `bifurcation --units`.
+    #[arg(long, default_value = "dimensionless", value_parser = units_parser())]
+    pub units: Units,
     /// Compute only shard i of K (1-based): rows i, i+K, i+2K, ... (join with `hcrg merge`).
     #[arg(long)]
     pub shard: Option<String>,
@@ -145,9 +153,13 @@ pub fn run(a: &MapArgs) -> Result<()> {
     });
     bar.finish_and_clear();
     let solved = solved.map_err(UserError)?;
-    let text = map_csv::write(&s, shard, &solved);
+    let text = map_csv::write_in(&s, shard, &solved, a.units);
     if let Some(path) = &a.png {
-        let svg = map_svg(&s.spec, &solved);
+        let units = CsvUnits {
+            units: a.units,
+            ..CsvUnits::dimensionless(&s.params)
+        };
+        let svg = map_svg(&s.spec, &solved, &units);
         let png = crate::plot::svg_to_png(&svg, 1.0).map_err(UserError)?;
         std::fs::write(path, png).map_err(|e| UserError(format!("{}: {e}", path.display())))?;
     }
@@ -206,8 +218,31 @@ fn cell(n: usize) -> f64 {
     (400.0 / n as f64).clamp(1.0, 4.0)
 }
 
-/// The map as an SVG: one rectangle per pixel (y increasing upwards), axes' ranges, a legend.
-fn map_svg(spec: &MapSpec, rows: &[Vec<Pixel>]) -> String {
+/// An axis end in `units`: as given when dimensionless, else 4 significant digits without
+/// trailing zeros.
+fn tick(units: &CsvUnits, param: SweepParam, v: f64) -> String {
+    match units.units {
+        Units::Dimensionless => v.to_string(),
+        Units::Physical => {
+            let v = units.to(param_quantity(param), v);
+            let digits = if v == 0.0 || !v.is_finite() {
+                0
+            } else {
+                (3 - v.abs().log10().floor() as i32).max(0) as usize
+            };
+            let s = format!("{v:.digits$}");
+            if s.contains('.') {
+                s.trim_end_matches('0').trim_end_matches('.').to_string()
+            } else {
+                s
+            }
+        }
+    }
+}
+
+/// The map as an SVG: one rectangle per pixel (y increasing upwards), axes' ranges and titles
+/// in `units`, a legend.
+fn map_svg(spec: &MapSpec, rows: &[Vec<Pixel>], units: &CsvUnits) -> String {
     use std::fmt::Write as _;
     let (cw, ch) = (cell(spec.x.count), cell(spec.y.count));
     let (w, h) = (cw * spec.x.count as f64, ch * spec.y.count as f64);
@@ -234,22 +269,22 @@ fn map_svg(spec: &MapSpec, rows: &[Vec<Pixel>]) -> String {
         s,
         r#"<rect x="{left}" y="{top}" width="{w}" height="{h}" fill="none" stroke="black"/><text x="{left}" y="{}">{}</text><text x="{}" y="{}" text-anchor="end">{}</text><text x="{}" y="{}" text-anchor="middle">{}</text><text x="{}" y="{}" text-anchor="end">{}</text><text x="{}" y="{}" text-anchor="end">{}</text><text x="15" y="{}" text-anchor="middle" transform="rotate(-90 15 {})">{}</text>"#,
         top + h + 15.0,
-        x.from,
+        tick(units, x.param, x.from),
         left + w,
         top + h + 15.0,
-        x.to,
+        tick(units, x.param, x.to),
         left + w / 2.0,
         top + h + 35.0,
-        x.param.symbol(),
+        param_title(x.param, units.units),
         left - 5.0,
         top + h,
-        y.from,
+        tick(units, y.param, y.from),
         left - 5.0,
         top + 10.0,
-        y.to,
+        tick(units, y.param, y.to),
         top + h / 2.0,
         top + h / 2.0,
-        y.param.symbol(),
+        param_title(y.param, units.units),
     );
     for (k, (label, colour)) in CLASSES.iter().enumerate() {
         let ly = top + k as f64 * 20.0;
@@ -263,4 +298,61 @@ fn map_svg(spec: &MapSpec, rows: &[Vec<Pixel>]) -> String {
     }
     s.push_str("</svg>");
     s
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use hcrg::analysis::impact::ImpactRegime;
+    use hcrg::model::GearPairParams;
+
+    /// The PNG's axes in physical units: titles with their units, ends converted (Ω = 1 as
+    /// the pair's pinion rpm, b = 2 as 2 b_c in µm); dimensionless: symbols and the values.
+    #[test]
+    fn map_svg_axes_read_in_the_chosen_units() {
+        let params = GearPairParams::default();
+        let axis = |param, from, to| Axis {
+            param,
+            from,
+            to,
+            count: 1,
+        };
+        let spec = MapSpec {
+            x: axis(SweepParam::Omega, 1.0, 2.0),
+            y: axis(SweepParam::B, 2.0, 3.0),
+            direction: Direction::Up,
+        };
+        let pixel = Pixel {
+            x: 1.0,
+            y: 2.0,
+            motion: Motion::Periodic(1),
+            lle: -0.1,
+            impact: ImpactRegime::NoImpact,
+            u_min: 0.5,
+            u_max: 1.5,
+            dynamic_factor: 1.0,
+        };
+        let rows = vec![vec![pixel]];
+        let mut units = CsvUnits::dimensionless(&params);
+        let svg = map_svg(&spec, &rows, &units);
+        assert!(
+            svg.contains(">Ω</text>") && svg.contains(">b</text>"),
+            "{svg}"
+        );
+        assert!(
+            svg.contains(">1</text>") && svg.contains(">3</text>"),
+            "{svg}"
+        );
+        units.units = Units::Physical;
+        let svg = map_svg(&spec, &rows, &units);
+        assert!(svg.contains(">n₁ (rpm)</text>"), "{svg}");
+        assert!(svg.contains(">b (µm)</text>"), "{svg}");
+        let wn = (params.stiffness.k0_n_per_m / params.equivalent_mass_kg()).sqrt();
+        let rpm = wn / params.teeth[0] as f64 * 60.0 / std::f64::consts::TAU;
+        let bc_um = params.nominal_dimension_m * 1e6;
+        assert!(svg.contains(&format!(">{:.0}</text>", rpm)), "{rpm}: {svg}");
+        let b = format!("{:.0}", 2.0 * bc_um);
+        assert!(svg.contains(&format!(">{b}</text>")), "{b}: {svg}");
+        assert!(!svg.contains(">Ω</text>"));
+    }
 }
