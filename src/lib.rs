@@ -51,5 +51,4 @@ pub mod presets;
 pub mod protocol;
 pub mod ui;
 #[cfg(target_arch = "wasm32")]
-#[allow(missing_docs)]
 pub mod web;

@@ -90,34 +90,55 @@ pub fn write(settings: &MapSettings, shard: Shard, rows: &[Vec<Pixel>]) -> Strin
     out
 }
 
-#[allow(missing_docs)] // the variants say what their fields are
 /// Why shard files cannot be merged. Each names the file (as given to [`merge`]).
 #[derive(Debug, Clone, PartialEq, Eq)]
 pub enum MergeError {
     /// Nothing to merge.
     NoFiles,
-    /// Not a map shard written by [`write`].
-    Foreign { file: String, reason: String },
+    /// Not a map shard written by [`write`](fn@write).
+    Foreign {
+        /// The file.
+        file: String,
+        /// Why it was not read as a shard.
+        reason: String,
+    },
     /// Settings differ from the first file's.
-    SettingsDiffer { file: String, first: String },
+    SettingsDiffer {
+        /// The file.
+        file: String,
+        /// The first file, whose settings it was compared with.
+        first: String,
+    },
     /// A different number of shards than the first file's.
     ShardCountsDiffer {
+        /// The file.
         file: String,
+        /// Its shard count.
         count: usize,
+        /// The first file's shard count.
         expected: usize,
     },
     /// Two files hold the same shard.
     Duplicate {
+        /// The shard, as "i/n".
         shard: String,
+        /// The file.
         file: String,
+        /// The other file that holds it.
         other: String,
     },
     /// No file holds this shard.
-    Missing { shard: String },
+    Missing {
+        /// The shard, as "i/n".
+        shard: String,
+    },
     /// A shard file has the wrong number of pixels (a job stopped early?).
     Incomplete {
+        /// The file.
         file: String,
+        /// Pixel lines it holds.
         lines: usize,
+        /// Pixel lines its shard should hold.
         expected: usize,
     },
 }

@@ -81,7 +81,7 @@ fn a_constant_stiffness_linear_mesh_without_error_has_kv_one_and_no_dte_fluctuat
     assert_eq!(d.periods, 20.0);
 }
 
-/// Closed-form steady state of the linear limit of Eq. (8) (k_m = k_0, b = 0, b̄_i = 0):
+/// Closed-form steady state of the linear limit of Eq. 8 (k_m = k_0, b = 0, b̄_i = 0):
 /// `M x'' + C x' + K x = [0, 0, F_e Ω² sin(Ωτ + φ)]` about the static state, so
 /// `x = Im(X e^{i(Ωτ+φ)})` with `(K − Ω² M + iΩ C) X = [0, 0, F_e Ω²]` (the matrices as
 /// the paper prints Eq. 8). Returns the complex amplitude of u.
@@ -158,7 +158,7 @@ fn kv_and_dte_of_the_linear_limit_match_its_transfer_function() {
 
 #[test]
 fn the_mean_dynamic_force_of_a_periodic_nonlinear_state_is_the_static_force() {
-    // Eq. (8)'s u row averaged over a period: mean(k_33 f̄_m + 2ζ_33 u') = F̄_m whatever the
+    // Eq. 8's u row averaged over a period: mean(k_33 f̄_m + 2ζ_33 u') = F̄_m whatever the
     // TVMS, backlash and clearances do, so mean F_d = F_m on any periodic steady state.
     let p = GearPairParams::paper();
     for omega in [0.5, 0.8] {
@@ -428,7 +428,7 @@ fn method_b_below_100_n_per_mm_lowers_ns_and_tip_relief_lowers_bk() {
 
 #[test]
 fn method_b_is_continuous_across_the_intermediate_range() {
-    // Eq. (22) joins Eq. (20) at N = 1.15 and Eq. (21) at N = 1.5.
+    // Eq. 22 joins Eq. 20 at N = 1.15 and Eq. 21 at N = 1.5.
     let n_e1 = dynamic_factor(&worked_example(1000.0))
         .unwrap()
         .resonance_rpm;

@@ -6,7 +6,7 @@
 //! orbit, Newton shooting from it (secant predictor over the last two values) finds this value's
 //! orbit, its stability read from the Floquet multipliers: a stable orbit needs no transient.
 //! Where Newton fails (the branch ended: a fold) or the orbit is unstable (period doubling,
-//! Neimark-Sacker), the attractor is found by time integration ([`analyse`]) from the last
+//! Neimark-Sacker), the attractor is found by time integration ([`analyse`](super::point::analyse)) from the last
 //! state. A value hands on a [`Carry`]: the state to start from and, for a confirmed orbit, the
 //! orbit itself.
 //!
@@ -302,7 +302,7 @@ fn from_orbit(
 }
 
 /// Solve one value from what the previous value handed on (see the module docs):
-/// [`solve_by_newton`], else [`solve_integrated`] over [`analyse`] from the handed-on state.
+/// [`solve_by_newton`], else [`solve_integrated`] over [`analyse`](super::point::analyse) from the handed-on state.
 pub fn solve_value(
     sys: &GearSystem,
     value: f64,

@@ -5,7 +5,7 @@
 //! second integration) and [`DesignAccumulator::finish`] reduces it to a [`DesignSummary`].
 //!
 //! - Dynamic mesh force `F_d(t) = k_m(t) f(δ) + c_m δ̇` (N): the stiffness and damping terms
-//!   of the mesh in Eq. (8) made dimensional, `F_d = m_e ω_n² b_c (k_33(τ) f̄_m(u) + 2ζ_33 u')`
+//!   of the mesh in Eq. 8 made dimensional, `F_d = m_e ω_n² b_c (k_33(τ) f̄_m(u) + 2ζ_33 u')`
 //!   (`m_e ω_n² = k_0`, so this is `k_0 b_c` times the dimensionless form, and `F̄_m` times
 //!   the same scale is F_m).
 //! - `dynamic_factor = max F_d / F_m` over the sampled window, F_m the static (mean) mesh
@@ -21,7 +21,7 @@
 //!   The contact regime is the read-out's [`super::live::Summary::impact`] and F_m its
 //!   `mean_mesh_force_n` (one home each: the design fields sit beside them, flattened).
 //! - Bearing forces: the peak of `|k_bi f̄_bi(ȳ_i)| b_c` (N), the bearing's elastic force of
-//!   Eq. (8) through the model's own dead zone, so zero while inside its clearance. (Eq. 8's
+//!   Eq. 8 through the model's own dead zone, so zero while inside its clearance. (Eq. 8's
 //!   viscous bearing term acts inside the clearance too; it is not a contact force and is
 //!   left out, as the definition requires zero there.)
 
@@ -508,7 +508,7 @@ const ISO_STIFFNESS_PER_N_PER_M_MM: f64 = 1e-6;
 /// - `c_γα = k_0 / b` (the model's mean mesh stiffness per face width) and
 ///   `m_red = m_e / b` (Eq. 6's reduced mass is the model's equivalent mass), so the
 ///   standard's resonance is the model's: `N = n_1 / n_E1 = Ω` exactly;
-/// - `c' = c_γα / (0.75 ε_α + 0.25)`, ISO 6336-1 Eq. (91) solved for c';
+/// - `c' = c_γα / (0.75 ε_α + 0.25)`, ISO 6336-1 Eq. 91 solved for c';
 /// - `F_t = F_m cos α` (the model's F_m acts along the line of action; F_t at the reference
 ///   circle), n_1 the pinion speed at Ω; b and ε_α = ε_γ from the pair's geometry.
 pub fn iso_input(

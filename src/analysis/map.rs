@@ -400,7 +400,7 @@ pub fn solve(
 /// it diverged in, as the scalar run stops there.
 ///
 /// This is the first window of [`analyse`](super::point::analyse) (then
-/// [`analyse_run`](super::point::analyse_run)), for the rows of [`solve_row_group`].
+/// [`analyse_run`]), for the rows of [`solve_row_group`].
 pub fn steady_runs(
     systems: &[&GearSystem],
     starts: &[State],

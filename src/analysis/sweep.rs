@@ -18,7 +18,9 @@ pub enum SweepParam {
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Serialize, Deserialize)]
 #[serde(rename_all = "lowercase")]
 pub enum Direction {
+    /// The parameter increases along the sweep (`from` → `to`).
     Up,
+    /// The parameter decreases along the sweep (`to` → `from`).
     Down,
 }
 
@@ -119,6 +121,7 @@ impl<'de> Deserialize<'de> for SweepParam {
 }
 
 impl Direction {
+    /// The direction's name on the wire, in CSV files and on the CLI ("up", "down").
     pub fn name(&self) -> &'static str {
         match self {
             Direction::Up => "up",
@@ -147,7 +150,9 @@ pub const LEAD_IN: usize = 3;
 /// One unit of sweep work: a run of consecutive values in sweep order.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct ChunkPlan {
+    /// The swept control of Eq. 8.
     pub param: SweepParam,
+    /// The direction this chunk belongs to.
     pub direction: Direction,
     /// Position of this chunk in its direction (0 = first).
     pub index: usize,
@@ -211,11 +216,15 @@ pub fn plan_chunks(
 /// One column of a sweep result.
 #[derive(Debug, Clone, PartialEq)]
 pub struct SweepPoint {
+    /// The direction of the sweep this column belongs to.
     pub direction: Direction,
+    /// The swept parameter's value (dimensionless, as in Eq. 8).
     pub value: f64,
     /// Poincaré samples (u, u').
     pub poincare: Vec<[f64; 2]>,
+    /// The motion classified from the section and the exponent.
     pub motion: super::classify::Motion,
+    /// Largest Lyapunov exponent of Eq. 8 at this value, per unit τ.
     pub lle: f64,
     /// Dynamic factor K_v = max F_d / F_m over the value's window, or over one period of its
     /// confirmed orbit (`engineering::MeshForcePeaks`); 0 when diverged.
@@ -336,18 +345,26 @@ pub fn run_continuation(
 /// A whole sweep as the user specifies it.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct SweepSpec {
+    /// The swept control of Eq. 8.
     pub param: SweepParam,
+    /// First value of the range (dimensionless, as in Eq. 8).
     pub from: f64,
+    /// Last value of the range.
     pub to: f64,
+    /// Values per direction, evenly spaced from `from` to `to`.
     pub points: usize,
+    /// The directions swept, each continued on its own (up, down or both for hysteresis).
     pub directions: Vec<Direction>,
+    /// Restart every value from rest instead of continuing from the previous value.
     pub reset: bool,
 }
 
 /// A sweep input out of range; `field` is "from", "to" or "points".
 #[derive(Debug, Clone, PartialEq)]
 pub struct SweepError {
+    /// The input at fault: "from", "to" or "points".
     pub field: &'static str,
+    /// What is wrong with it, as one line.
     pub message: String,
 }
 

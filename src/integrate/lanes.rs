@@ -1,4 +1,4 @@
-//! SIMD lanes: several parameter points of Eq. (8) integrated at once by fixed-step RK4, one
+//! SIMD lanes: several parameter points of Eq. 8 integrated at once by fixed-step RK4, one
 //! point per lane, each with its own [`GearSystem`] (its own step h, stiffness and STE tables,
 //! constants).
 //!
@@ -14,7 +14,7 @@
 use crate::model::system::{eq8_field, eq8_tangent, Arith, Eq8Coefficients};
 use crate::model::{GearSystem, State, STATE_DIM};
 
-/// A vector of `WIDTH` f64 lanes with the arithmetic of Eq. (8) ([`Arith`]).
+/// A vector of `WIDTH` f64 lanes with the arithmetic of Eq. 8 ([`Arith`]).
 pub trait Lane: Arith {
     /// Number of f64 lanes.
     const WIDTH: usize;

@@ -18,7 +18,7 @@ use super::params::{ForceModel, GearPairParams};
 #[derive(Debug, Clone, Copy, Default, PartialEq, Eq, Hash, Serialize, Deserialize)]
 #[serde(rename_all = "lowercase")]
 pub enum Units {
-    /// u, u', τ, ω/ω_n, Ω as in Eq. (8).
+    /// u, u', τ, ω/ω_n, Ω as in Eq. 8.
     #[default]
     Dimensionless,
     /// δ (µm), δ̇ (mm/s), t (ms), f (Hz), n_1 (rpm), F (N).
@@ -96,7 +96,7 @@ impl Quantity {
         }
     }
 
-    /// The physical quantity a control of Eq. (8) stands for: Ω a pinion speed, b, F_e and
+    /// The physical quantity a control of Eq. 8 stands for: Ω a pinion speed, b, F_e and
     /// the bearing clearances lengths in units of b_c (µm); ζ_m has none (a damping ratio).
     pub fn of_control(control: Control) -> Option<Quantity> {
         match control {

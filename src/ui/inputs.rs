@@ -8,7 +8,7 @@
 //! A [`TypedDraft`] holds what is being typed until the person is done with it. Slider drags
 //! do not go through it: each drag step is a small, intended change and is applied live.
 
-/// Pause after the last keystroke before a typed value is applied [ms]: longer than the gap
+/// Pause after the last keystroke before a typed value is applied, in ms: longer than the gap
 /// between keystrokes of someone typing a number (≈ 150–300 ms), short enough that a value
 /// typed without Enter still arrives without a wait that feels broken.
 pub const TYPING_PAUSE_MS: f64 = 800.0;

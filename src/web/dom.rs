@@ -3,34 +3,41 @@
 use wasm_bindgen::JsCast;
 use web_sys::{Document, Element, HtmlCanvasElement, HtmlElement, HtmlInputElement};
 
+/// The page's document (the page always has one).
 pub fn document() -> Document {
     web_sys::window()
         .and_then(|w| w.document())
         .expect("a page with a document")
 }
 
+/// The element with this id.
 pub fn by_id(id: &str) -> Option<Element> {
     document().get_element_by_id(id)
 }
 
+/// The `<input>` with this id.
 pub fn input(id: &str) -> Option<HtmlInputElement> {
     by_id(id).and_then(|e| e.dyn_into().ok())
 }
 
+/// The `<canvas>` with this id.
 pub fn canvas(id: &str) -> Option<HtmlCanvasElement> {
     by_id(id).and_then(|e| e.dyn_into().ok())
 }
 
+/// The HTML element with this id.
 pub fn html(id: &str) -> Option<HtmlElement> {
     by_id(id).and_then(|e| e.dyn_into().ok())
 }
 
+/// Set the text of the element with this id (nothing if there is none).
 pub fn set_text(id: &str, text: &str) {
     if let Some(e) = by_id(id) {
         e.set_text_content(Some(text));
     }
 }
 
+/// Set an attribute of the element with this id (nothing if there is none).
 pub fn set_attr(id: &str, name: &str, value: &str) {
     if let Some(e) = by_id(id) {
         let _ = e.set_attribute(name, value);
@@ -51,6 +58,7 @@ pub fn el(tag: &str, class: &str, text: Option<&str>) -> Element {
     e
 }
 
+/// `performance.now()` in milliseconds (0 without a window).
 pub fn now_ms() -> f64 {
     web_sys::window()
         .and_then(|w| w.performance())

@@ -44,14 +44,17 @@ impl Pool {
         Ok(Self { slots })
     }
 
+    /// Workers in the pool.
     pub fn len(&self) -> usize {
         self.slots.len()
     }
 
+    /// Whether the pool has no workers.
     pub fn is_empty(&self) -> bool {
         self.slots.is_empty()
     }
 
+    /// Worker `i` said `Ready`.
     pub fn mark_ready(&mut self, i: usize) {
         if let Some(s) = self.slots.get_mut(i) {
             s.client.mark_ready();
@@ -65,6 +68,7 @@ impl Pool {
             .collect()
     }
 
+    /// Workers with a chunk in flight.
     pub fn busy_count(&self) -> usize {
         self.slots.iter().filter(|s| s.busy.is_some()).count()
     }

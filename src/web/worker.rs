@@ -32,6 +32,7 @@ impl Default for Handler {
 }
 
 impl Handler {
+    /// A handler whose live solver integrates the gear pair `params`.
     pub fn new(params: GearPairParams) -> Self {
         Self {
             live: LiveSolver::new(params),

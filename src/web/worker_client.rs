@@ -38,6 +38,7 @@ pub const LOST_MESSAGE: &str = "the worker was lost: it stopped without a word";
 /// What the worker tells the page.
 #[derive(Debug)]
 pub enum WorkerEvent {
+    /// A response to a request.
     Response(Box<Response>),
     /// The worker died without a panic message (load failure, uncaught error, terminated).
     Crashed(String),
@@ -163,6 +164,7 @@ impl WorkerClient {
         })
     }
 
+    /// Whether the worker said `Ready`.
     pub fn is_ready(&self) -> bool {
         self.ready
     }

@@ -22,7 +22,7 @@ use super::{listen, with_app, App};
 fn note(units: Units) -> &'static str {
     match units {
         Units::Dimensionless => {
-            "All quantities dimensionless as in Eq. (8): lengths in units of b_c, time τ = ω_n t."
+            "All quantities dimensionless as in Eq. 8: lengths in units of b_c, time τ = ω_n t."
         }
         Units::Physical => {
             "Charts in physical units: δ in µm, δ̇ in mm/s, t in ms, f in Hz, speeds in pinion \

@@ -119,11 +119,17 @@ pub struct View {
 /// Where the plot area landed on the canvas and what it maps (for clicks and drags).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Geom {
+    /// Left edge of the plot area, canvas pixels.
     pub left: i32,
+    /// Top edge of the plot area, canvas pixels.
     pub top: i32,
+    /// Plot area width, canvas pixels.
     pub width: i32,
+    /// Plot area height, canvas pixels.
     pub height: i32,
+    /// Data range on the x axis (the swept parameter), low to high.
     pub x: (f64, f64),
+    /// Data range on the y axis, low to high.
     pub y: (f64, f64),
     /// Canvas pixels per CSS pixel.
     pub scale: f64,
@@ -144,6 +150,7 @@ impl Geom {
             self.y.1 - (py - self.top as f64) / self.height as f64 * (self.y.1 - self.y.0),
         )
     }
+    /// Whether a canvas pixel lies inside the plot area (edges included).
     pub fn contains(&self, px: f64, py: f64) -> bool {
         px >= self.left as f64
             && px <= (self.left + self.width) as f64

@@ -30,6 +30,7 @@ pub const fn rgb(c: [u8; 3]) -> RGBColor {
 pub const INK: RGBColor = rgb(Palette::STANDARD.ink);
 /// Grid lines.
 pub const GRID: RGBColor = rgb(Palette::STANDARD.grid);
+/// Minor grid lines.
 pub const GRID_LIGHT: RGBColor = rgb(Palette::STANDARD.grid_light);
 /// Trajectory line.
 pub const LINE: RGBColor = rgb(Palette::STANDARD.line);
@@ -37,6 +38,7 @@ pub const LINE: RGBColor = rgb(Palette::STANDARD.line);
 pub const POINT: RGBColor = rgb(Palette::STANDARD.point);
 /// Reference lines (±b, mesh multiples).
 pub const REF: RGBColor = rgb(Palette::STANDARD.reference);
+/// Font family of all chart text.
 pub const FONT: &str = "system-ui, 'Segoe UI', 'DejaVu Sans', sans-serif";
 
 /// How the live charts draw, as multiples of the standard view's sizes and a palette: the one
@@ -145,7 +147,9 @@ pub fn text_size(root: &Area, text: &str, size: f64) -> Option<(u32, u32)> {
 /// Sizes of one drawing, in canvas pixels.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Metrics {
+    /// Canvas width, canvas pixels.
     pub width: u32,
+    /// Canvas height, canvas pixels.
     pub height: u32,
     /// Device pixels per CSS pixel.
     pub scale: f64,
@@ -162,9 +166,11 @@ impl Metrics {
     pub fn dot(&self, css_px: f64) -> u32 {
         self.px(css_px * self.style.dot)
     }
+    /// `css_px` CSS pixels in canvas pixels, rounded, at least 1.
     pub fn px(&self, css_px: f64) -> u32 {
         (css_px * self.scale).round().max(1.0) as u32
     }
+    /// A font size of `css_px` CSS pixels in canvas pixels.
     pub fn font(&self, css_px: f64) -> f64 {
         css_px * self.scale
     }
@@ -197,6 +203,7 @@ impl Metrics {
     pub fn ink(&self) -> RGBColor {
         rgb(self.style.palette.ink)
     }
+    /// Axis descriptions: 12 % larger than the tick labels.
     pub fn desc_font(&self) -> f64 {
         self.tick_font() * 1.12
     }
@@ -298,6 +305,7 @@ pub fn watch_sizes(ids: &[&str], on_change: impl Fn() + 'static) {
     }
 }
 
+/// A drawing area over a whole canvas.
 pub type Area = DrawingArea<CanvasBackend, Shift>;
 
 /// A white drawing area over the whole canvas.
@@ -310,6 +318,7 @@ pub fn area(canvas: &HtmlCanvasElement) -> Result<(Area, Metrics), String> {
     Ok((root, m))
 }
 
+/// A plotters error as the one-line message the page shows.
 pub fn err<E: std::fmt::Debug>(e: E) -> String {
     format!("drawing failed: {e:?}")
 }

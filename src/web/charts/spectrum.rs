@@ -10,7 +10,9 @@ use super::{area, empty, err, frame, tick, Metrics};
 /// Options of the spectrum chart.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct SpectrumOptions {
+    /// Amplitude on a log scale ([`LOG_DECADES`] below the highest peak) instead of linear.
     pub log: bool,
+    /// Mark the mesh frequency and its multiples.
     pub mesh_marks: bool,
 }
 
