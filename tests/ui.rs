@@ -718,23 +718,46 @@ fn every_control_has_one_row_in_its_definitions_order() {
     );
 }
 
-/// The page's sweep form offers exactly the swept parameters, by their names, in order
-/// (index.html holds the option texts: presentation).
+/// The page's parameter selects (sweep, map x and y) offer exactly the CLI's `--param`
+/// values, in its order, each with its own text; index.html holds no copy of the list (the
+/// DOM code fills the empty selects from `param_options` at start).
 #[test]
-fn the_sweep_form_offers_every_swept_parameter() {
+fn the_parameter_selects_offer_the_clis_param_names() {
+    use hcrg::ui::sweep::param_options;
+    let out = std::process::Command::new(env!("CARGO_BIN_EXE_hcrg"))
+        .args(["bifurcation", "--param", "no-such-parameter"])
+        .output()
+        .expect("hcrg runs");
+    let err = String::from_utf8_lossy(&out.stderr);
+    let cli: Vec<&str> = err
+        .split("[possible values: ")
+        .nth(1)
+        .and_then(|s| s.split(']').next())
+        .unwrap_or_else(|| panic!("clap lists the values: {err}"))
+        .split(", ")
+        .collect();
+    let options = param_options();
+    let values: Vec<&str> = options.iter().map(|(v, _)| *v).collect();
+    assert_eq!(values, cli);
+    assert_eq!(options[0].1, "Ω mesh frequency ratio");
+    let mut texts: Vec<&str> = options.iter().map(|(_, t)| t.as_str()).collect();
+    texts.sort_unstable();
+    texts.dedup();
+    assert_eq!(texts.len(), cli.len(), "distinct texts: {options:?}");
+    assert!(options.iter().all(|(_, t)| !t.contains('_')), "{options:?}");
+
     let html = std::fs::read_to_string(concat!(env!("CARGO_MANIFEST_DIR"), "/index.html"))
         .expect("index.html");
-    let start = html
-        .find("<select id=\"sweep-param\">")
-        .expect("the select");
-    let end = start + html[start..].find("</select>").expect("its end");
-    let values: Vec<&str> = html[start..end]
-        .split("<option value=\"")
-        .skip(1)
-        .filter_map(|o| o.split('"').next())
-        .collect();
-    let names: Vec<&str> = SweepParam::ALL.iter().map(|p| p.name()).collect();
-    assert_eq!(values, names);
+    for id in ["sweep-param", "map-x", "map-y"] {
+        let start = html
+            .find(&format!("<select id=\"{id}\""))
+            .unwrap_or_else(|| panic!("#{id}"));
+        let end = start + html[start..].find("</select>").expect("its end");
+        assert!(
+            !html[start..end].contains("<option"),
+            "#{id} is filled at start"
+        );
+    }
 }
 
 /// The link's stricter bounds sit inside the library's (and say which).

@@ -599,7 +599,7 @@ fn presets_are_valid_maps_of_omega_over_each_other_parameter() {
 }
 
 #[test]
-fn index_html_has_the_panels_ids_and_options() {
+fn index_html_has_the_panels_ids() {
     let html = std::fs::read_to_string("index.html").unwrap();
     for id in [
         "map-x",
@@ -617,9 +617,7 @@ fn index_html_has_the_panels_ids_and_options() {
     ] {
         assert!(html.contains(&format!("id=\"{id}\"")), "#{id}");
     }
-    for p in SweepParam::ALL {
-        assert!(html.contains(&format!("<option value=\"{}\"", p.name())));
-    }
+    // The x and y options are built from `ui::sweep::param_options` (tests/ui.rs checks them).
 }
 
 /// The CLI's map CSV for settings given in `HCRG_MAP_REF` (`x,from,to,nx,y,from,to,ny,

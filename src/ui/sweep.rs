@@ -588,6 +588,17 @@ pub fn directions_name(d: &[Direction]) -> &'static str {
     }
 }
 
+/// The options of a parameter `<select>` (the sweep's parameter, the map's x and y), in
+/// [`SweepParam::ALL`]'s order: the CLI's `--param` name as value, "symbol meaning" as text
+/// ("Ω mesh frequency ratio").
+pub fn param_options() -> Vec<(&'static str, String)> {
+    use super::controls::plain;
+    SweepParam::ALL
+        .iter()
+        .map(|p| (p.name(), format!("{} {}", plain(p.symbol()), p.meaning())))
+        .collect()
+}
+
 /// Axis name of a swept parameter: its meaning and symbol, lengths in units of b_c as on the
 /// other charts.
 pub fn axis_label(p: SweepParam) -> String {

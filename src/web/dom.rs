@@ -44,6 +44,17 @@ pub fn set_attr(id: &str, name: &str, value: &str) {
     }
 }
 
+/// Fill the `<select>` with this id with `(value, text)` options, replacing what it held.
+pub fn fill_options(id: &str, options: &[(&str, String)]) {
+    let Some(select) = by_id(id) else { return };
+    select.set_text_content(None);
+    for (value, text) in options {
+        let o = el("option", "", Some(text));
+        let _ = o.set_attribute("value", value);
+        let _ = select.append_child(&o);
+    }
+}
+
 /// Create an element with a class and optional text.
 pub fn el(tag: &str, class: &str, text: Option<&str>) -> Element {
     let e = document()

@@ -124,8 +124,11 @@ fn render_legend(colour: Colour, run: Option<&MapRun>) {
     }
 }
 
-/// Wire the panel's events (once, at start).
+/// Build the x and y parameter options and wire the panel's events (once, at start).
 pub fn build() {
+    let options = crate::ui::sweep::param_options();
+    dom::fill_options("map-x", &options);
+    dom::fill_options("map-y", &options);
     if let Some(section) = by_id("map-section") {
         for kind in ["pointerover", "focusin"] {
             listen(&section, kind, |_| with_app(|app| app.ensure_map_pool()));

@@ -31,7 +31,7 @@ use crate::protocol::{Column, Request, Response};
 use crate::ui::controls::fmt_value;
 use crate::ui::export::{kv_csv, live_csv_in, sweep_csv, Chart, Format, LiveUnits};
 use crate::ui::kv::{self, KvAxis};
-use crate::ui::sweep::{coexistence_attr, event_text};
+use crate::ui::sweep::{coexistence_attr, event_text, param_options};
 use crate::ui::sweep_panel::{default_range, figure_number, Effect, Form, Msg, Status, SweepPanel};
 use crate::ui::units::SweepAxes;
 use crate::ui::url_state::Extras;
@@ -181,8 +181,10 @@ fn render_events(
     }
 }
 
-/// Build the preset list and the export buttons, wire the panel's events.
+/// Build the parameter options, the preset list and the export buttons, wire the panel's
+/// events.
 pub fn build() {
+    dom::fill_options("sweep-param", &param_options());
     if let Some(list) = by_id("presets") {
         let mut last = 0;
         let mut group: Option<web_sys::Element> = None;
