@@ -7,7 +7,7 @@
 use serde::{Deserialize, Serialize};
 
 pub use crate::analysis::classify::Motion;
-pub use crate::analysis::continuation::{Carry, Extrema, Route};
+pub use crate::analysis::continuation::{BranchPoint, Carry, Extrema, Route};
 pub use crate::analysis::events::{Event, EventKind};
 pub use crate::analysis::impact::ImpactRegime;
 pub use crate::analysis::live::Summary;
@@ -70,8 +70,9 @@ pub enum Request {
         base: Controls,
         /// Integration window of the sweep.
         window: Window,
-        /// The stretch of the branch: the pairs and [`EVENT_CONTEXT`] values either side.
-        points: Vec<BranchState>,
+        /// The stretch of the branch: the pairs and [`EVENT_CONTEXT`] values either side (their
+        /// Poincaré samples may be left empty: event detection reads the section size).
+        points: Vec<BranchPoint>,
         /// The pairs (i, i + 1) to examine, i in `pairs[0]..pairs[1]` (indices into `points`).
         pairs: [usize; 2],
     },
@@ -96,118 +97,6 @@ pub enum Request {
 /// size jump, so a stretch with this many gives exactly what the whole branch gives.
 pub const EVENT_CONTEXT: usize = 4;
 
-/// A periodic orbit on the wire (`analysis::shooting::PeriodicOrbit`).
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-pub struct WireOrbit {
-    /// Period in mesh periods.
-    pub period: usize,
-    /// A point of the orbit on the section.
-    pub state: crate::model::State,
-    /// |Floquet multipliers|, descending.
-    pub floquet_moduli: Vec<f64>,
-    /// The multipliers [re, im], in the order of the moduli.
-    pub floquet_multipliers: Vec<[f64; 2]>,
-    /// Newton residual.
-    pub residual: f64,
-}
-
-impl From<&crate::analysis::shooting::PeriodicOrbit> for WireOrbit {
-    fn from(o: &crate::analysis::shooting::PeriodicOrbit) -> Self {
-        Self {
-            period: o.period,
-            state: o.state,
-            floquet_moduli: o.floquet_moduli.clone(),
-            floquet_multipliers: o.floquet_multipliers.clone(),
-            residual: o.residual,
-        }
-    }
-}
-
-impl From<&WireOrbit> for crate::analysis::shooting::PeriodicOrbit {
-    fn from(o: &WireOrbit) -> Self {
-        Self {
-            period: o.period,
-            state: o.state,
-            floquet_moduli: o.floquet_moduli.clone(),
-            floquet_multipliers: o.floquet_multipliers.clone(),
-            residual: o.residual,
-        }
-    }
-}
-
-/// One value of a continued branch as event detection needs it: a
-/// `continuation::BranchPoint` without its Poincaré samples (those travel in the [`Column`]).
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-pub struct BranchState {
-    /// Swept parameter value.
-    pub value: f64,
-    /// Motion at this value.
-    pub motion: Motion,
-    /// Largest Lyapunov exponent per unit τ.
-    pub lle: f64,
-    /// Dynamic factor K_v = max F_d / F_m.
-    pub dynamic_factor: f64,
-    /// Newton continuation or time integration.
-    pub route: Route,
-    /// The confirmed periodic orbit.
-    pub orbit: Option<WireOrbit>,
-    /// The previous value's orbit continued here, unstable.
-    pub lost: Option<WireOrbit>,
-    /// The previous value's orbit could not be continued here.
-    pub branch_ended: bool,
-    /// Coordinate extremes over the confirmed orbit.
-    pub extrema: Option<Extrema>,
-    /// Range of u over the Poincaré points.
-    pub section_size: f64,
-    /// Range of u over the sampled window, [min, max].
-    pub u_range: [f64; 2],
-    /// What this value hands on.
-    pub exit: Carry,
-}
-
-impl BranchState {
-    /// The wire form of a branch point.
-    pub fn of(p: &crate::analysis::continuation::BranchPoint) -> Self {
-        Self {
-            value: p.point.value,
-            motion: p.point.motion,
-            lle: p.point.lle,
-            dynamic_factor: p.point.dynamic_factor,
-            route: p.route,
-            orbit: p.orbit.as_ref().map(WireOrbit::from),
-            lost: p.lost.as_ref().map(WireOrbit::from),
-            branch_ended: p.branch_ended,
-            extrema: p.extrema,
-            section_size: p.section_size,
-            u_range: p.u_range,
-            exit: p.exit.clone(),
-        }
-    }
-
-    /// Back to a branch point of `direction` (its Poincaré samples left empty: event detection
-    /// reads only the section size).
-    pub fn to_point(&self, direction: Direction) -> crate::analysis::continuation::BranchPoint {
-        crate::analysis::continuation::BranchPoint {
-            point: crate::analysis::sweep::SweepPoint {
-                direction,
-                value: self.value,
-                poincare: Vec::new(),
-                motion: self.motion,
-                lle: self.lle,
-                dynamic_factor: self.dynamic_factor,
-            },
-            route: self.route,
-            orbit: self.orbit.as_ref().map(Into::into),
-            lost: self.lost.as_ref().map(Into::into),
-            branch_ended: self.branch_ended,
-            extrema: self.extrema,
-            section_size: self.section_size,
-            u_range: self.u_range,
-            exit: self.exit.clone(),
-        }
-    }
-}
-
 /// A solved sweep chunk: its columns, what its first value started from (`entry`), what its
 /// last value hands on (`exit`), and each value's branch data for event detection.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -218,8 +107,9 @@ pub struct ChunkAnswer {
     pub entry: Carry,
     /// What the chunk's last value hands on.
     pub exit: Carry,
-    /// Each value's branch data, in sweep order.
-    pub points: Vec<BranchState>,
+    /// Each value's branch data, in sweep order, its Poincaré samples left empty (they travel
+    /// once, in `columns`).
+    pub points: Vec<BranchPoint>,
 }
 
 impl ChunkAnswer {
@@ -233,9 +123,16 @@ impl ChunkAnswer {
                 .collect(),
             entry: c.entry.clone(),
             exit: c.exit().clone(),
-            points: c.points.iter().map(BranchState::of).collect(),
+            points: c.points.iter().map(without_samples).collect(),
         }
     }
+}
+
+/// A branch point with its Poincaré samples left out (they travel in its [`Column`]).
+fn without_samples(p: &BranchPoint) -> BranchPoint {
+    let mut q = p.clone();
+    q.point.poincare = Vec::new();
+    q
 }
 
 /// One axis of a regime map on the wire (`analysis::map::Axis`).
@@ -750,7 +647,7 @@ pub fn stretch_events(
     direction: Direction,
     base: &Controls,
     window: &Window,
-    points: &[BranchState],
+    points: &[BranchPoint],
     pairs: [usize; 2],
 ) -> Result<Vec<Event>, String> {
     window.validate().map_err(|e| format!("window: {e}"))?;
@@ -765,7 +662,7 @@ pub fn stretch_events(
     let family = crate::analysis::sweep::family(params, *base, param, window.steps_per_period);
     let branch = crate::analysis::continuation::Branch {
         direction,
-        points: points.iter().map(|p| p.to_point(direction)).collect(),
+        points: points.to_vec(),
         accepted_chunks: 0,
     };
     let mut out = Vec::new();

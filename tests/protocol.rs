@@ -585,3 +585,56 @@ fn input_id_maps_every_kind_of_field() {
     assert_eq!(flag("--x-from"), Some("map-x-from"));
     assert_eq!(flag("--shard"), None);
 }
+
+/// A chunk's branch data crosses the wire as the library's own `BranchPoint` (no mirror type):
+/// the served answer survives a JSON round trip exactly, and each point is the chunk's
+/// branch point as `continuation::solve_chunk` gives it, less its Poincaré samples, which
+/// travel once, in the columns.
+#[test]
+fn chunk_answers_carry_the_librarys_branch_points() {
+    use hcrg::protocol::ChunkAnswer;
+    let spec = SweepSpec {
+        param: SweepParam::Omega,
+        from: 1.9,
+        to: 2.0,
+        points: 6,
+        directions: vec![Direction::Up],
+        reset: false,
+    };
+    let window = Window {
+        transient_periods: 100,
+        sampled_periods: 30,
+        ..Window::default()
+    };
+    let (params, base) = (GearPairParams::paper(), Controls::default());
+    let plan = spec.plan()[0].clone();
+    let f = family(&params, base, spec.param, window.steps_per_period);
+    let native = solve_chunk(&f, &plan, &window, None).unwrap();
+    let request = Request::SweepChunk {
+        id: 3,
+        chunk: plan,
+        base,
+        window,
+        start: None,
+    };
+    let answer = match serve(&mut solver(), &request) {
+        Response::SweepChunk { answer, .. } => answer,
+        other => panic!("{other:?}"),
+    };
+    let back: ChunkAnswer = serde_json::from_str(&serde_json::to_string(&answer).unwrap()).unwrap();
+    assert_eq!(back, answer);
+    assert_eq!(answer.points.len(), native.points.len());
+    assert!(native.points.iter().all(|n| !n.point.poincare.is_empty()));
+    for ((p, n), c) in answer
+        .points
+        .iter()
+        .zip(&native.points)
+        .zip(&answer.columns)
+    {
+        assert!(p.point.poincare.is_empty());
+        assert_eq!(c.poincare_u.len(), n.point.poincare.len());
+        let mut n = n.clone();
+        n.point.poincare.clear();
+        assert_eq!(*p, n);
+    }
+}

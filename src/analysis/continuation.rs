@@ -115,8 +115,9 @@ pub enum Route {
     Integrated,
 }
 
-/// One value of a continued branch.
-#[derive(Debug, Clone, PartialEq)]
+/// One value of a continued branch (on the wire in `protocol::ChunkAnswer` and
+/// `protocol::Request::SweepEvents`).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct BranchPoint {
     /// The column as drawn and written.
     pub point: SweepPoint,

@@ -2,12 +2,13 @@
 //! (the eigenvalues of the monodromy matrix).
 
 use nalgebra::{Matrix6, Vector6};
+use serde::{Deserialize, Serialize};
 
 use super::steady::{Integrator, PeriodMap};
 use crate::model::{GearSystem, State};
 
 /// A periodic orbit of the mesh-period map.
-#[derive(Debug, Clone, PartialEq)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct PeriodicOrbit {
     /// Period in mesh periods.
     pub period: usize,

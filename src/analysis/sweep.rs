@@ -214,7 +214,7 @@ pub fn plan_chunks(
 }
 
 /// One column of a sweep result.
-#[derive(Debug, Clone, PartialEq)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct SweepPoint {
     /// The direction of the sweep this column belongs to.
     pub direction: Direction,

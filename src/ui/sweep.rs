@@ -8,13 +8,13 @@
 use std::collections::VecDeque;
 
 use crate::analysis::classify::Motion;
-use crate::analysis::continuation::{Branch, Carry};
+use crate::analysis::continuation::{Branch, BranchPoint, Carry};
 use crate::analysis::events::{coexistence, to_csv, Event, EventKind};
 use crate::analysis::sweep::{ChunkPlan, Direction, SweepError, SweepParam, SweepPoint, SweepSpec};
 use crate::analysis::Window;
 use crate::export::{bifurcation_rows, settings_header, summary_rows};
 use crate::model::{Control, Controls};
-use crate::protocol::{BranchState, ChunkAnswer, Column, Request};
+use crate::protocol::{ChunkAnswer, Column, Request};
 
 /// Motion classes of the colour band under the diagram.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -386,11 +386,7 @@ impl SweepRun {
         {
             let branch = |d: usize| Branch {
                 direction: self.spec.directions[d],
-                points: self
-                    .branch_states(d)
-                    .iter()
-                    .map(|p| p.to_point(self.spec.directions[d]))
-                    .collect(),
+                points: self.branch_states(d),
                 accepted_chunks: 0,
             };
             let (a, b) = (branch(0), branch(1));
@@ -416,7 +412,7 @@ impl SweepRun {
     }
 
     /// The branch data of direction `d`'s final chunks, in sweep order.
-    fn branch_states(&self, d: usize) -> Vec<BranchState> {
+    fn branch_states(&self, d: usize) -> Vec<BranchPoint> {
         self.dirs[d]
             .iter()
             .filter_map(|&i| self.results[i].as_ref())
