@@ -19,12 +19,8 @@ use crate::protocol::{MapGrid, Request};
 
 use super::controls::{fmt_value, plain};
 
-/// Request ids carry the map's generation above this bit, so answers of a cancelled or
-/// replaced map are recognised and dropped.
-pub const GEN_SHIFT: u32 = 24;
-
-/// Crash reports of map workers tolerated in one map before it is stopped.
-pub const MAX_CRASHES: u32 = 3;
+use super::pool::Generation;
+pub use super::pool::{Send, GEN_SHIFT, MAX_CRASHES};
 
 /// The coarse image solves every 4th row and column (1/16 of the pixels) first.
 pub const COARSE_STRIDE: usize = 4;
@@ -428,19 +424,6 @@ pub enum Effect {
     Redraw,
 }
 
-/// One request to post: worker slot, request id, plan index and the request.
-#[derive(Debug, Clone, PartialEq)]
-pub struct Send {
-    /// Index of the worker in the pool.
-    pub worker: usize,
-    /// Request id (generation above [`GEN_SHIFT`], plan index below).
-    pub id: u64,
-    /// Plan index.
-    pub index: usize,
-    /// The `MapRows` request.
-    pub request: Request,
-}
-
 /// What the panel shows, computed from the state.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Status {
@@ -473,7 +456,7 @@ pub struct Status {
 pub struct MapPanel {
     run: Option<MapRun>,
     phase: Phase,
-    generation: u64,
+    generation: Generation,
     colour: Colour,
     back: Vec<MapSpec>,
     crashes: u32,
@@ -555,8 +538,8 @@ impl MapPanel {
                 }
             }
             Msg::Rows { id, held, rows } => {
-                if id >> GEN_SHIFT == self.generation && self.phase == Phase::Running {
-                    let index = held.unwrap_or((id & ((1 << GEN_SHIFT) - 1)) as usize);
+                if self.generation.owns(id) && self.phase == Phase::Running {
+                    let index = held.unwrap_or(Generation::index(id));
                     if let Some(run) = self.run.as_mut() {
                         run.accept(index, rows);
                         let (c, n) = run.coarse_done();
@@ -578,7 +561,7 @@ impl MapPanel {
                 field,
                 message,
             } => {
-                if held && id >> GEN_SHIFT == self.generation && self.phase == Phase::Running {
+                if held && self.generation.owns(id) && self.phase == Phase::Running {
                     self.stop(Phase::Error, &mut fx);
                     self.invalid = field.as_ref().and_then(super::input_id);
                     self.message = format!("the map stopped: {message}");
@@ -644,7 +627,7 @@ impl MapPanel {
             let Some((index, job)) = run.next() else {
                 break;
             };
-            let id = (self.generation << GEN_SHIFT) | index as u64;
+            let id = self.generation.id(index);
             let (spec, (a, b)) = match job {
                 Job::Coarse(a, b) => (run.coarse.unwrap_or(run.spec), (a, b)),
                 Job::Fine(a, b) => (run.spec, (a, b)),
@@ -676,7 +659,7 @@ impl MapPanel {
         if self.phase == Phase::Running {
             fx.push(Effect::StopWorkers);
         }
-        self.generation += 1;
+        self.generation.next();
         self.message.clear();
         self.invalid = None;
         self.picked.clear();
@@ -691,7 +674,7 @@ impl MapPanel {
 
     fn stop(&mut self, phase: Phase, fx: &mut Vec<Effect>) {
         fx.push(Effect::StopWorkers);
-        self.generation += 1;
+        self.generation.next();
         self.phase = phase;
     }
 

@@ -25,6 +25,7 @@ pub mod kv;
 pub mod map_link;
 pub mod map_panel;
 pub mod mesh;
+pub mod pool;
 pub mod queue;
 pub mod stiffness;
 pub mod stories;

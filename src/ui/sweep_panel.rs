@@ -8,7 +8,7 @@ use crate::analysis::events::Event;
 use crate::analysis::sweep::{Direction, SweepParam, SweepSpec};
 use crate::analysis::Window;
 use crate::model::Controls;
-use crate::protocol::{ChunkAnswer, Request, StiffnessSource};
+use crate::protocol::{ChunkAnswer, StiffnessSource};
 
 use super::controls::{fmt_value, plain, round_to_step};
 use super::export::Chart;
@@ -16,12 +16,8 @@ use super::stiffness::with_header_line;
 use super::sweep::{parse_directions, SweepRun};
 use super::url_state::{Extras, SweepLink};
 
-/// Request ids carry the sweep's generation above this bit, so answers of a cancelled or
-/// replaced sweep are recognised and dropped.
-pub const GEN_SHIFT: u32 = 24;
-
-/// Crash reports of sweep workers tolerated in one sweep before it is stopped.
-pub const MAX_CRASHES: u32 = 3;
+use super::pool::Generation;
+pub use super::pool::{Send, GEN_SHIFT, MAX_CRASHES};
 
 /// Where the panel is (`#sweep-status[data-state]`).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
@@ -176,19 +172,6 @@ impl Msg {
     }
 }
 
-/// One request to post: worker slot, request id, task index and the request.
-#[derive(Debug, Clone, PartialEq)]
-pub struct Send {
-    /// Index of the worker in the pool.
-    pub worker: usize,
-    /// Request id (generation above [`GEN_SHIFT`], plan index below).
-    pub id: u64,
-    /// Task index: a chunk's index in the plan, or above the plan an events request.
-    pub index: usize,
-    /// The `SweepChunk` or `SweepEvents` request.
-    pub request: Request,
-}
-
 /// What the panel shows, computed from the state (the page writes what changed).
 #[derive(Debug, Clone, PartialEq)]
 pub struct Status {
@@ -229,7 +212,7 @@ struct View {
 pub struct SweepPanel {
     run: Option<SweepRun>,
     phase: Phase,
-    generation: u64,
+    generation: Generation,
     /// The integration window of sweeps (the link may set it; Fig. 4: 300 + 100 periods).
     window: Option<Window>,
     view_y: Option<(f64, f64)>,
@@ -338,7 +321,7 @@ impl SweepPanel {
             Msg::Zoom { lo, hi, y } => self.zoom(lo, hi, y, now_ms, &mut fx),
             Msg::Back { reset } => self.back(reset, now_ms, &mut fx),
             Msg::Chunk { id, held, answer } => {
-                if id >> GEN_SHIFT == self.generation && self.phase == Phase::Running {
+                if self.generation.owns(id) && self.phase == Phase::Running {
                     let index = held.unwrap_or(task_index(id));
                     if let Some(run) = self.run.as_mut() {
                         run.accept(index, id, answer);
@@ -349,7 +332,7 @@ impl SweepPanel {
                 fx.push(Effect::Deal);
             }
             Msg::Events { id, held, events } => {
-                if id >> GEN_SHIFT == self.generation && self.phase == Phase::Running {
+                if self.generation.owns(id) && self.phase == Phase::Running {
                     let index = held.unwrap_or(task_index(id));
                     if let Some(run) = self.run.as_mut() {
                         run.accept_events(index, events);
@@ -360,7 +343,7 @@ impl SweepPanel {
                 fx.push(Effect::Deal);
             }
             Msg::Failed { id, held, message } => {
-                if held && id >> GEN_SHIFT == self.generation && self.phase == Phase::Running {
+                if held && self.generation.owns(id) && self.phase == Phase::Running {
                     self.stop(&mut fx);
                     self.message = format!("the sweep stopped: {message}");
                 }
@@ -406,7 +389,7 @@ impl SweepPanel {
             return out;
         };
         for &worker in idle {
-            let Some((index, id, request)) = run.next_task(self.generation << GEN_SHIFT) else {
+            let Some((index, id, request)) = run.next_task(self.generation.base()) else {
                 break;
             };
             out.push(Send {
@@ -423,13 +406,13 @@ impl SweepPanel {
     fn start(&mut self, spec: SweepSpec, base: Controls, now_ms: f64, fx: &mut Vec<Effect>) {
         if self.phase == Phase::Running {
             fx.push(Effect::StopWorkers);
-            self.generation += 1;
+            self.generation.next();
         }
         self.message.clear();
         self.invalid = None;
         self.selected = None;
         self.picked.clear();
-        self.generation += 1;
+        self.generation.next();
         self.crashes = 0;
         self.started_ms = now_ms;
         self.elapsed_ms = None;
@@ -441,7 +424,7 @@ impl SweepPanel {
     /// Stop the workers: the answers still out belong to an old generation.
     fn stop(&mut self, fx: &mut Vec<Effect>) {
         fx.push(Effect::StopWorkers);
-        self.generation += 1;
+        self.generation.next();
         self.phase = Phase::Cancelled;
     }
 
@@ -490,7 +473,7 @@ impl SweepPanel {
         let Some(view) = entry else { return };
         if self.phase == Phase::Running {
             fx.push(Effect::StopWorkers);
-            self.generation += 1;
+            self.generation.next();
         }
         fx.push(Effect::FillForm(view.run.spec.clone()));
         self.view_y = view.y;
