@@ -15,6 +15,26 @@ fn solver() -> LiveSolver {
     LiveSolver::new(GearPairParams::paper())
 }
 
+/// The worker's answer to a `SweepChunk` request for `chunk` with no start.
+fn served_chunk(
+    s: &mut LiveSolver,
+    chunk: hcrg::analysis::sweep::ChunkPlan,
+    base: Controls,
+    window: Window,
+) -> hcrg::protocol::ChunkAnswer {
+    let request = Request::SweepChunk {
+        id: 9,
+        chunk,
+        base,
+        window,
+        start: None,
+    };
+    match serve(s, &request) {
+        Response::SweepChunk { answer, .. } => answer,
+        other => panic!("{other:?}"),
+    }
+}
+
 #[test]
 fn requests_round_trip_through_json() {
     let spec = SweepSpec {
@@ -203,19 +223,8 @@ fn sweep_chunks_reproduce_the_cli_sweep() {
     let mut s = solver();
     let mut served = Vec::new();
     for chunk in spec.plan().into_iter().rev() {
-        match serve(
-            &mut s,
-            &Request::SweepChunk {
-                id: 9,
-                chunk: chunk.clone(),
-                base,
-                window,
-                start: None,
-            },
-        ) {
-            Response::SweepChunk { answer, .. } => served.push((chunk, answer.columns)),
-            other => panic!("{other:?}"),
-        }
+        let answer = served_chunk(&mut s, chunk.clone(), base, window);
+        served.push((chunk, answer.columns));
     }
     served.reverse();
     let columns: Vec<_> = served.into_iter().flat_map(|(_, c)| c).collect();
@@ -610,17 +619,7 @@ fn chunk_answers_carry_the_librarys_branch_points() {
     let plan = spec.plan()[0].clone();
     let f = family(&params, base, spec.param, window.steps_per_period);
     let native = solve_chunk(&f, &plan, &window, None).unwrap();
-    let request = Request::SweepChunk {
-        id: 3,
-        chunk: plan,
-        base,
-        window,
-        start: None,
-    };
-    let answer = match serve(&mut solver(), &request) {
-        Response::SweepChunk { answer, .. } => answer,
-        other => panic!("{other:?}"),
-    };
+    let answer = served_chunk(&mut solver(), plan, base, window);
     let back: ChunkAnswer = serde_json::from_str(&serde_json::to_string(&answer).unwrap()).unwrap();
     assert_eq!(back, answer);
     assert_eq!(answer.points.len(), native.points.len());
