@@ -15,6 +15,26 @@ fn solver() -> LiveSolver {
     LiveSolver::new(GearPairParams::paper())
 }
 
+/// The worker's answer to a `SweepChunk` request for `chunk` with no start.
+fn served_chunk(
+    s: &mut LiveSolver,
+    chunk: hcrg::analysis::sweep::ChunkPlan,
+    base: Controls,
+    window: Window,
+) -> hcrg::protocol::ChunkAnswer {
+    let request = Request::SweepChunk {
+        id: 9,
+        chunk,
+        base,
+        window,
+        start: None,
+    };
+    match serve(s, &request) {
+        Response::SweepChunk { answer, .. } => answer,
+        other => panic!("{other:?}"),
+    }
+}
+
 #[test]
 fn requests_round_trip_through_json() {
     let spec = SweepSpec {
@@ -203,19 +223,8 @@ fn sweep_chunks_reproduce_the_cli_sweep() {
     let mut s = solver();
     let mut served = Vec::new();
     for chunk in spec.plan().into_iter().rev() {
-        match serve(
-            &mut s,
-            &Request::SweepChunk {
-                id: 9,
-                chunk: chunk.clone(),
-                base,
-                window,
-                start: None,
-            },
-        ) {
-            Response::SweepChunk { answer, .. } => served.push((chunk, answer.columns)),
-            other => panic!("{other:?}"),
-        }
+        let answer = served_chunk(&mut s, chunk.clone(), base, window);
+        served.push((chunk, answer.columns));
     }
     served.reverse();
     let columns: Vec<_> = served.into_iter().flat_map(|(_, c)| c).collect();
@@ -584,4 +593,47 @@ fn input_id_maps_every_kind_of_field() {
     let flag = |f: &str| input_id(&ErrorField::MapFlag(f.into()));
     assert_eq!(flag("--x-from"), Some("map-x-from"));
     assert_eq!(flag("--shard"), None);
+}
+
+/// A chunk's branch data crosses the wire as the library's own `BranchPoint` (no mirror type):
+/// the served answer survives a JSON round trip exactly, and each point is the chunk's
+/// branch point as `continuation::solve_chunk` gives it, less its Poincaré samples, which
+/// travel once, in the columns.
+#[test]
+fn chunk_answers_carry_the_librarys_branch_points() {
+    use hcrg::protocol::ChunkAnswer;
+    let spec = SweepSpec {
+        param: SweepParam::Omega,
+        from: 1.9,
+        to: 2.0,
+        points: 6,
+        directions: vec![Direction::Up],
+        reset: false,
+    };
+    let window = Window {
+        transient_periods: 100,
+        sampled_periods: 30,
+        ..Window::default()
+    };
+    let (params, base) = (GearPairParams::paper(), Controls::default());
+    let plan = spec.plan()[0].clone();
+    let f = family(&params, base, spec.param, window.steps_per_period);
+    let native = solve_chunk(&f, &plan, &window, None).unwrap();
+    let answer = served_chunk(&mut solver(), plan, base, window);
+    let back: ChunkAnswer = serde_json::from_str(&serde_json::to_string(&answer).unwrap()).unwrap();
+    assert_eq!(back, answer);
+    assert_eq!(answer.points.len(), native.points.len());
+    assert!(native.points.iter().all(|n| !n.point.poincare.is_empty()));
+    for ((p, n), c) in answer
+        .points
+        .iter()
+        .zip(&native.points)
+        .zip(&answer.columns)
+    {
+        assert!(p.point.poincare.is_empty());
+        assert_eq!(c.poincare_u.len(), n.point.poincare.len());
+        let mut n = n.clone();
+        n.point.poincare.clear();
+        assert_eq!(*p, n);
+    }
 }

@@ -861,7 +861,19 @@ fn stiffness_hash_round_trips_and_hostile_values_fall_back() {
         panic!("not geometry");
     };
     assert_eq!(geometry.teeth, [25, 40]);
-    assert_eq!(geometry.center_distance_m, None);
+    // The centre distance is a field of its own: a value that differs from the derived default
+    // (for these teeth the zero-backlash distance) is kept through the link.
+    assert_eq!(geometry.center_distance_m, g.center_distance_m);
+    // Left empty it is derived: the zero-backlash distance for teeth other than Table 1's.
+    g.center_distance_m = g.derived_center_distance_m();
+    let h0 = url_state::stiffness_to_hash(&StiffnessSource::Geometry {
+        geometry: g.clone(),
+    });
+    let (s0, _) = url_state::stiffness_from_hash(&h0);
+    let StiffnessSource::Geometry { geometry: g0 } = s0 else {
+        panic!("not geometry");
+    };
+    assert_eq!(g0.center_distance_m, None, "{h0}");
     // The whole page hash with the stiffness keys raises no "unknown setting" notice.
     let page = format!("#omega=1&b=4{h}");
     assert!(url_state::from_hash(&page).1.is_empty());
