@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
 # Web benchmark in headless Chromium: slider change → all four charts redrawn (median),
-# page load → first charts, and the gzipped size of the wasm + JS shipped.
+# page load → first charts, and the gzipped size of the wasm + JS shipped; then the Ω drag at
+# 4× CPU throttle (tests/e2e/throttle.mjs).
 # Build dist/ first unless SKIP_BUILD=1. Prints a Markdown table (for BENCHMARKS.md).
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -9,3 +10,5 @@ if [ ! -d tests/e2e/node_modules/playwright-core ]; then
   (cd tests/e2e && PLAYWRIGHT_SKIP_BROWSER_DOWNLOAD=1 npm ci --no-audit --no-fund)
 fi
 node tests/e2e/bench.mjs dist "$@"
+# Issue 12 item 6: a 5-second Ω drag at 4× CPU throttle (long tasks, thumb tracking).
+node tests/e2e/throttle.mjs dist

@@ -33,8 +33,8 @@ node tests/e2e/map.mjs dist target/release/hcrg || status=1
 node tests/e2e/kv.mjs dist || status=1
 # Issue 12 item 3: the guided tours (stories).
 node tests/e2e/stories.mjs dist || status=1
-# Issue 12 items 4 and 6: the mesh canvas; the Ω drag at 4× CPU throttle.
+# Issue 12 item 4: the mesh canvas. (Item 6, the Ω drag at 4× CPU throttle, is a speed
+# target: it runs in scripts/bench-web.sh, as the brief keeps speed targets in benchmarks.)
 node tests/e2e/mesh.mjs dist || status=1
-node tests/e2e/throttle.mjs dist || status=1
 node tests/e2e/units.mjs dist target/release/hcrg || status=1
 exit $status
