@@ -83,6 +83,25 @@ for (let i = 0; i < fig4Runs; i++) {
   firstCols.push(Number(await page.getAttribute('#sweep-status', 'data-first-ms')));
   workers = Number(/\((\d+) workers\)/.exec(await page.textContent('#sweep-status'))?.[1] || 0);
 }
+// Issue 9: the same Ω range as a continuation both ways (1400 values up and 1400 down, exponents
+// and events), the run `hcrg bifurcation --param omega --from 0.2 --to 3 --points 1400
+// --direction both --events …` makes natively.
+const both = [];
+for (let i = 0; i < fig4Runs; i++) {
+  await page.goto(`${server.url}?both=${i}`);
+  await waitUpdate(page, 0);
+  await page.waitForFunction(() => /no sweep yet/.test(document.querySelector('#sweep-status').textContent), null, { timeout: 15000 });
+  await page.waitForTimeout(300);
+  await page.selectOption('#sweep-param', 'omega');
+  await page.fill('#sweep-from', '0.2');
+  await page.fill('#sweep-to', '3');
+  await page.fill('#sweep-points', '1400');
+  await page.selectOption('#sweep-dir', 'both');
+  if (await page.isChecked('#sweep-reset')) await page.uncheck('#sweep-reset');
+  await page.click('#sweep-run');
+  await page.waitForFunction(() => document.querySelector('#sweep-status').dataset.state === 'done', null, { timeout: 180000 });
+  both.push(Number(await page.getAttribute('#sweep-status', 'data-elapsed-ms')));
+}
 await page.evaluate(() => document.dispatchEvent(new Event('hcrg-bench-redraw')));
 await page.waitForFunction(() => document.querySelector('#sweep-status').dataset.benchMs, null, { timeout: 60000 });
 const redraw500k = Number(await page.getAttribute('#sweep-status', 'data-bench-ms'));
@@ -129,6 +148,7 @@ console.log(`| … until the next frame is presented, median | ${f(median(frame)
 console.log(`| … of which drawing the four charts + read-out, median | ${f(median(draw.filter(Number.isFinite)))} ms | |`);
 console.log(`| page load → first charts, median (max) | ${f(median(loadTimes))} ms (${f(Math.max(...loadTimes))} ms) | ≤ 1000 ms |`);
 console.log(`| Fig. 4 sweep (1400 Ω, 300 + 100 periods, LLE), ${workers} workers, median of ${fig4.length} (max) | ${(median(fig4) / 1000).toFixed(2)} s (${(Math.max(...fig4) / 1000).toFixed(2)} s) | ≤ 15 s |`);
+console.log(`| Fig. 4 range as a continuation both ways (2 × 1400 Ω, LLE, events), ${workers} workers, median of ${both.length} (max) | ${(median(both) / 1000).toFixed(2)} s (${(Math.max(...both) / 1000).toFixed(2)} s) | ≤ 6 s (issue 9) |`);
 console.log(`| … first columns on screen, median (max) | ${f(median(firstCols))} ms (${f(Math.max(...firstCols))} ms) | ≤ 300 ms |`);
 console.log(`| redraw of a ${benchPoints.toLocaleString('en')}-point bifurcation diagram, median of 10 | ${f(redraw500k)} ms | ≤ 50 ms |`);
 console.log(`| wasm lanes (${lanes.backend}), state only: scalar RK4 step → simd128 f64x2 | ${M(lanes.scalar_rk4_state)} → ${M(simd)} (${(simd / lanes.scalar_rk4_state).toFixed(2)}×; width-1 lanes ${M(lanes.Scalar_state)}; lanes = scalar bit for bit: ${lanes.Simd128_bit_equal}) | ≥ 1.7× |`);
