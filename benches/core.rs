@@ -8,8 +8,10 @@ use std::hint::black_box;
 use criterion::{criterion_group, criterion_main, Criterion, Throughput};
 
 use hcrg::analysis::continuation::run_continued;
+use hcrg::analysis::engineering::MeshForcePeaks;
 use hcrg::analysis::events;
 use hcrg::analysis::live::LiveSolver;
+use hcrg::analysis::point::analyse_observed;
 use hcrg::analysis::sweep::{family, plan_chunks, run_continuation, Direction, SweepParam};
 use hcrg::analysis::Window;
 use hcrg::integrate::rk4;
@@ -98,5 +100,33 @@ fn fig4(c: &mut Criterion) {
     g.finish();
 }
 
-criterion_group!(benches, steps, live, fig4);
+/// Issue 11's "no more than 5 % slower with the K_v column": one integrated sweep value (the
+/// continuation's `analyse_observed` over 300 + 100 periods with the exponent) without an
+/// observer and with the mesh-force peaks that give K_v, at a chaotic Ω (the integrated values
+/// are where the observation costs; a Newton-continued orbit observes one period).
+fn design_observer(c: &mut Criterion) {
+    let params = GearPairParams::paper();
+    let controls = Controls {
+        omega: 1.2,
+        ..Controls::default()
+    };
+    let window = Window::default();
+    let sys =
+        GearSystem::from_controls(&params, &controls, window.steps_per_period as usize).unwrap();
+    let mut g = c.benchmark_group("kv_observation");
+    g.sample_size(20);
+    g.bench_function("sweep_value_omega_1.2_without_kv", |b| {
+        b.iter(|| black_box(analyse_observed(&sys, REST, &window, false, true, &mut ())))
+    });
+    g.bench_function("sweep_value_omega_1.2_with_kv", |b| {
+        b.iter(|| {
+            let mut peaks = MeshForcePeaks::of_system(&sys);
+            let a = analyse_observed(&sys, REST, &window, false, true, &mut peaks);
+            black_box((a, peaks))
+        })
+    });
+    g.finish();
+}
+
+criterion_group!(benches, steps, live, fig4, design_observer);
 criterion_main!(benches);
