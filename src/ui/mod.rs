@@ -16,6 +16,7 @@
 //! - [`stiffness`]: the mesh-stiffness panel's inputs, read-out and CSV header line;
 //! - [`stories`]: the guided tours through the paper's findings (data) and their panel.
 //! - [`mesh`]: the mesh picture's geometry (tooth outlines, rotation, pairs in contact).
+//! - [`oppoint`]: the operating point in rpm, kW and N·m beside Ω.
 
 pub mod classroom;
 pub mod controls;
@@ -25,6 +26,7 @@ pub mod kv;
 pub mod map_link;
 pub mod map_panel;
 pub mod mesh;
+pub mod oppoint;
 pub mod pool;
 pub mod queue;
 pub mod stiffness;
