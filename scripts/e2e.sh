@@ -37,4 +37,6 @@ node tests/e2e/stories.mjs dist || status=1
 # target: it runs in scripts/bench-web.sh, as the brief keeps speed targets in benchmarks.)
 node tests/e2e/mesh.mjs dist || status=1
 node tests/e2e/units.mjs dist target/release/hcrg || status=1
+# Issue 11 item 5: the operating point's rpm row under Ω.
+node tests/e2e/oppoint.mjs dist target/release/hcrg || status=1
 exit $status

@@ -27,6 +27,7 @@ use crate::ui::classroom::{Jump, URange};
 use crate::ui::controls::{self, plain, ControlSpec, SPECS};
 use crate::ui::export::Chart;
 use crate::ui::inputs::{Tick, TypedDraft, TYPING_PAUSE_MS};
+use crate::ui::oppoint;
 use crate::ui::url_state::{self, Link, PageState, View};
 
 mod map_ui;
@@ -67,6 +68,8 @@ pub struct App {
     st: stiffness_ui::StiffUi,
     /// Text typed in a number box, applied on Enter, blur or a pause (never per keystroke).
     drafts: BTreeMap<Control, TypedDraft>,
+    /// Text typed in the operating point's rpm box (as `drafts`).
+    rpm_draft: TypedDraft,
     /// Id and u range of the last result drawn, for the read-out's jump line.
     last_range: Option<(u64, URange)>,
     /// Jumps named so far (`#jump`'s `data-jumps`).
@@ -264,6 +267,64 @@ fn build_row(list: &web_sys::Element, s: &ControlSpec) {
     });
 }
 
+/// The operating point's row under Ω (issue 11 item 5): the pinion speed in rpm, typed as a
+/// number box is (applied on Enter, blur or a pause), and the load P, T_1 it carries.
+fn build_oppoint_row(list: &web_sys::Element) {
+    let id = oppoint::RPM_INPUT;
+    let row = el("div", "control oppoint", None);
+    row.set_id("op-row");
+    let label = el("label", "control-head", None);
+    let _ = label.set_attribute("for", id);
+    label.set_inner_html(
+        "<span class=\"sym\">n<sub>1</sub></span> <span class=\"meaning\">pinion speed (sets Ω)</span> <span class=\"unit\">[rpm]</span>",
+    );
+    let inputs = el("div", "control-inputs", None);
+    let num = el("input", "num op-num", None);
+    for (k, v) in [
+        ("type", "text".to_string()),
+        ("id", id.to_string()),
+        ("inputmode", "decimal".to_string()),
+        ("autocomplete", "off".to_string()),
+        ("spellcheck", "false".to_string()),
+        ("aria-label", "pinion speed n1 in rpm (sets Ω)".to_string()),
+        ("aria-describedby", format!("{id}-msg op-load")),
+    ] {
+        let _ = num.set_attribute(k, &v);
+    }
+    let load = el("span", "phys op-load", None);
+    load.set_id("op-load");
+    let _ = inputs.append_child(&num);
+    let _ = inputs.append_child(&load);
+    let msg = el("div", "msg", None);
+    msg.set_id(&format!("{id}-msg"));
+    let _ = msg.set_attribute("role", "alert");
+    let _ = msg.set_attribute("aria-live", "polite");
+    for child in [&label, &inputs, &msg] {
+        let _ = row.append_child(child);
+    }
+    let _ = list.append_child(&row);
+    listen(&num, "input", move |e| {
+        if let Some(t) = e
+            .target()
+            .and_then(|t| t.dyn_into::<HtmlInputElement>().ok())
+        {
+            let text = t.value();
+            with_app(move |app| app.on_rpm_keystroke(&text));
+        }
+    });
+    listen(&num, "keydown", move |e| {
+        let enter = e
+            .dyn_ref::<web_sys::KeyboardEvent>()
+            .is_some_and(|k| k.key() == "Enter");
+        if enter {
+            with_app(move |app| app.on_rpm_done(false));
+        }
+    });
+    listen(&num, "blur", move |_| {
+        with_app(move |app| app.on_rpm_done(true))
+    });
+}
+
 /// Call `f` after `ms` milliseconds.
 fn after_ms(ms: f64, f: impl FnOnce() + 'static) {
     let cb = Closure::once_into_js(f);
@@ -410,6 +471,7 @@ pub fn start() {
         sw: sweep_ui::SweepUi::default(),
         st: stiffness_ui::StiffUi::default(),
         drafts: BTreeMap::new(),
+        rpm_draft: TypedDraft::default(),
         last_range: None,
         jumps: 0,
         mp: map_ui::MapUi::default(),
@@ -419,6 +481,9 @@ pub fn start() {
     if let Some(list) = by_id("controls-list") {
         for s in &SPECS {
             build_row(&list, s);
+            if s.control == Control::Omega {
+                build_oppoint_row(&list);
+            }
         }
     }
     sweep_ui::build();
@@ -644,12 +709,87 @@ impl App {
             &controls::physical(s.control, v, &self.state.controls, &self.params),
         );
         self.set_message(s.id, "");
+        if s.control == Control::Omega {
+            self.sync_oppoint(number_too);
+        }
+    }
+
+    /// The parameters the operating point is converted with: the applied pair's.
+    fn op_params(&self) -> &GearPairParams {
+        self.st.pair_params().unwrap_or(&self.params)
+    }
+
+    /// The rpm box (unless something is being typed in it) and the load read-out at Ω.
+    fn sync_oppoint(&self, number_too: bool) {
+        let omega = self.state.controls.omega;
+        let p = self.op_params();
+        if number_too && !self.rpm_draft.is_pending() {
+            if let Some(n) = input(oppoint::RPM_INPUT) {
+                n.set_value(&oppoint::rpm_text(p, omega));
+            }
+        }
+        dom::set_text("op-load", &oppoint::load_text(p, omega));
+        if !self.rpm_draft.is_pending() {
+            self.set_rpm_message("");
+        }
+    }
+
+    /// The message beside the rpm box ("" clears it) and the box's invalid state.
+    fn set_rpm_message(&self, message: &str) {
+        self.set_message(oppoint::RPM_INPUT, message);
+        if let Some(n) = input(oppoint::RPM_INPUT) {
+            if message.is_empty() {
+                let _ = n.remove_attribute("aria-invalid");
+            } else {
+                let _ = n.set_attribute("aria-invalid", "true");
+            }
+        }
+    }
+
+    /// A keystroke in the rpm box: checked at once, applied on Enter, blur or a pause.
+    fn on_rpm_keystroke(&mut self, text: &str) {
+        let m = oppoint::parse_rpm(self.op_params(), text)
+            .err()
+            .unwrap_or_default();
+        self.set_rpm_message(&m);
+        self.rpm_draft.keystroke(text, dom::now_ms());
+        after_ms(TYPING_PAUSE_MS, || with_app(|app| app.on_rpm_tick()));
+    }
+
+    fn on_rpm_tick(&mut self) {
+        match self.rpm_draft.tick(dom::now_ms()) {
+            Tick::Commit(text) => self.on_rpm(&text),
+            Tick::Wait(ms) => after_ms(ms, || with_app(|app| app.on_rpm_tick())),
+            Tick::Idle => {}
+        }
+    }
+
+    fn on_rpm_done(&mut self, blur: bool) {
+        let d = &mut self.rpm_draft;
+        if let Some(text) = if blur { d.blur() } else { d.enter() } {
+            self.on_rpm(&text);
+        }
+    }
+
+    /// Apply a typed pinion speed through the Ω control.
+    fn on_rpm(&mut self, text: &str) {
+        match oppoint::parse_rpm(self.op_params(), text) {
+            Ok(omega) => {
+                self.drafts.remove(&Control::Omega);
+                self.apply(Control::Omega, omega, true);
+            }
+            Err(m) => {
+                self.set_rpm_message(&m);
+                readout::status("pinion speed: not applied; the last good result stays");
+            }
+        }
     }
 
     /// Put the whole state into the inputs; what was being typed is dropped (the state was
     /// replaced by defaults, a link or a preset).
     fn sync_all_inputs(&mut self) {
         self.drafts.clear();
+        self.rpm_draft.cancel();
         for s in &SPECS {
             self.sync_input(s, true);
         }
@@ -808,6 +948,9 @@ impl App {
     /// the layout, lay out the page again: issue 12 item 6).
     fn on_slider(&mut self, key: Control, v: f64) {
         self.drafts.remove(&key);
+        if key == Control::Omega {
+            self.rpm_draft.cancel();
+        }
         match key.check(v) {
             Ok(v) => {
                 self.state.controls.set(key, v);

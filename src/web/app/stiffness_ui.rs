@@ -41,6 +41,12 @@ impl StiffUi {
             None => crate::ui::stiffness::applied_pair(&self.applied).map_err(|e| e.to_string()),
         }
     }
+
+    /// The applied pair's parameters once computed (no work here: the operating-point row
+    /// asks at every Ω change).
+    pub fn pair_params(&self) -> Option<&GearPairParams> {
+        self.pair.as_ref().map(|(p, _)| p)
+    }
 }
 
 /// Wire the panel's buttons.
@@ -212,6 +218,7 @@ impl App {
                 self.st.pair = crate::ui::stiffness::applied_pair(&source).ok();
                 self.st.applied = source;
                 self.st.applied_id = Some(id);
+                self.sync_oppoint(true);
                 set_text("geo-apply-msg", "");
                 self.check_geometry_form();
                 let _ = dom::by_id("tvms-readout").map(|e| e.remove_attribute("aria-busy"));
