@@ -493,7 +493,7 @@ pub fn bifurcation(
     }
     if let Some(svg) = svg {
         let title = format!("bifurcation over {} ∈ [{}, {}]", p.symbol(), s.from, s.to);
-        let axes = plot::SweepAxes::new(p, &in_units);
+        let axes = plot::sweep_axes(p, &in_units);
         write_file(svg, &plot::bifurcation_svg(&pts, &axes, &title))?;
     }
     if let Some(path) = events_path {
@@ -624,7 +624,7 @@ pub fn figures(
                     &spec,
                     &preset.id,
                 )?);
-                let axes = plot::SweepAxes::new(param, &in_units);
+                let axes = plot::sweep_axes(param, &in_units);
                 let svg = plot::bifurcation_svg(&pts, &axes, &preset.caption);
                 write_figure(&path, &svg, png)?;
                 let header = settings_header(

@@ -10,10 +10,11 @@ use plotters::prelude::*;
 
 use hcrg::analysis::point::PointAnalysis;
 use hcrg::analysis::sweep::{Direction, SweepParam, SweepPoint};
-use hcrg::export::{param_quantity, param_title, CsvUnits};
+use hcrg::export::{param_title, CsvUnits};
 use hcrg::gear::TvmsReport;
 use hcrg::model::units::{label, Quantity, Units};
 use hcrg::model::GearSystem;
+use hcrg::ui::units::SweepAxes;
 
 const UP: RGBColor = RGBColor(20, 70, 160);
 const DOWN: RGBColor = RGBColor(210, 80, 20);
@@ -104,39 +105,18 @@ fn framed<'a, DB: DrawingBackend>(
     Some(chart)
 }
 
-/// The axes of a sweep figure in the chosen units: titles from `model::units::label`, and the
-/// factor each axis multiplies its dimensionless values by (every conversion is linear).
-pub struct SweepAxes {
-    /// The swept parameter's title (its symbol, or its physical quantity with the unit).
-    pub x_title: String,
-    /// Physical units per dimensionless unit of the parameter (1 in the paper's units).
-    pub x_scale: f64,
-    /// The Poincaré section's title.
-    pub u_title: String,
-    /// µm per u, or 1.
-    pub u_scale: f64,
-    /// The exponent's title.
-    pub lle_title: String,
-    /// 1/s per 1/τ, or 1.
-    pub lle_scale: f64,
-}
-
-impl SweepAxes {
-    /// The axes of a sweep of `param` in `units`.
-    pub fn new(param: SweepParam, units: &CsvUnits) -> Self {
-        let u = units.units;
-        let q = param_quantity(param);
-        Self {
-            x_title: param_title(param, u),
-            x_scale: units.scales.factor(q, u),
-            u_title: format!(
-                "{} (Poincaré section, τ = kT)",
-                label(Quantity::Deflection, u)
-            ),
-            u_scale: units.scales.factor(Some(Quantity::Deflection), u),
-            lle_title: format!("LLE {}", label(Quantity::Rate, u)),
-            lle_scale: units.scales.factor(Some(Quantity::Rate), u),
-        }
+/// The axes of a sweep figure in the chosen units: the page's [`SweepAxes`] (one home for the
+/// scale of each axis) with the figures' own titles, from `model::units::label`.
+pub fn sweep_axes(param: SweepParam, units: &CsvUnits) -> SweepAxes {
+    let u = units.units;
+    SweepAxes {
+        x_title: param_title(param, u),
+        u_title: format!(
+            "{} (Poincaré section, τ = kT)",
+            label(Quantity::Deflection, u)
+        ),
+        lle_title: format!("LLE {}", label(Quantity::Rate, u)),
+        ..SweepAxes::new(param, u, &units.scales)
     }
 }
 
