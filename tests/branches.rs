@@ -376,7 +376,7 @@ fn grazing_tooth_separation_at_the_closed_form_excitation() {
     let x = run(&sys, REST, 900, 1, Record::SECTION_ONLY).final_state;
     let o = newton_orbit(&sys, &x, 1, 10).unwrap();
     let (_, ext) = hcrg::analysis::continuation::orbit_points(&sys, &o);
-    let monitor = Boundary::ToothSeparation.monitor(&sys, &ext);
+    let monitor = Boundary::ToothSeparation.monitor(&sys.constants, &ext);
     assert!(
         monitor.abs() < 1e-3 * amp_per_fe * fe_star,
         "min u − b = {monitor}"

@@ -40,7 +40,7 @@
 
 use serde::{Deserialize, Serialize};
 
-use crate::model::{GearSystem, State, REST};
+use crate::model::{DimensionlessSystem, GearSystem, State, REST};
 
 use super::classify::Motion;
 use super::engineering::{MeshForcePeaks, WindowState};
@@ -442,6 +442,12 @@ impl ChunkResult {
 pub trait Family: Sync {
     /// The system at `value`, or why it cannot be built.
     fn system_at(&self, value: f64) -> Result<GearSystem, SweepRunError>;
+
+    /// The constants of Eq. 8 at `value` without the tabulated mesh period (what the event
+    /// monitors read, once per pair of values); by default the system's.
+    fn constants_at(&self, value: f64) -> Result<DimensionlessSystem, SweepRunError> {
+        self.system_at(value).map(|s| s.constants)
+    }
 }
 
 impl<F: Fn(f64) -> Result<GearSystem, SweepRunError> + Sync> Family for F {

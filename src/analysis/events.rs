@@ -19,12 +19,12 @@ use serde::{Deserialize, Serialize};
 
 use super::classify::Motion;
 use super::continuation::{
-    continue_orbit, orbit_points, solve_value, Branch, BranchPoint, Family, OrbitSeed,
+    continue_orbit, orbit_points, solve_value, Branch, BranchPoint, Carry, Family, OrbitSeed,
 };
 use super::shooting::PeriodicOrbit;
 use super::sweep::{Direction, SweepRunError};
 use super::Window;
-use crate::model::GearSystem;
+use crate::model::{DimensionlessSystem, GearSystem};
 
 /// Width in the swept parameter to which an event is refined.
 pub const REFINE_TOLERANCE: f64 = 1e-4;
@@ -102,8 +102,7 @@ impl Boundary {
     /// The monitor over an orbit's extremes: its sign says on which side of the boundary the
     /// orbit's extreme lies (positive = clear of it for the tooth boundaries, inside the
     /// clearance for the bearings).
-    pub fn monitor(&self, sys: &GearSystem, ext: &super::continuation::Extrema) -> f64 {
-        let c = &sys.constants;
+    pub fn monitor(&self, c: &DimensionlessSystem, ext: &super::continuation::Extrema) -> f64 {
         match *self {
             Boundary::ToothSeparation => ext.min[2] - c.backlash,
             Boundary::BackFlank => ext.min[2] + c.backlash,
@@ -173,7 +172,13 @@ pub struct Event {
 
 /// Bisect on `like_start(v)` between `a` (true) and `b` (false) to [`REFINE_TOLERANCE`];
 /// returns the last value found like `a` and the midpoint.
-fn bisect(mut a: f64, mut b: f64, mut like_start: impl FnMut(f64) -> bool) -> (f64, f64) {
+fn bisect(a: f64, b: f64, like_start: impl FnMut(f64) -> bool) -> (f64, f64) {
+    let (a, b) = bracket(a, b, like_start);
+    (a, 0.5 * (a + b))
+}
+
+/// [`bisect`]'s final bracket: the last value found like `a` and the first found unlike it.
+fn bracket(mut a: f64, mut b: f64, mut like_start: impl FnMut(f64) -> bool) -> (f64, f64) {
     while (b - a).abs() > REFINE_TOLERANCE {
         let m = 0.5 * (a + b);
         if like_start(m) {
@@ -182,7 +187,29 @@ fn bisect(mut a: f64, mut b: f64, mut like_start: impl FnMut(f64) -> bool) -> (f
             b = m;
         }
     }
-    (a, 0.5 * (a + b))
+    (a, b)
+}
+
+/// Where the orbit handed on by the pair's first value was found to end, by the orbit events'
+/// refinement: stable and continued up to `last`, not continued as a stable orbit from
+/// `failed` on (towards the pair's second value). The chaos-onset bisection reads it instead
+/// of continuing the orbit again at each of its trials.
+#[derive(Debug, Clone, Copy, PartialEq)]
+struct OrbitEnd {
+    last: f64,
+    failed: f64,
+}
+
+impl OrbitEnd {
+    /// v lies between the pair's first value `from` and `last` (the orbit is stable there).
+    fn periodic_at(&self, from: f64, v: f64) -> bool {
+        (v - from) * (self.last - v) >= 0.0
+    }
+
+    /// v lies at or beyond `failed`, away from the pair's first value `from`.
+    fn past_at(&self, from: f64, v: f64) -> bool {
+        (v - self.failed) * (self.failed - from) >= 0.0
+    }
 }
 
 /// The multipliers on or beyond the unit circle (the critical ones), largest first.
@@ -326,11 +353,20 @@ pub fn events_at(
     let mut out = Vec::new();
     let pts = &branch.points;
     let (p, q) = (&pts[i], &pts[i + 1]);
-    if let (Some(seed), Some(_)) = (&p.exit.orbit, &p.orbit) {
-        orbit_events(family, branch.direction, p, q, seed, &mut out)?;
-    }
+    let end = match (&p.exit.orbit, &p.orbit) {
+        (Some(seed), Some(_)) => orbit_events(family, branch.direction, p, q, seed, &mut out)?,
+        _ => None,
+    };
     let persistent = persistent_jump(pts, i);
-    chaos_events(family, branch.direction, window, p, q, persistent, &mut out)?;
+    out.extend(chaos_events(
+        family,
+        branch.direction,
+        window,
+        p,
+        q,
+        persistent,
+        end,
+    )?);
     Ok(out)
 }
 
@@ -341,7 +377,7 @@ fn orbit_events(
     q: &BranchPoint,
     seed: &OrbitSeed,
     out: &mut Vec<Event>,
-) -> Result<(), SweepRunError> {
+) -> Result<Option<OrbitEnd>, SweepRunError> {
     let (vp, vq) = (p.point.value, q.point.value);
     let orbit_at = |v: f64| -> Result<(GearSystem, Option<PeriodicOrbit>), SweepRunError> {
         let sys = family.system_at(v)?;
@@ -351,7 +387,8 @@ fn orbit_events(
     let stable_at = |v: f64| -> bool { matches!(orbit_at(v), Ok((_, Some(o))) if o.is_stable()) };
     if let Some(lost) = &q.lost {
         let kind = crossing(lost);
-        let (last, value) = bisect(vp, vq, stable_at);
+        let (last, failed) = bracket(vp, vq, stable_at);
+        let value = 0.5 * (last + failed);
         let detail = match orbit_at(last)? {
             (_, Some(o)) => critical(&o),
             _ => critical(lost),
@@ -362,6 +399,7 @@ fn orbit_events(
             value,
             detail: Detail::Multipliers(detail),
         });
+        return Ok(Some(OrbitEnd { last, failed }));
     } else if q.branch_ended {
         let end = follow_to_end(family, seed, vq)?;
         let last = end.orbit.as_ref().or(p.orbit.as_ref());
@@ -384,9 +422,13 @@ fn orbit_events(
             }),
             _ => {}
         }
+        return Ok(Some(OrbitEnd {
+            last: end.last,
+            failed: end.failed,
+        }));
     } else if let (Some(ep), Some(eq), Some(oq)) = (&p.extrema, &q.extrema, &q.orbit) {
         if q.route != super::continuation::Route::Newton {
-            return Ok(());
+            return Ok(None);
         }
         if oq.period < seed.period {
             // a period-2n orbit merged into its period-n parent (a doubling met backwards)
@@ -400,11 +442,11 @@ fn orbit_events(
                 value,
                 detail: Detail::Multipliers(critical(oq)),
             });
-            return Ok(());
+            return Ok(None);
         }
-        let (sp, sq) = (family.system_at(vp)?, family.system_at(vq)?);
+        let (cp, cq) = (family.constants_at(vp)?, family.constants_at(vq)?);
         for b in Boundary::ALL {
-            let (mp, mq) = (b.monitor(&sp, ep), b.monitor(&sq, eq));
+            let (mp, mq) = (b.monitor(&cp, ep), b.monitor(&cq, eq));
             if (mp > 0.0) == (mq > 0.0) {
                 continue;
             }
@@ -412,7 +454,7 @@ fn orbit_events(
             let (_, value) = bisect(vp, vq, |v| match orbit_at(v) {
                 Ok((sys, Some(o))) => {
                     let (_, e) = orbit_points(&sys, &o);
-                    (b.monitor(&sys, &e) > 0.0) == side
+                    (b.monitor(&sys.constants, &e) > 0.0) == side
                 }
                 _ => true,
             });
@@ -424,7 +466,7 @@ fn orbit_events(
             });
         }
     }
-    Ok(())
+    Ok(None)
 }
 
 fn chaos_events(
@@ -434,8 +476,8 @@ fn chaos_events(
     p: &BranchPoint,
     q: &BranchPoint,
     size_jumps: bool,
-    out: &mut Vec<Event>,
-) -> Result<(), SweepRunError> {
+    end: Option<OrbitEnd>,
+) -> Result<Option<Event>, SweepRunError> {
     let (vp, vq) = (p.point.value, q.point.value);
     let at = |v: f64| -> Result<BranchPoint, SweepRunError> {
         let sys = family.system_at(v)?;
@@ -443,30 +485,46 @@ fn chaos_events(
     };
     let chaotic = |m: Motion| m == Motion::Chaotic;
     if !chaotic(p.point.motion) && chaotic(q.point.motion) {
-        let (_, value) = bisect(vp, vq, |v| at(v).map_or(true, |b| !chaotic(b.point.motion)));
-        out.push(Event {
+        // Where the orbit events found p's orbit's end, a trial on its stable side is periodic
+        // and one past its end needs no second continuation: it is found from p's state by
+        // integration alone (as `solve_value` does once Newton fails).
+        let integrated = Carry {
+            state: p.exit.state,
+            orbit: None,
+        };
+        let regular = |v: f64| -> bool {
+            let carry = match end {
+                Some(e) if e.periodic_at(vp, v) => return true,
+                Some(e) if e.past_at(vp, v) => &integrated,
+                _ => &p.exit,
+            };
+            family.system_at(v).map_or(true, |sys| {
+                !chaotic(solve_value(&sys, v, direction, window, carry).point.motion)
+            })
+        };
+        let (_, value) = bisect(vp, vq, regular);
+        Ok(Some(Event {
             direction,
             kind: EventKind::ChaosOnset,
             value,
             detail: Detail::Exponents([p.point.lle, q.point.lle]),
-        });
+        }))
     } else if size_jumps {
         let (sp, sq) = (p.section_size, q.section_size);
-        {
-            let (_, value) = bisect(vp, vq, |v| {
-                at(v).map_or(true, |b| {
-                    (b.section_size - sp).abs() < (b.section_size - sq).abs()
-                })
-            });
-            out.push(Event {
-                direction,
-                kind: EventKind::Crisis,
-                value,
-                detail: Detail::Sizes([sp, sq]),
-            });
-        }
+        let (_, value) = bisect(vp, vq, |v| {
+            at(v).map_or(true, |b| {
+                (b.section_size - sp).abs() < (b.section_size - sq).abs()
+            })
+        });
+        Ok(Some(Event {
+            direction,
+            kind: EventKind::Crisis,
+            value,
+            detail: Detail::Sizes([sp, sq]),
+        }))
+    } else {
+        Ok(None)
     }
-    Ok(())
 }
 
 /// Values either side of a pair that must share its size jump for a crisis: a 100-point section
@@ -581,4 +639,61 @@ pub fn to_csv(events: &[Event]) -> String {
         ));
     }
     s
+}
+
+#[cfg(all(test, not(target_arch = "wasm32")))]
+mod tests {
+    use super::*;
+    use crate::analysis::continuation::run_continued;
+    use crate::analysis::sweep::{family, plan_chunks, SweepParam};
+    use crate::model::{Controls, GearPairParams};
+
+    /// The chaos-onset bisection that reads the orbit events' refined end of the orbit (Ω ≈
+    /// 1.683: the period-2 branch ends into chaos) finds exactly the value of the plain
+    /// bisection, which continues the first value's orbit again at every trial.
+    #[test]
+    fn chaos_onset_with_the_orbit_end_equals_the_plain_bisection() {
+        let params = GearPairParams::paper();
+        let plans = plan_chunks(SweepParam::Omega, 1.675, 1.695, 6, &[Direction::Up], false);
+        let f = family(&params, Controls::default(), SweepParam::Omega, 256);
+        let w = Window::default();
+        let b = &run_continued(&f, &plans, &w, |_| {}).unwrap()[0];
+        let mut compared = 0;
+        for pair in b.points.windows(2) {
+            let (p, q) = (&pair[0], &pair[1]);
+            let (Some(seed), Some(_)) = (&p.exit.orbit, &p.orbit) else {
+                continue;
+            };
+            let end = orbit_events(&f, b.direction, p, q, seed, &mut Vec::new()).unwrap();
+            if end.is_none() || q.point.motion != Motion::Chaotic {
+                continue;
+            }
+            let with = chaos_events(&f, b.direction, &w, p, q, false, end).unwrap();
+            let without = chaos_events(&f, b.direction, &w, p, q, false, None).unwrap();
+            assert_eq!(with.as_ref().map(|e| e.kind), Some(EventKind::ChaosOnset));
+            assert_eq!(with, without);
+            compared += 1;
+        }
+        assert!(
+            compared >= 1,
+            "no orbit ending into chaos in {} values",
+            b.points.len()
+        );
+    }
+
+    /// The sweep family's constants are its systems' constants, bit for bit, for every swept
+    /// control (the event monitors read them without tabulating the period).
+    #[test]
+    fn constants_at_are_the_systems_constants() {
+        let params = GearPairParams::paper();
+        for param in SweepParam::ALL {
+            let f = family(&params, Controls::default(), param, 64);
+            let r = param.controls()[0].range();
+            for v in [r.low + 0.25 * (r.high - r.low), 0.5 * (r.low + r.high)] {
+                let c = f.constants_at(v).unwrap();
+                let s = f.system_at(v).unwrap().constants;
+                assert_eq!(format!("{c:?}"), format!("{s:?}"), "{param:?} at {v}");
+            }
+        }
+    }
 }

@@ -24,7 +24,9 @@ pub enum Direction {
     Down,
 }
 
-use crate::model::{Control, ControlError, Controls, GearPairParams, GearSystem, ModelError};
+use crate::model::{
+    Control, ControlError, Controls, DimensionlessSystem, GearPairParams, GearSystem, ModelError,
+};
 
 #[cfg(not(target_arch = "wasm32"))]
 use super::continuation::Branch;
@@ -285,10 +287,34 @@ pub fn family<'a>(
     param: SweepParam,
     steps: u32,
 ) -> impl Family + 'a {
-    move |v: f64| -> Result<GearSystem, SweepRunError> {
-        let c = param.apply(&base, v);
+    ControlFamily {
+        params,
+        base,
+        param,
+        steps,
+    }
+}
+
+/// [`family`]: one swept control over fixed others.
+struct ControlFamily<'a> {
+    params: &'a GearPairParams,
+    base: Controls,
+    param: SweepParam,
+    steps: u32,
+}
+
+impl Family for ControlFamily<'_> {
+    fn system_at(&self, v: f64) -> Result<GearSystem, SweepRunError> {
+        Ok(GearSystem::new(self.constants_at(v)?, self.steps as usize))
+    }
+
+    fn constants_at(&self, v: f64) -> Result<DimensionlessSystem, SweepRunError> {
+        let c = self.param.apply(&self.base, v);
         c.validate()?;
-        Ok(GearSystem::from_controls(params, &c, steps as usize)?)
+        Ok(DimensionlessSystem::derive(
+            &self.params.with_controls(&c),
+            c.omega,
+        )?)
     }
 }
 
