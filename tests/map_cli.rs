@@ -173,6 +173,42 @@ fn every_bad_map_input_is_one_line_naming_the_flag() {
         &run(&with(&["--shard", "1/2", "--png", png.to_str().unwrap()])),
         "--png",
     );
+    refused(
+        &run(&with(&[
+            "--colour",
+            "rainbow",
+            "--png",
+            png.to_str().unwrap(),
+        ])),
+        "--colour",
+    );
+}
+
+/// `--colour`: each of the page's colourings draws its own picture of the same map.
+#[test]
+fn the_png_takes_each_of_the_pages_colourings() {
+    let d = dir("colours");
+    let mut pictures = Vec::new();
+    for colour in ["motion", "lle", "impact", "kv"] {
+        let png = d.join(format!("{colour}.png"));
+        ok(&run(&with(&[
+            "--colour",
+            colour,
+            "--png",
+            png.to_str().unwrap(),
+        ])));
+        let bytes = std::fs::read(&png).unwrap();
+        assert_eq!(&bytes[..8], b"\x89PNG\r\n\x1a\n", "{colour}");
+        pictures.push(bytes);
+    }
+    for i in 0..pictures.len() {
+        for j in i + 1..pictures.len() {
+            assert_ne!(
+                pictures[i], pictures[j],
+                "colourings {i} and {j} draw alike"
+            );
+        }
+    }
 }
 
 #[test]

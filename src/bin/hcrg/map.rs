@@ -7,12 +7,12 @@ use std::path::PathBuf;
 use clap::{Args, ValueEnum};
 use indicatif::{ProgressBar, ProgressStyle};
 
-use hcrg::analysis::classify::Motion;
 use hcrg::analysis::map::{self, Axis, MapSpec, Pixel, Shard};
 use hcrg::analysis::sweep::{Direction, SweepParam};
 use hcrg::export::{param_quantity, param_title, CsvUnits};
 use hcrg::map_csv::{self, MapSettings};
 use hcrg::model::units::Units;
+use hcrg::ui::map_panel::{kv_legend, legend as colour_legend, pixel_rgb, Colour, Scales};
 
 use crate::args::{sweep_param_parser, units_parser, IntegratorArg, ModelArgs};
 use crate::cli::{fail, Result, UserError};
@@ -62,9 +62,13 @@ pub struct MapArgs {
     /// order); stdout if neither --csv nor --png is given.
     #[arg(long)]
     pub csv: Option<PathBuf>,
-    /// PNG image of the map coloured by motion, with a legend (whole maps only).
+    /// PNG image of the map with a legend (whole maps only), coloured as --colour says.
     #[arg(long)]
     pub png: Option<PathBuf>,
+    /// What the PNG's colours show: the page's map colourings (`#map-colour`, `mc=` in its
+    /// links), with the page's colours and legends.
+    #[arg(long, default_value = "motion", value_parser = colour_parser())]
+    pub colour: Colour,
     /// Units of the CSV and the PNG's axes: the paper's dimensionless values, or physical ones
     /// (a `# units = physical` line; x and y in their controls' units — Ω as pinion rpm
     /// `n1_rpm`, b as `b_n_um`, F_e as `e_a_um`, b̄ as `b_bearing_um`, ζ_m a ratio —,
@@ -74,6 +78,13 @@ pub struct MapArgs {
     /// Compute only shard i of K (1-based): rows i, i+K, i+2K, ... (join with `hcrg merge`).
     #[arg(long)]
     pub shard: Option<String>,
+}
+
+/// `--colour`'s values: the page's map colourings by their select / URL names.
+fn colour_parser() -> impl clap::builder::TypedValueParser<Value = Colour> {
+    use clap::builder::{PossibleValuesParser, TypedValueParser};
+    PossibleValuesParser::new(Colour::ALL.map(|c| c.name()))
+        .map(|name| Colour::parse(&name).expect("a possible value"))
 }
 
 /// `hcrg merge`'s flags.
@@ -159,7 +170,7 @@ pub fn run(a: &MapArgs) -> Result<()> {
             units: a.units,
             ..CsvUnits::dimensionless(&s.params)
         };
-        let svg = map_svg(&s.spec, &solved, &units);
+        let svg = map_svg(&s.spec, &solved, &units, a.colour);
         let png = crate::plot::svg_to_png(&svg, 1.0).map_err(UserError)?;
         std::fs::write(path, png).map_err(|e| UserError(format!("{}: {e}", path.display())))?;
     }
@@ -192,25 +203,11 @@ pub fn merge(a: &MergeArgs) -> Result<()> {
     std::fs::write(&a.csv, merged).map_err(|e| UserError(format!("{}: {e}", a.csv.display())))
 }
 
-/// The motion classes of the picture, with their colours (the page's legend classes).
-const CLASSES: [(&str, &str); 6] = [
-    ("period-1", "#2b6cb0"),
-    ("period-2", "#38a169"),
-    ("higher period", "#d69e2e"),
-    ("quasi-periodic", "#805ad5"),
-    ("chaotic", "#e53e3e"),
-    ("diverged", "#1a202c"),
-];
-
-fn class(m: Motion) -> usize {
-    match m {
-        Motion::Periodic(1) => 0,
-        Motion::Periodic(2) => 1,
-        Motion::Periodic(_) => 2,
-        Motion::QuasiPeriodic => 3,
-        Motion::Chaotic => 4,
-        Motion::Diverged => 5,
-    }
+/// `text` safe inside an SVG text element.
+fn xml_text(text: &str) -> String {
+    text.replace('&', "&amp;")
+        .replace('<', "&lt;")
+        .replace('>', "&gt;")
 }
 
 /// Pixel size in the image: the map is drawn at least 400 px wide, at most 4 px per pixel.
@@ -240,10 +237,17 @@ fn tick(units: &CsvUnits, param: SweepParam, v: f64) -> String {
     }
 }
 
-/// The map as an SVG: one rectangle per pixel (y increasing upwards), axes' ranges and titles
-/// in `units`, a legend.
-fn map_svg(spec: &MapSpec, rows: &[Vec<Pixel>], units: &CsvUnits) -> String {
+/// `#rrggbb` of an RGB triple.
+fn hex([r, g, b]: [u8; 3]) -> String {
+    format!("#{r:02x}{g:02x}{b:02x}")
+}
+
+/// The map as an SVG: one rectangle per pixel (y increasing upwards) in the page's colours of
+/// `colour` (a K_v or exponent scale over the whole map, as the page's for a finished map),
+/// axes' ranges and titles in `units`, the page's legend.
+fn map_svg(spec: &MapSpec, rows: &[Vec<Pixel>], units: &CsvUnits, colour: Colour) -> String {
     use std::fmt::Write as _;
+    let scales = Scales::of(rows.iter().flatten());
     let (cw, ch) = (cell(spec.x.count), cell(spec.y.count));
     let (w, h) = (cw * spec.x.count as f64, ch * spec.y.count as f64);
     let (left, top, legend) = (60.0, 20.0, 150.0);
@@ -260,7 +264,7 @@ fn map_svg(spec: &MapSpec, rows: &[Vec<Pixel>], units: &CsvUnits) -> String {
                 s,
                 r#"<rect x="{}" y="{yp}" width="{cw}" height="{ch}" fill="{}"/>"#,
                 left + j as f64 * cw,
-                CLASSES[class(p.motion)].1
+                hex(pixel_rgb(p, colour, &scales))
             );
         }
     }
@@ -286,14 +290,23 @@ fn map_svg(spec: &MapSpec, rows: &[Vec<Pixel>], units: &CsvUnits) -> String {
         top + h / 2.0,
         param_title(y.param, units.units),
     );
-    for (k, (label, colour)) in CLASSES.iter().enumerate() {
+    let entries: Vec<(String, [u8; 3])> = match colour {
+        Colour::DynamicFactor => kv_legend(scales.kv),
+        c => colour_legend(c)
+            .into_iter()
+            .map(|(l, rgb)| (l.to_string(), rgb))
+            .collect(),
+    };
+    for (k, (label, rgb)) in entries.iter().enumerate() {
         let ly = top + k as f64 * 20.0;
         let lx = left + w + 20.0;
         let _ = write!(
             s,
-            r#"<rect x="{lx}" y="{ly}" width="14" height="14" fill="{colour}"/><text x="{}" y="{}">{label}</text>"#,
+            r#"<rect x="{lx}" y="{ly}" width="14" height="14" fill="{}" stroke="gray" stroke-width="0.5"/><text x="{}" y="{}">{}</text>"#,
+            hex(*rgb),
             lx + 20.0,
-            ly + 11.0
+            ly + 11.0,
+            xml_text(label)
         );
     }
     s.push_str("</svg>");
@@ -303,6 +316,7 @@ fn map_svg(spec: &MapSpec, rows: &[Vec<Pixel>], units: &CsvUnits) -> String {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use hcrg::analysis::classify::Motion;
     use hcrg::analysis::impact::ImpactRegime;
     use hcrg::model::GearPairParams;
 
@@ -334,7 +348,7 @@ mod tests {
         };
         let rows = vec![vec![pixel]];
         let mut units = CsvUnits::dimensionless(&params);
-        let svg = map_svg(&spec, &rows, &units);
+        let svg = map_svg(&spec, &rows, &units, Colour::Motion);
         assert!(
             svg.contains(">Ω</text>") && svg.contains(">b</text>"),
             "{svg}"
@@ -344,7 +358,7 @@ mod tests {
             "{svg}"
         );
         units.units = Units::Physical;
-        let svg = map_svg(&spec, &rows, &units);
+        let svg = map_svg(&spec, &rows, &units, Colour::Motion);
         assert!(svg.contains(">n₁ (rpm)</text>"), "{svg}");
         assert!(svg.contains(">b (µm)</text>"), "{svg}");
         let wn = (params.stiffness.k0_n_per_m / params.equivalent_mass_kg()).sqrt();
@@ -354,5 +368,59 @@ mod tests {
         let b = format!("{:.0}", 2.0 * bc_um);
         assert!(svg.contains(&format!(">{b}</text>")), "{b}: {svg}");
         assert!(!svg.contains(">Ω</text>"));
+    }
+
+    /// Each colouring draws a pixel in the page's colour for it and the page's legend: K_v on
+    /// the map's own K_v range (its ends labelled), λ's legend text escaped for SVG.
+    #[test]
+    fn map_svg_colours_and_legends_are_the_pages() {
+        let params = GearPairParams::default();
+        let axis = |param, from, to, count| Axis {
+            param,
+            from,
+            to,
+            count,
+        };
+        let spec = MapSpec {
+            x: axis(SweepParam::Omega, 1.0, 2.0, 2),
+            y: axis(SweepParam::B, 2.0, 3.0, 1),
+            direction: Direction::Up,
+        };
+        let pixel = |x: f64, motion, lle, impact, kv| Pixel {
+            x,
+            y: 2.0,
+            motion,
+            lle,
+            impact,
+            u_min: 0.5,
+            u_max: 1.5,
+            dynamic_factor: kv,
+        };
+        let rows = vec![vec![
+            pixel(1.0, Motion::Periodic(1), -0.1, ImpactRegime::NoImpact, 1.25),
+            pixel(2.0, Motion::Chaotic, 0.05, ImpactRegime::DoubleSided, 2.5),
+        ]];
+        let units = CsvUnits::dimensionless(&params);
+        let scales = Scales::of(rows.iter().flatten());
+        for colour in Colour::ALL {
+            let svg = map_svg(&spec, &rows, &units, colour);
+            for p in &rows[0] {
+                let fill = format!(r#"fill="{}""#, hex(pixel_rgb(p, colour, &scales)));
+                assert!(svg.contains(&fill), "{colour:?}: {fill} in {svg}");
+            }
+            match colour {
+                Colour::DynamicFactor => {
+                    assert!(svg.contains(">K_v = 1.250</text>"), "{svg}");
+                    assert!(svg.contains(">K_v = 2.500</text>"), "{svg}");
+                }
+                Colour::Lle => assert!(svg.contains(">λ &lt; 0 (stable)</text>"), "{svg}"),
+                Colour::Motion => assert!(svg.contains(">chaotic</text>"), "{svg}"),
+                Colour::Impact => assert!(
+                    svg.contains(&format!(">{}</text>", ImpactRegime::DoubleSided.label())),
+                    "{svg}"
+                ),
+            }
+            assert!(!svg.contains("NaN"), "{svg}");
+        }
     }
 }
