@@ -286,22 +286,27 @@ fn bad_maps_and_shards_are_refused_naming_the_flag() {
     assert_eq!(Shard::of_row(7, 3), 2);
 }
 
+/// Five paper systems at 64 steps a period: periodic, impacting, chaotic-range and
+/// diverging points (lane l integrates the l-th).
+fn five_lane_systems() -> Vec<GearSystem> {
+    let params = GearPairParams::paper();
+    [(0.7, 0.5), (1.0, 4.0), (1.55, 0.0), (2.4, 2.0), (3.1, 8.0)]
+        .iter()
+        .map(|&(omega, b)| {
+            let c = Controls {
+                omega,
+                b,
+                ..Controls::default()
+            };
+            GearSystem::from_controls(&params, &c, 64).unwrap()
+        })
+        .collect()
+}
+
 #[test]
 fn steady_runs_on_lanes_equal_the_scalar_steady_runs_bit_for_bit() {
     use hcrg::analysis::steady::{run, Record};
-    let params = GearPairParams::paper();
-    let controls: Vec<Controls> = [(0.7, 0.5), (1.0, 4.0), (1.55, 0.0), (2.4, 2.0), (3.1, 8.0)]
-        .iter()
-        .map(|&(omega, b)| Controls {
-            omega,
-            b,
-            ..Controls::default()
-        })
-        .collect();
-    let systems: Vec<GearSystem> = controls
-        .iter()
-        .map(|c| GearSystem::from_controls(&params, c, 64).unwrap())
-        .collect();
+    let systems = five_lane_systems();
     let refs: Vec<&GearSystem> = systems.iter().collect();
     // lane 3 starts beyond the divergence bound: it must come back diverged, as scalar
     let mut starts = vec![REST; 5];
@@ -343,20 +348,7 @@ fn steady_runs_on_lanes_equal_the_scalar_steady_runs_bit_for_bit() {
 fn mesh_force_peaks_observed_on_lanes_equal_the_scalar_run_s() {
     use hcrg::analysis::engineering::MeshForcePeaks;
     use hcrg::analysis::steady::{run_observed, Integrator, Record};
-    let params = GearPairParams::paper();
-    // periodic, impacting, chaotic-range and diverging points
-    let controls: Vec<Controls> = [(0.7, 0.5), (1.0, 4.0), (1.55, 0.0), (2.4, 2.0), (3.1, 8.0)]
-        .iter()
-        .map(|&(omega, b)| Controls {
-            omega,
-            b,
-            ..Controls::default()
-        })
-        .collect();
-    let systems: Vec<GearSystem> = controls
-        .iter()
-        .map(|c| GearSystem::from_controls(&params, c, 64).unwrap())
-        .collect();
+    let systems = five_lane_systems();
     let refs: Vec<&GearSystem> = systems.iter().collect();
     let mut starts = vec![REST; 5];
     starts[1] = [0.3, -0.2, 5.0, 0.0, 0.1, -0.4];
