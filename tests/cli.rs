@@ -5,7 +5,10 @@ use std::process::{Command, Output};
 
 #[path = "support/cli.rs"]
 mod cli;
-use cli::{data_lines, data_rows, hcrg, json, refusal, stdout, tmp, words};
+use cli::{
+    bifurcation, data_lines, data_rows, hcrg, json, refusal, stdout, tmp, two_figures, words,
+    SHORT_WINDOW,
+};
 
 fn hcrg_threads(args: &[&str], threads: &str) -> Output {
     Command::new(env!("CARGO_BIN_EXE_hcrg"))
@@ -263,20 +266,9 @@ fn tvms_and_geometry_stiffness() {
 #[test]
 fn figures_writes_svg_and_png() {
     let dir = tmp("figs");
-    stdout(&hcrg(&[
-        "figures",
-        "--out",
-        dir.to_str().unwrap(),
-        "--only",
-        "fig10,fig19a",
-        "--density",
-        "0.05",
-        "--periods",
-        "20",
-        "--transient",
-        "100",
-        "--png",
-    ]));
+    let mut args = two_figures(dir.to_str().unwrap(), "0.05");
+    args.extend(["--periods", "20", "--transient", "100", "--png"]);
+    stdout(&hcrg(&args));
     for f in ["fig10.svg", "fig19a.svg", "fig19a.csv"] {
         let s = std::fs::read_to_string(dir.join(f)).unwrap();
         assert!(s.len() > 1000, "{f}");
@@ -339,19 +331,8 @@ fn bad_input_is_one_line_and_exit_2() {
         (["gamma", "1", "2", "5"], "--param"),
         (["b", "-1", "2", "5"], "--from"),
     ] {
-        let args = [
-            "bifurcation",
-            "--param",
-            param,
-            "--from",
-            from,
-            "--to",
-            to,
-            "--points",
-            points,
-            "--csv",
-            "/tmp/x.csv",
-        ];
+        let mut args = bifurcation(param, from, to, points);
+        args.extend(["--csv", "/tmp/x.csv"]);
         let err = fails(&args);
         assert!(err.contains(flag), "{args:?}: {err}");
     }
@@ -465,29 +446,13 @@ fn fails(args: &[&str]) -> String {
 /// A sweep needs one output, any of --csv, --summary, --svg; none names all three.
 #[test]
 fn sweep_needs_one_output_and_summary_alone_works() {
-    let sweep = [
-        "bifurcation",
-        "--param",
-        "b",
-        "--from",
-        "0.5",
-        "--to",
-        "1",
-        "--points",
-        "3",
-        "--periods",
-        "8",
-        "--transient",
-        "20",
-        "--steps",
-        "64",
-    ];
-    let err = fails(&sweep);
+    let bare = [&bifurcation("b", "0.5", "1", "3")[..], &SHORT_WINDOW].concat();
+    let err = fails(&bare);
     for flag in ["--csv", "--summary", "--svg"] {
         assert!(err.contains(flag), "{err}");
     }
     let summary = tmp("summary-only.csv");
-    let args: Vec<&str> = sweep
+    let args: Vec<&str> = bare
         .iter()
         .copied()
         .chain(["--summary", summary.to_str().unwrap()])
@@ -667,21 +632,9 @@ fn classify_json_exact_exponent_and_multipliers() {
 #[test]
 fn bifurcation_events_name_both_folds_and_the_coexistence() {
     let ev = tmp("ev.csv");
-    stdout(&hcrg(&[
-        "bifurcation",
-        "--param",
-        "omega",
-        "--from",
-        "0.85",
-        "--to",
-        "1.05",
-        "--points",
-        "41",
-        "--direction",
-        "both",
-        "--events",
-        ev.to_str().unwrap(),
-    ]));
+    let mut args = bifurcation("omega", "0.85", "1.05", "41");
+    args.extend(["--direction", "both", "--events", ev.to_str().unwrap()]);
+    stdout(&hcrg(&args));
     let text = std::fs::read_to_string(&ev).unwrap();
     let rows = data_lines(&text);
     assert_eq!(rows[0], "direction,kind,value,detail");

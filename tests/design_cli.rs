@@ -8,7 +8,7 @@ use hcrg::model::{Controls, GearPairParams, GearSystem, REST};
 
 #[path = "support/cli.rs"]
 mod cli;
-use cli::{hcrg, json, refusal, stdout, tmp};
+use cli::{bifurcation, hcrg, json, refusal, stdout, tmp, two_figures, SHORT_WINDOW};
 
 #[path = "support/design.rs"]
 mod design;
@@ -84,21 +84,9 @@ fn classify_json_has_the_issue_fields_at_top_level_equal_to_the_accumulator() {
 #[test]
 fn the_sweep_summary_has_a_dynamic_factor_column_equal_to_the_point_value() {
     let summary = tmp("kv-summary.csv");
-    let out = hcrg(&[
-        "bifurcation",
-        "--param",
-        "omega",
-        "--from",
-        "0.5",
-        "--to",
-        "0.7",
-        "--points",
-        "3",
-        "--steps",
-        "128",
-        "--summary",
-        summary.to_str().unwrap(),
-    ]);
+    let mut args = bifurcation("omega", "0.5", "0.7", "3");
+    args.extend(["--steps", "128", "--summary", summary.to_str().unwrap()]);
+    let out = hcrg(&args);
     stdout(&out);
     let text = std::fs::read_to_string(&summary).unwrap();
     let rows: Vec<Vec<&str>> = text
@@ -144,7 +132,7 @@ fn refused(args: &[&str], flag: &str) {
 
 #[test]
 fn rpm_sets_omega_and_round_trips() {
-    let short = ["--transient", "20", "--periods", "8", "--steps", "64"];
+    let short = SHORT_WINDOW;
     let by_omega = json(&[&["classify", "--json", "--omega", "0.6"][..], &short].concat());
     let rpm = by_omega["pinion_rpm"].as_f64().unwrap();
     // rpm -> Ω: the same point
@@ -166,7 +154,7 @@ fn rpm_sets_omega_and_round_trips() {
 
 #[test]
 fn torque_sets_the_load_at_the_operating_point() {
-    let short = ["--transient", "20", "--periods", "8", "--steps", "64"];
+    let short = SHORT_WINDOW;
     let p = GearPairParams::paper();
     // F_m = T_1 / r_b1 with the base radius r_b1 = m z_1 cos α / 2
     let rb1 = p.module_m * p.teeth[0] as f64 * p.pressure_angle_rad.cos() / 2.0;
@@ -258,17 +246,8 @@ fn units_physical_names_the_units_and_converts_simulate_and_spectrum_csvs() {
     let wn = (p.stiffness.k0_n_per_m / p.equivalent_mass_kg()).sqrt();
     // One short window for every run; `units` adds `--units`.
     let args = |cmd: &'static str, units: Option<&'static str>| {
-        let mut a = vec![
-            cmd,
-            "--omega",
-            "1.2",
-            "--transient",
-            "20",
-            "--periods",
-            "8",
-            "--steps",
-            "64",
-        ];
+        let mut a = vec![cmd, "--omega", "1.2"];
+        a.extend(SHORT_WINDOW);
         a.extend(units.map(|u| ["--units", u]).into_iter().flatten());
         a
     };
@@ -370,22 +349,9 @@ fn units_physical_converts_the_bifurcation_csv_summary_and_svg() {
             tmp(&format!("{tag}-summary.csv")),
             tmp(&format!("{tag}.svg")),
         );
-        stdout(&hcrg(&[
-            "bifurcation",
-            "--param",
-            param,
-            "--from",
-            from,
-            "--to",
-            to,
-            "--points",
-            "4",
-            "--transient",
-            "20",
-            "--periods",
-            "8",
-            "--steps",
-            "64",
+        let mut args = bifurcation(param, from, to, "4");
+        args.extend(SHORT_WINDOW);
+        args.extend([
             "--units",
             units,
             "--csv",
@@ -394,7 +360,8 @@ fn units_physical_converts_the_bifurcation_csv_summary_and_svg() {
             summary.to_str().unwrap(),
             "--svg",
             svg.to_str().unwrap(),
-        ]));
+        ]);
+        stdout(&hcrg(&args));
         let read = |p: &std::path::PathBuf| std::fs::read_to_string(p).unwrap();
         (read(&csv), read(&summary), read(&svg))
     };
@@ -454,19 +421,9 @@ fn units_physical_converts_the_bifurcation_csv_summary_and_svg() {
     }
     assert!(psvg.contains("b (µm)"));
 
-    let bad = hcrg(&[
-        "bifurcation",
-        "--param",
-        "omega",
-        "--from",
-        "1",
-        "--to",
-        "2",
-        "--points",
-        "2",
-        "--units",
-        "si",
-    ]);
+    let mut bad = bifurcation("omega", "1", "2", "2");
+    bad.extend(["--units", "si"]);
+    let bad = hcrg(&bad);
     assert_eq!(bad.status.code(), Some(2));
     let err = String::from_utf8_lossy(&bad.stderr);
     assert!(err.contains("--units"), "{err}");
@@ -485,23 +442,10 @@ fn figures_take_units_physical_for_their_axes_and_csvs() {
     let close = |a: f64, b: f64| (a - b).abs() <= 1e-12 * a.abs().max(b.abs()).max(1e-300);
     let figures = |units: &str| {
         let dir = tmp(&format!("figures-{units}"));
-        stdout(&hcrg(&[
-            "figures",
-            "--out",
-            dir.to_str().unwrap(),
-            "--only",
-            "fig10,fig19a",
-            "--density",
-            "0.03",
-            "--periods",
-            "8",
-            "--transient",
-            "20",
-            "--steps",
-            "64",
-            "--units",
-            units,
-        ]));
+        let mut args = two_figures(dir.to_str().unwrap(), "0.03");
+        args.extend(["--units", units]);
+        args.extend(SHORT_WINDOW);
+        stdout(&hcrg(&args));
         let read = |f: &str| std::fs::read_to_string(dir.join(f)).unwrap();
         (read("fig19a.csv"), read("fig19a.svg"), read("fig10.svg"))
     };

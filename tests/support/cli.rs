@@ -18,6 +18,44 @@ pub fn words(line: &str) -> Vec<&str> {
     line.split_whitespace().collect()
 }
 
+/// The short window most CLI tests run at: 20 transient and 8 sampled periods of 64 steps.
+pub const SHORT_WINDOW: [&str; 6] = ["--transient", "20", "--periods", "8", "--steps", "64"];
+
+/// `bifurcation --param param --from from --to to --points points`, the words a sweep needs;
+/// a test extends them with its window and outputs.
+pub fn bifurcation<'a>(
+    param: &'a str,
+    from: &'a str,
+    to: &'a str,
+    points: &'a str,
+) -> Vec<&'a str> {
+    vec![
+        "bifurcation",
+        "--param",
+        param,
+        "--from",
+        from,
+        "--to",
+        to,
+        "--points",
+        points,
+    ]
+}
+
+/// `figures --out dir --only fig10,fig19a --density density`: a response figure and a sweep
+/// figure, the two the CLI tests draw.
+pub fn two_figures<'a>(dir: &'a str, density: &'a str) -> Vec<&'a str> {
+    vec![
+        "figures",
+        "--out",
+        dir,
+        "--only",
+        "fig10,fig19a",
+        "--density",
+        density,
+    ]
+}
+
 /// Its stdout, after asserting the run succeeded (stderr in the failure message).
 pub fn stdout(o: &Output) -> String {
     assert!(
