@@ -8,6 +8,10 @@ use nalgebra::Complex;
 mod linear;
 use linear::{closed_bearings, constant_stiffness, system_and_limit};
 
+#[path = "support/continuation.rs"]
+mod continuation;
+use continuation::omega_branch;
+
 use hcrg::analysis::classify::Motion;
 use hcrg::analysis::lyapunov;
 use hcrg::analysis::point::analyse;
@@ -417,24 +421,9 @@ fn diverged_is_reported_not_nan() {
 /// period-1 branches at Ω = 0.91 (a hysteresis loop), which only continuation reveals.
 #[test]
 fn paper_jump_near_0906_is_a_hysteresis_loop() {
-    use hcrg::analysis::sweep::{run_continuation, Direction, SweepParam, SweepSpec};
+    use hcrg::analysis::sweep::Direction;
     let section_u_at = |from: f64, to: f64, direction: Direction| {
-        let spec = SweepSpec {
-            param: SweepParam::Omega,
-            from,
-            to,
-            points: 9,
-            directions: vec![direction],
-            reset: false,
-        };
-        let pts = run_continuation(
-            &GearPairParams::paper(),
-            &Controls::default(),
-            &Window::default(),
-            &spec.plan(),
-            |_| {},
-        )
-        .unwrap();
+        let pts = omega_branch(from, to, 9, direction);
         let last = pts.iter().find(|p| (p.value - 0.91).abs() < 1e-12).unwrap();
         assert_eq!(last.motion, Motion::Periodic(1));
         last.poincare[0][0]

@@ -7,7 +7,7 @@
 
 use hcrg::analysis::impact::ImpactRegime;
 use hcrg::analysis::point::analyse;
-use hcrg::analysis::sweep::{run_continuation, Direction, SweepParam, SweepPoint, SweepSpec};
+use hcrg::analysis::sweep::{Direction, SweepSpec};
 use hcrg::analysis::Window;
 use hcrg::model::{Control, Controls, GearPairParams, GearSystem, REST};
 use hcrg::presets::preset;
@@ -19,6 +19,10 @@ use hcrg::ui::stories::{
 use hcrg::ui::url_state::{Extras, Link, SweepLink};
 use proptest::prelude::*;
 use rayon::prelude::*;
+
+#[path = "support/continuation.rs"]
+mod continuation;
+use continuation::omega_branch;
 
 // ---------------------------------------------------------------- the table
 
@@ -482,23 +486,10 @@ fn system(c: &Controls) -> GearSystem {
 
 /// The u section of the continuation over [from, to] in `direction` (value, u at τ = kT).
 fn continued(from: f64, to: f64, points: usize, direction: Direction) -> Vec<(f64, f64)> {
-    let spec = SweepSpec {
-        param: SweepParam::Omega,
-        from,
-        to,
-        points,
-        directions: vec![direction],
-        reset: false,
-    };
-    let pts: Vec<SweepPoint> = run_continuation(
-        &GearPairParams::paper(),
-        &Controls::default(),
-        &Window::default(),
-        &spec.plan(),
-        |_| {},
-    )
-    .unwrap();
-    pts.iter().map(|p| (p.value, p.poincare[0][0])).collect()
+    omega_branch(from, to, points, direction)
+        .iter()
+        .map(|p| (p.value, p.poincare[0][0]))
+        .collect()
 }
 
 /// Whether a claim holds, with what was computed.
