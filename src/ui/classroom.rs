@@ -90,15 +90,7 @@ pub fn band_mark(class: crate::ui::sweep::MotionClass, x: i32, y: i32, cell: i32
 /// The mark's colour on a band fill: near black on light fills, white on dark ones, whichever
 /// has the larger contrast with `fill` (relative luminance, WCAG).
 pub fn band_mark_colour(fill: [u8; 3]) -> [u8; 3] {
-    let lin = |c: u8| {
-        let c = f64::from(c) / 255.0;
-        if c <= 0.039_28 {
-            c / 12.92
-        } else {
-            ((c + 0.055) / 1.055).powf(2.4)
-        }
-    };
-    let l = 0.2126 * lin(fill[0]) + 0.7152 * lin(fill[1]) + 0.0722 * lin(fill[2]);
+    let l = luminance(fill);
     // Contrast with white (1.05 / (l + 0.05)) against with near black (≈ l + 0.05) / 0.05.
     if 1.05 / (l + 0.05) > (l + 0.05) / 0.05 {
         [255, 255, 255]
