@@ -16,7 +16,7 @@ use crate::protocol::Column;
 use crate::ui::sweep::{event_label, MotionClass};
 pub use crate::ui::units::SweepAxes;
 
-use super::{area, err, extent, frame_with_y_area, tick, Metrics, REF};
+use super::{area, err, extent, frame, tick, Area, Chart, Metrics, REF};
 
 /// Up-sweep samples.
 pub const UP: [u8; 3] = [31, 78, 153];
@@ -136,6 +136,19 @@ pub struct Geom {
 }
 
 impl Geom {
+    /// The plot area of `chart`, showing the data ranges `x` × `y`.
+    fn of(chart: &Chart, x: (f64, f64), y: (f64, f64), m: &Metrics) -> Geom {
+        let (xr, yr) = chart.plotting_area().get_pixel_range();
+        Geom {
+            left: xr.start,
+            top: yr.start,
+            width: (xr.end - xr.start).max(1),
+            height: (yr.end - yr.start).max(1),
+            x,
+            y,
+            scale: m.scale,
+        }
+    }
     /// Canvas pixel of a data point.
     pub fn to_px(&self, x: f64, y: f64) -> (f64, f64) {
         (
@@ -164,6 +177,30 @@ const BAND_FRACTION: f64 = 0.06;
 /// The y label area of both sweep charts (CSS px): the same for both so their plot areas
 /// line up, wide enough for labels such as "−0.015" beside the axis name.
 pub const Y_AREA_CSS_PX: f64 = 96.0;
+
+/// A chart under the sweep's x axis (the view's range in `axes`' x unit, under its name) over
+/// the dimensionless `y`, drawn times `y_axis.0` under the name `y_axis.1`, with the y label
+/// area [`Y_AREA_CSS_PX`] that keeps the stacked charts' plots in line.
+fn sweep_frame<'a>(
+    root: &'a Area,
+    m: &Metrics,
+    view: &View,
+    axes: &SweepAxes,
+    y: (f64, f64),
+    y_axis: (f64, &str),
+) -> Result<Chart<'a>, String> {
+    let sx = axes.x_scale;
+    frame(
+        root,
+        m,
+        (view.x.0 * sx, view.x.1 * sx),
+        (y.0 * y_axis.0, y.1 * y_axis.0),
+        &axes.x_title,
+        y_axis.1,
+        &|v| tick(*v),
+        Some(m.px(Y_AREA_CSS_PX)),
+    )
+}
 
 fn ctx2d(canvas: &HtmlCanvasElement) -> Result<CanvasRenderingContext2d, String> {
     canvas
@@ -204,28 +241,15 @@ pub fn draw(
     };
     // Room for the band under the data, keeping the tick labels true.
     let y_lo = y0 - (y1 - y0) * BAND_FRACTION / (1.0 - BAND_FRACTION);
-    let y_fmt = |v: &f64| tick(*v);
-    let (sx, su) = (axes.x_scale, axes.u_scale);
-    let chart = frame_with_y_area(
+    let chart = sweep_frame(
         &root,
         &m,
-        (view.x.0 * sx, view.x.1 * sx),
-        (y_lo * su, y1 * su),
-        &axes.x_title,
-        &axes.u_title,
-        &y_fmt,
-        m.px(Y_AREA_CSS_PX),
+        view,
+        axes,
+        (y_lo, y1),
+        (axes.u_scale, &axes.u_title),
     )?;
-    let (xr, yr) = chart.plotting_area().get_pixel_range();
-    let geom = Geom {
-        left: xr.start,
-        top: yr.start,
-        width: (xr.end - xr.start).max(1),
-        height: (yr.end - yr.start).max(1),
-        x: view.x,
-        y: (y_lo, y1),
-        scale: m.scale,
-    };
+    let geom = Geom::of(&chart, view.x, (y_lo, y1), &m);
     root.present().map_err(err)?;
     drop(chart);
     paint(canvas, &geom, &m, columns, view, marks.coexistence)?;
@@ -445,17 +469,7 @@ pub fn draw_lle(
     if y0 >= 0.0 {
         y0 = -0.01;
     }
-    let y_fmt = |v: &f64| tick(*v);
-    let mut chart = frame_with_y_area(
-        &root,
-        &m,
-        (view.x.0 * sx, view.x.1 * sx),
-        (y0 * sl, y1 * sl),
-        &axes.x_title,
-        &axes.lle_title,
-        &y_fmt,
-        m.px(Y_AREA_CSS_PX),
-    )?;
+    let mut chart = sweep_frame(&root, &m, view, axes, (y0, y1), (sl, &axes.lle_title))?;
     chart
         .draw_series(LineSeries::new(
             [(view.x.0 * sx, 0.0), (view.x.1 * sx, 0.0)],
@@ -486,15 +500,7 @@ pub fn draw_lle(
             ))
             .map_err(err)?;
     }
-    let (xr, yr) = chart.plotting_area().get_pixel_range();
+    let geom = Geom::of(&chart, view.x, (y0, y1), &m);
     root.present().map_err(err)?;
-    Ok(Geom {
-        left: xr.start,
-        top: yr.start,
-        width: (xr.end - xr.start).max(1),
-        height: (yr.end - yr.start).max(1),
-        x: view.x,
-        y: (y0, y1),
-        scale: m.scale,
-    })
+    Ok(geom)
 }

@@ -6,7 +6,7 @@ use plotters::prelude::*;
 use web_sys::HtmlCanvasElement;
 
 use super::bifurcation::{DOWN, UP, Y_AREA_CSS_PX};
-use super::{area, empty, err, extent, frame_with_y_area, tick, Metrics, REF};
+use super::{area, empty, err, extent, frame, tick, Metrics, REF};
 
 /// The ISO 6336-1 curve (dashed; the legend's `.sw.iso` has the same colour).
 pub const ISO: RGBColor = RGBColor(30, 130, 70);
@@ -34,7 +34,7 @@ pub fn draw(
         .map(|p| &p.1);
     let (y0, y1) = extent(ys.chain([&1.0]), 0.5);
     let y_fmt = |v: &f64| tick(*v);
-    let mut chart = frame_with_y_area(
+    let mut chart = frame(
         &root,
         &m,
         x,
@@ -42,7 +42,7 @@ pub fn draw(
         x_desc,
         "K_v = max F_d / F_m",
         &y_fmt,
-        m.px(Y_AREA_CSS_PX),
+        Some(m.px(Y_AREA_CSS_PX)),
     )?;
     chart
         .draw_series(LineSeries::new(

@@ -395,8 +395,10 @@ pub fn empty(root: &Area, m: &Metrics, message: &str) -> Result<(), String> {
 /// The chart context `frame` returns.
 pub type Chart<'a> = ChartContext<'a, CanvasBackend, Cartesian2d<RangedCoordf64, RangedCoordf64>>;
 
-/// Cartesian chart with labelled axes and a light grid, over `x` × `y`; the y label area
-/// is as wide as the tick labels need.
+/// Cartesian chart with labelled axes and a light grid, over `x` × `y`. The y label area is
+/// `y_area` canvas pixels wide (charts stacked on one x axis keep the same plot left edge),
+/// or with `None` as wide as the tick labels need.
+#[allow(clippy::too_many_arguments)]
 pub fn frame<'a>(
     root: &'a Area,
     m: &Metrics,
@@ -405,26 +407,13 @@ pub fn frame<'a>(
     x_desc: &str,
     y_desc: &str,
     y_fmt: &dyn Fn(&f64) -> String,
+    y_area: Option<u32>,
 ) -> Result<Chart<'a>, String> {
-    let y_step = tick_step(y, Y_LABELS);
-    let snapped = |v: &f64| y_fmt(&crate::ui::controls::snap_tick(*v, y_step));
-    let y_area = y_label_area(root, m, y, &snapped);
-    frame_with_y_area(root, m, x, y, x_desc, y_desc, y_fmt, y_area)
-}
-
-/// As `frame`, with a fixed y label area of `y_area` canvas pixels (charts stacked on one
-/// x axis keep the same plot left edge).
-#[allow(clippy::too_many_arguments)]
-pub fn frame_with_y_area<'a>(
-    root: &'a Area,
-    m: &Metrics,
-    x: (f64, f64),
-    y: (f64, f64),
-    x_desc: &str,
-    y_desc: &str,
-    y_fmt: &dyn Fn(&f64) -> String,
-    y_area: u32,
-) -> Result<Chart<'a>, String> {
+    let y_area = y_area.unwrap_or_else(|| {
+        let y_step = tick_step(y, Y_LABELS);
+        let snapped = |v: &f64| y_fmt(&crate::ui::controls::snap_tick(*v, y_step));
+        y_label_area(root, m, y, &snapped)
+    });
     let tick = m.tick_font();
     // Room under the plot for the tick labels and the axis name at their sizes.
     let x_area = m

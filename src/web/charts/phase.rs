@@ -36,7 +36,7 @@ pub fn draw(
     let x = super::held("phase.u", extent(u[..n].iter().chain(pu), min_span.0));
     let y = super::held("phase.du", extent(du[..n].iter().chain(pdu), min_span.1));
     let y_fmt = |v: &f64| tick(*v);
-    let mut chart = frame(&root, &m, x, y, titles.0, titles.1, &y_fmt)?;
+    let mut chart = frame(&root, &m, x, y, titles.0, titles.1, &y_fmt, None)?;
     for r in [backlash, -backlash] {
         if r > x.0 && r < x.1 {
             chart

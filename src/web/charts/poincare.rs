@@ -38,7 +38,7 @@ pub fn draw(
         extent(pdu[..n].iter().chain(&orbit.1[..k]), min_span.1),
     );
     let y_fmt = |v: &f64| tick(*v);
-    let mut chart = frame(&root, &m, x, y, titles.0, titles.1, &y_fmt)?;
+    let mut chart = frame(&root, &m, x, y, titles.0, titles.1, &y_fmt, None)?;
     let r = m.dot(if n > 400 { 2.5 } else { 4.0 });
     let approach = if k > 0 {
         m.point_colour().mix(m.palette().approach_alpha).filled()

@@ -101,6 +101,7 @@ pub fn draw(
         titles.x,
         if options.log { titles.y_log } else { titles.y },
         &y_fmt,
+        None,
     )?;
     if options.mesh_marks && omega > 0.0 {
         let ref_colour = m.ref_colour();

@@ -38,6 +38,7 @@ pub fn draw(
         "pinion angle θ₁ (°)",
         "mesh stiffness (10⁸ N/m)",
         &y_fmt,
+        None,
     )?;
     // Pairs in contact: shade the spans where the most pairs carry the load.
     if pairs.len() >= n {

@@ -63,6 +63,7 @@ pub fn draw(
         axes.x,
         axes.y,
         &y_fmt,
+        None,
     )?;
     let (plot_w, plot_h) = chart.plotting_area().dim_in_pixel();
     let (x0, x1) = (tau[0], tau[tau.len() - 1]);
