@@ -368,13 +368,22 @@ pub fn eq8_field<T: Arith>(c: &Eq8Coefficients<T>, s: T, feh: T, x: &[T; STATE_D
         - two * (c.zeta22 * v2 - c.zeta23 * vu)
         - c.k22 * y2.dead_zone(c.bearing_clearance[1]);
     let free_u = c.fm + feh - two * c.zeta33 * vu + free1 - free2;
+    eq8_rows(c, [v1, v2, vu], [free1, free2, free_u], mesh)
+}
+
+/// The rows of Eq. 8 (and of its tangent) from the velocities `v`, the accelerations' parts
+/// without the mesh force `free` (ȳ_1'', ȳ_2'', u'') and the mesh term `mesh` (s f̄_m(u), or
+/// its variation): the mesh force enters ȳ_1'' with −k_13, ȳ_2'' with +k_23 and u'' with
+/// −k_u.
+#[inline(always)]
+fn eq8_rows<T: Arith>(c: &Eq8Coefficients<T>, v: [T; 3], free: [T; 3], mesh: T) -> [T; 6] {
     [
-        v1,
-        v2,
-        vu,
-        free1 - c.k13 * mesh,
-        free2 + c.k23 * mesh,
-        free_u - c.k_u * mesh,
+        v[0],
+        v[1],
+        v[2],
+        free[0] - c.k13 * mesh,
+        free[1] + c.k23 * mesh,
+        free[2] - c.k_u * mesh,
     ]
 }
 
@@ -395,14 +404,7 @@ pub fn eq8_tangent<T: Arith>(
     let free2 = minus_two * (c.zeta22 * wv2 - c.zeta23 * wvu)
         - c.k22 * y2.dead_zone_slope(c.bearing_clearance[1]) * w2;
     let free_u = minus_two * c.zeta33 * wvu + free1 - free2;
-    [
-        wv1,
-        wv2,
-        wvu,
-        free1 - c.k13 * mesh,
-        free2 + c.k23 * mesh,
-        free_u - c.k_u * mesh,
-    ]
+    eq8_rows(c, [wv1, wv2, wvu], [free1, free2, free_u], mesh)
 }
 
 /// Eq. 8 ready to integrate: the constants plus the stiffness and STE excitation
