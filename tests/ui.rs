@@ -294,7 +294,7 @@ fn the_panel_assembles_the_clis_sweep_whatever_the_worker_count() {
             ]
         );
         assert_eq!(panel.phase(), Phase::Running);
-        assert_eq!(panel.status(now, workers).state, "running");
+        assert_eq!(panel.status(now, workers).panel.state, "running");
         finish(&mut panel, workers, &mut now);
         assert_eq!(panel.phase(), Phase::Done);
         let run = panel.run().expect("a run");
@@ -309,9 +309,13 @@ fn the_panel_assembles_the_clis_sweep_whatever_the_worker_count() {
         // The finished status does not run on with the clock.
         let s1 = panel.status(now + 5_000.0, workers);
         assert_eq!(s1, panel.status(now + 60_000.0, workers));
-        assert_eq!(s1.elapsed_ms, Some(now - 1000.0));
-        assert!(s1.text.starts_with("done: 18 columns"), "{}", s1.text);
-        assert!(!s1.can_cancel);
+        assert_eq!(s1.panel.elapsed_ms, Some(now - 1000.0));
+        assert!(
+            s1.panel.text.starts_with("done: 18 columns"),
+            "{}",
+            s1.panel.text
+        );
+        assert!(!s1.panel.can_cancel);
     }
 }
 
@@ -407,7 +411,7 @@ fn zoom_sweeps_over_the_first_runs_fixed_values_and_back_restores() {
     );
     assert_eq!((run.spec.from, run.spec.to), (0.6, 0.7));
     assert_eq!(panel.view_y(), Some((-1.0, 1.0)));
-    assert_eq!(panel.status(60.0, 2).zoom_depth, 1);
+    assert_eq!(panel.status(60.0, 2).panel.zoom_depth, 1);
     // The link keeps the un-zoomed sweep.
     assert_eq!(panel.extras().sweep.unwrap().spec.to, 0.8);
     // An answer of the stopped sweep is dropped.
@@ -438,7 +442,7 @@ fn zoom_sweeps_over_the_first_runs_fixed_values_and_back_restores() {
         90.0,
     );
     assert_eq!(panel.run().unwrap().base, first);
-    assert_eq!(panel.status(90.0, 1).zoom_depth, 2);
+    assert_eq!(panel.status(90.0, 1).panel.zoom_depth, 2);
     let fx = panel.update(Msg::Back { reset: false }, 100.0);
     assert_eq!(fx[0], Effect::StopWorkers);
     assert_eq!(
@@ -453,7 +457,7 @@ fn zoom_sweeps_over_the_first_runs_fixed_values_and_back_restores() {
     assert!(fx.contains(&Effect::Started));
     assert_eq!(panel.phase(), Phase::Running);
     assert_eq!(panel.run().unwrap().spec.from, 0.5);
-    assert_eq!(panel.status(110.0, 1).zoom_depth, 0);
+    assert_eq!(panel.status(110.0, 1).panel.zoom_depth, 0);
     assert!(panel.update(Msg::Back { reset: false }, 120.0).is_empty());
     // A zoom box narrower than the grid is ignored; one outside the range is refused.
     assert!(panel
@@ -476,7 +480,7 @@ fn zoom_sweeps_over_the_first_runs_fixed_values_and_back_restores() {
             130.0
         )
         .is_empty());
-    assert!(panel.status(130.0, 1).message.starts_with("zoom: "));
+    assert!(panel.status(130.0, 1).panel.message.starts_with("zoom: "));
 }
 
 #[test]
@@ -501,10 +505,11 @@ fn a_pick_sets_the_live_panel_to_the_nearest_column_over_the_sweeps_fixed_values
     let s = panel.status(3.0, 1);
     assert_eq!(s.selected, Some(expected.omega));
     assert!(
-        s.picked
+        s.panel
+            .picked
             .starts_with("live panel set to Ω = 0.6 (period-1, up sweep)"),
         "{}",
-        s.picked
+        s.panel.picked
     );
     // A new run clears the pick.
     panel.update(run_msg(spec(4, vec![Direction::Up]), base()), 4.0);
@@ -531,7 +536,7 @@ fn failures_crashes_and_a_stiffness_change_stop_a_running_sweep() {
     );
     assert_eq!(fx, [Effect::StopWorkers]);
     assert_eq!(p.phase(), Phase::Cancelled);
-    assert_eq!(p.status(1.0, 2).message, "the sweep stopped: bad");
+    assert_eq!(p.status(1.0, 2).panel.message, "the sweep stopped: bad");
     assert!(p.deal(&[0]).is_empty(), "nothing is dealt once stopped");
     // ... one of an older generation does not.
     let (mut p, sends) = running();
@@ -574,6 +579,7 @@ fn failures_crashes_and_a_stiffness_change_stop_a_running_sweep() {
     assert_eq!(p.phase(), Phase::Cancelled);
     assert!(p
         .status(5.0, 2)
+        .panel
         .message
         .contains("crashed repeatedly (trap)"));
     // A stiffness change cancels a running sweep, and nothing else.
@@ -581,19 +587,20 @@ fn failures_crashes_and_a_stiffness_change_stop_a_running_sweep() {
     assert_eq!(p.update(Msg::StiffnessChanged, 1.0), [Effect::StopWorkers]);
     assert!(p
         .status(1.0, 2)
+        .panel
         .message
         .starts_with("the mesh stiffness changed"));
     assert!(p.update(Msg::StiffnessChanged, 2.0).is_empty());
     assert!(p.update(Msg::Cancel, 2.0).is_empty());
     let s = p.status(2.0, 2);
     assert_eq!(
-        (s.state, s.text.as_str()),
+        (s.panel.state, s.panel.text.as_str()),
         ("cancelled", "cancelled at 0 / 20 columns")
     );
     // Before any sweep.
     let idle = SweepPanel::default().status(0.0, 2);
-    assert_eq!((idle.state, idle.columns), ("idle", None));
-    assert_eq!(idle.text, "no sweep yet: pick a figure or press Run");
+    assert_eq!((idle.panel.state, idle.columns), ("idle", None));
+    assert_eq!(idle.panel.text, "no sweep yet: pick a figure or press Run");
 }
 
 #[test]
@@ -636,12 +643,12 @@ fn the_form_names_the_field_that_is_wrong() {
     );
     let s = p.status(0.0, 1);
     assert_eq!(
-        (s.message.as_str(), s.invalid),
+        (s.panel.message.as_str(), s.panel.invalid),
         ("from: out of range", Some("from"))
     );
     p.update(run_msg(spec(2, vec![Direction::Up]), base()), 0.0);
     let s = p.status(0.0, 1);
-    assert_eq!((s.message.as_str(), s.invalid), ("", None));
+    assert_eq!((s.panel.message.as_str(), s.panel.invalid), ("", None));
 }
 
 #[test]

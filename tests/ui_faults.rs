@@ -266,7 +266,11 @@ fn a_clicked_column_sets_a_typeable_value() {
     };
     assert_eq!(c.omega, 1.8332);
     let s = panel.status(6.0, 1);
-    assert!(s.picked.contains("Ω = 1.8332 ("), "{}", s.picked);
+    assert!(
+        s.panel.picked.contains("Ω = 1.8332 ("),
+        "{}",
+        s.panel.picked
+    );
     assert_eq!(s.selected, Some(1.8332));
 }
 

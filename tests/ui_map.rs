@@ -135,10 +135,10 @@ fn a_small_map_on_one_and_three_workers_in_any_order_equals_map_solve_and_the_cl
         assert_eq!(bits(&rows), bits(&reference));
         assert_eq!(panel.csv(&params).unwrap(), cli_csv);
         let st = panel.status(1000.0);
-        assert_eq!(st.state, "done");
+        assert_eq!(st.panel.state, "done");
         assert_eq!(st.pixels, 72);
         assert_eq!(st.percent, 100.0);
-        assert!(!st.can_cancel);
+        assert!(!st.panel.can_cancel);
     }
 }
 
@@ -170,7 +170,11 @@ fn the_coarse_map_is_dealt_first_drawn_as_blocks_and_replaced_by_the_full_map() 
     assert_eq!((*grid, rows.clone()), (MapGrid::of(&s), vec![0, 1]));
     let sends = &sends[..1];
     assert_eq!(panel.status(5.0).pixels, 0);
-    assert!(panel.status(5.0).text.contains("coarse image: 0 of 2 rows"));
+    assert!(panel
+        .status(5.0)
+        .panel
+        .text
+        .contains("coarse image: 0 of 2 rows"));
     for send in sends {
         let m = answer(send);
         panel.update(m, 20.0);
@@ -249,7 +253,7 @@ fn cancel_stops_the_workers_drops_late_answers_and_keeps_the_rows() {
     assert_eq!(panel.phase(), Phase::Cancelled);
     let st = panel.status(7.0);
     assert_eq!(
-        (st.state, st.pixels, st.can_cancel),
+        (st.panel.state, st.pixels, st.panel.can_cancel),
         ("cancelled", 12, false)
     );
     // The second answer was in flight: it belongs to the old generation.
@@ -337,8 +341,8 @@ fn bad_input_names_its_field_and_keeps_the_last_good_map() {
         );
         assert!(fx.is_empty(), "the last good map stays: {fx:?}");
         let st = panel.status(101.0);
-        assert_eq!((st.state, st.invalid), ("error", Some(field)));
-        assert_eq!(st.message, message);
+        assert_eq!((st.panel.state, st.panel.invalid), ("error", Some(field)));
+        assert_eq!(st.panel.message, message);
         assert_eq!(st.pixels, 24, "the last good map is kept");
         assert!(panel.csv(&GearPairParams::paper()).is_some());
     }
@@ -350,16 +354,20 @@ fn bad_input_names_its_field_and_keeps_the_last_good_map() {
     panel.update(run_msg(bad), 200.0);
     let st = panel.status(201.0);
     assert_eq!(
-        (st.state, st.invalid, st.pixels),
+        (st.panel.state, st.panel.invalid, st.pixels),
         ("error", Some("map-ny"), 24)
     );
-    assert!(st.message.starts_with("--ny: "), "{}", st.message);
+    assert!(
+        st.panel.message.starts_with("--ny: "),
+        "{}",
+        st.panel.message
+    );
     assert_eq!(field_of_flag("--x-from"), Some("map-x-from"));
     assert_eq!(field_of_flag("--shard"), None);
     // A new good run clears the message.
     panel.update(run_msg(s), 300.0);
-    assert_eq!(panel.status(301.0).message, "");
-    assert_eq!(panel.status(301.0).invalid, None);
+    assert_eq!(panel.status(301.0).panel.message, "");
+    assert_eq!(panel.status(301.0).panel.invalid, None);
 }
 
 #[test]
@@ -379,7 +387,10 @@ fn a_worker_refusal_and_crashes_are_reported() {
         1.0,
     );
     let st = panel.status(2.0);
-    assert_eq!((st.state, st.invalid), ("error", Some("map-y-to")));
+    assert_eq!(
+        (st.panel.state, st.panel.invalid),
+        ("error", Some("map-y-to"))
+    );
     // Crashes: the held row is dealt again; after MAX_CRASHES the map stops.
     panel.update(run_msg(s), 10.0);
     let sends = panel.deal(&[0]);
@@ -403,7 +414,11 @@ fn a_worker_refusal_and_crashes_are_reported() {
         );
     }
     assert_eq!(panel.phase(), Phase::Error);
-    assert!(panel.status(13.0).message.contains("crashed repeatedly"));
+    assert!(panel
+        .status(13.0)
+        .panel
+        .message
+        .contains("crashed repeatedly"));
     // A stiffness change cancels a running map.
     panel.update(run_msg(s), 20.0);
     assert_eq!(
@@ -450,7 +465,7 @@ fn zoom_recomputes_the_box_at_the_same_resolution_and_back_returns() {
         ]
     );
     assert_eq!(panel.run().unwrap().spec, zoomed);
-    assert_eq!(panel.status(6.0).zoom_depth, 1);
+    assert_eq!(panel.status(6.0).panel.zoom_depth, 1);
     // The old map's answer is dropped.
     let late = answer(&sends[0]);
     panel.update(late, 7.0);
@@ -485,11 +500,11 @@ fn zoom_recomputes_the_box_at_the_same_resolution_and_back_returns() {
             9.0
         )
         .is_empty());
-    assert!(panel.status(9.0).message.starts_with("zoom: --x-to"));
+    assert!(panel.status(9.0).panel.message.starts_with("zoom: --x-to"));
     let fx = panel.update(Msg::Back, 10.0);
     assert_eq!(fx[0], Effect::FillForm(s));
     assert_eq!(panel.run().unwrap().spec, s);
-    assert_eq!(panel.status(11.0).zoom_depth, 0);
+    assert_eq!(panel.status(11.0).panel.zoom_depth, 0);
 }
 
 #[test]
@@ -509,7 +524,7 @@ fn a_click_sets_the_live_panel_to_the_pixel() {
         ..Controls::default()
     };
     assert_eq!(fx, vec![Effect::SetLive(want)]);
-    assert!(panel.status(2.0).picked.contains("Ω = 2.5"));
+    assert!(panel.status(2.0).panel.picked.contains("Ω = 2.5"));
     assert!(panel.update(Msg::Pick { col: 6, row: 0 }, 3.0).is_empty());
 }
 

@@ -19,7 +19,9 @@ use crate::protocol::{MapGrid, Request};
 
 use super::controls::{fmt_value, plain};
 
-use super::pool::Generation;
+/// Where the panel is (`#map-status[data-state]`).
+pub use super::pool::Phase;
+use super::pool::{Dealer, Generation, PanelStatus};
 pub use super::pool::{Send, GEN_SHIFT, MAX_CRASHES};
 
 /// The coarse image solves every 4th row and column (1/16 of the pixels) first.
@@ -27,35 +29,6 @@ pub const COARSE_STRIDE: usize = 4;
 
 /// Maps smaller than this are solved directly (a coarse pass would not show sooner).
 pub const COARSE_MIN_PIXELS: usize = 64;
-
-/// Where the panel is (`#map-status[data-state]`).
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
-pub enum Phase {
-    /// No map yet.
-    #[default]
-    Idle,
-    /// Rows are out on the workers.
-    Running,
-    /// Every row of the full map is in.
-    Done,
-    /// Stopped before the end; the solved rows stay.
-    Cancelled,
-    /// Bad input or a refused request; the last good map stays.
-    Error,
-}
-
-impl Phase {
-    /// The name in `data-state`.
-    pub fn name(self) -> &'static str {
-        match self {
-            Phase::Idle => "idle",
-            Phase::Running => "running",
-            Phase::Done => "done",
-            Phase::Cancelled => "cancelled",
-            Phase::Error => "error",
-        }
-    }
-}
 
 /// What the pixels' colours show (`#map-colour`).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
@@ -427,39 +400,23 @@ pub enum Effect {
 /// What the panel shows, computed from the state.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Status {
-    /// `data-state`.
-    pub state: &'static str,
-    /// The status line.
-    pub text: String,
+    /// What the sweep panel shows alike (`invalid`: the input's id).
+    pub panel: PanelStatus,
     /// `data-pixels`: pixels of the full map finished.
     pub pixels: usize,
     /// `data-coarse`: rows of the coarse map finished.
     pub coarse_rows: usize,
     /// The progress bar, 0 to 100.
     pub percent: f64,
-    /// `data-elapsed-ms` of a finished map.
-    pub elapsed_ms: Option<f64>,
-    /// The Cancel button is enabled.
-    pub can_cancel: bool,
-    /// Zooms below the current view (Back enabled when > 0).
-    pub zoom_depth: usize,
-    /// The message beside the form.
-    pub message: String,
-    /// The input marked invalid (its id).
-    pub invalid: Option<&'static str>,
-    /// The note of the point set on the live panel.
-    pub picked: String,
 }
 
 /// The panel's state.
 #[derive(Debug, Clone, Default)]
 pub struct MapPanel {
     run: Option<MapRun>,
-    phase: Phase,
-    generation: Generation,
+    dealer: Dealer,
     colour: Colour,
     back: Vec<MapSpec>,
-    crashes: u32,
     started_ms: f64,
     elapsed_ms: Option<f64>,
     first_coarse_ms: Option<f64>,
@@ -497,7 +454,7 @@ impl MapPanel {
 
     /// Where the panel is.
     pub fn phase(&self) -> Phase {
-        self.phase
+        self.dealer.phase()
     }
 
     /// The colouring.
@@ -533,12 +490,12 @@ impl MapPanel {
             }
             Msg::FormError { field, message } => self.form_error(field, message),
             Msg::Cancel => {
-                if self.phase == Phase::Running {
+                if self.dealer.running() {
                     self.stop(Phase::Cancelled, &mut fx);
                 }
             }
             Msg::Rows { id, held, rows } => {
-                if self.generation.owns(id) && self.phase == Phase::Running {
+                if self.dealer.current(id) {
                     let index = held.unwrap_or(Generation::index(id));
                     if let Some(run) = self.run.as_mut() {
                         run.accept(index, rows);
@@ -547,7 +504,7 @@ impl MapPanel {
                             self.first_coarse_ms = Some(now_ms - self.started_ms);
                         }
                         if run.is_complete() {
-                            self.phase = Phase::Done;
+                            self.dealer.set_phase(Phase::Done);
                             self.elapsed_ms = Some(now_ms - self.started_ms);
                         }
                     }
@@ -561,29 +518,27 @@ impl MapPanel {
                 field,
                 message,
             } => {
-                if held && self.generation.owns(id) && self.phase == Phase::Running {
+                if held && self.dealer.current(id) {
                     self.stop(Phase::Error, &mut fx);
                     self.invalid = field.as_ref().and_then(super::input_id);
                     self.message = format!("the map stopped: {message}");
                 }
             }
             Msg::Crashed { requeue, message } => {
-                self.crashes += 1;
+                let stops = self.dealer.crashed();
                 if let (Some(index), Some(run)) = (requeue, self.run.as_mut()) {
                     run.requeue(index);
                 }
-                if self.phase == Phase::Running {
-                    if self.crashes > MAX_CRASHES {
-                        self.stop(Phase::Error, &mut fx);
-                        self.message =
-                            format!("a map worker crashed repeatedly ({message}); map stopped");
-                    } else {
-                        fx.push(Effect::Deal);
-                    }
+                if stops {
+                    self.stop(Phase::Error, &mut fx);
+                    self.message =
+                        format!("a map worker crashed repeatedly ({message}); map stopped");
+                } else if self.dealer.running() {
+                    fx.push(Effect::Deal);
                 }
             }
             Msg::StiffnessChanged => {
-                if self.phase == Phase::Running {
+                if self.dealer.running() {
                     self.stop(Phase::Cancelled, &mut fx);
                     self.message = "the mesh stiffness changed: map cancelled; run it again".into();
                 }
@@ -609,43 +564,32 @@ impl MapPanel {
     fn form_error(&mut self, field: &'static str, message: String) {
         self.message = message;
         self.invalid = Some(field);
-        if self.phase != Phase::Running {
-            self.phase = Phase::Error;
+        if !self.dealer.running() {
+            self.dealer.set_phase(Phase::Error);
         }
     }
 
     /// The rows to post to the `idle` workers (none unless running).
     pub fn deal(&mut self, idle: &[usize]) -> Vec<Send> {
-        let mut out = Vec::new();
-        if self.phase != Phase::Running {
-            return out;
-        }
         let Some(run) = self.run.as_mut() else {
-            return out;
+            return Vec::new();
         };
-        for &worker in idle {
-            let Some((index, job)) = run.next() else {
-                break;
-            };
-            let id = self.generation.id(index);
+        self.dealer.deal(idle, |g: Generation| {
+            let (index, job) = run.next()?;
+            let id = g.id(index);
             let (spec, (a, b)) = match job {
                 Job::Coarse(a, b) => (run.coarse.unwrap_or(run.spec), (a, b)),
                 Job::Fine(a, b) => (run.spec, (a, b)),
             };
-            out.push(Send {
-                worker,
+            let request = Request::MapRows {
                 id,
-                index,
-                request: Request::MapRows {
-                    id,
-                    grid: MapGrid::of(&spec),
-                    base: run.base,
-                    window: run.window,
-                    rows: (a..b).collect(),
-                },
-            });
-        }
-        out
+                grid: MapGrid::of(&spec),
+                base: run.base,
+                window: run.window,
+                rows: (a..b).collect(),
+            };
+            Some((index, id, request))
+        })
     }
 
     fn start(
@@ -656,26 +600,22 @@ impl MapPanel {
         now: f64,
         fx: &mut Vec<Effect>,
     ) {
-        if self.phase == Phase::Running {
+        if self.dealer.start() {
             fx.push(Effect::StopWorkers);
         }
-        self.generation.next();
         self.message.clear();
         self.invalid = None;
         self.picked.clear();
-        self.crashes = 0;
         self.started_ms = now;
         self.elapsed_ms = None;
         self.first_coarse_ms = None;
         self.run = Some(MapRun::new(spec, base, window));
-        self.phase = Phase::Running;
         fx.extend([Effect::Deal, Effect::Redraw]);
     }
 
     fn stop(&mut self, phase: Phase, fx: &mut Vec<Effect>) {
         fx.push(Effect::StopWorkers);
-        self.generation.next();
-        self.phase = phase;
+        self.dealer.stop(phase);
     }
 
     fn zoom(&mut self, x: (f64, f64), y: (f64, f64), now: f64, fx: &mut Vec<Effect>) {
@@ -739,7 +679,7 @@ impl MapPanel {
             .map(|r| (r.pixels_done(), r.spec.pixels(), r.coarse_done()))
             .unwrap_or((0, 0, (0, 0)));
         let secs = |ms: f64| format!("{:.1} s", ms / 1000.0);
-        let text = match self.phase {
+        let text = match self.dealer.phase() {
             Phase::Idle => "no map yet: choose the axes and Run".to_string(),
             Phase::Running => {
                 let t = secs(now_ms - self.started_ms);
@@ -762,17 +702,19 @@ impl MapPanel {
             100.0 * pixels as f64 / total as f64
         };
         Status {
-            state: self.phase.name(),
-            text,
+            panel: PanelStatus {
+                state: self.dealer.phase().name(),
+                text,
+                elapsed_ms: self.elapsed_ms,
+                can_cancel: self.dealer.running(),
+                zoom_depth: self.back.len(),
+                message: self.message.clone(),
+                invalid: self.invalid,
+                picked: self.picked.clone(),
+            },
             pixels,
             coarse_rows: coarse.0,
             percent,
-            elapsed_ms: self.elapsed_ms,
-            can_cancel: self.phase == Phase::Running,
-            zoom_depth: self.back.len(),
-            message: self.message.clone(),
-            invalid: self.invalid,
-            picked: self.picked.clone(),
         }
     }
 

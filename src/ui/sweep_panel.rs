@@ -16,34 +16,10 @@ use super::stiffness::with_header_line;
 use super::sweep::{parse_directions, SweepRun};
 use super::url_state::{Extras, SweepLink};
 
-use super::pool::Generation;
+/// Where the panel is (`#sweep-status[data-state]`; never [`Phase::Error`]).
+pub use super::pool::Phase;
+use super::pool::{Dealer, PanelStatus};
 pub use super::pool::{Send, GEN_SHIFT, MAX_CRASHES};
-
-/// Where the panel is (`#sweep-status[data-state]`).
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
-pub enum Phase {
-    /// No sweep yet.
-    #[default]
-    Idle,
-    /// Chunks are out on the workers.
-    Running,
-    /// Every column is in.
-    Done,
-    /// Stopped before the end (cancel, zoom, error, stiffness change); drawn columns stay.
-    Cancelled,
-}
-
-impl Phase {
-    /// The name in `data-state`.
-    pub fn name(self) -> &'static str {
-        match self {
-            Phase::Idle => "idle",
-            Phase::Running => "running",
-            Phase::Done => "done",
-            Phase::Cancelled => "cancelled",
-        }
-    }
-}
 
 /// What happens to the panel. (A message is built once and consumed at once, so the size of
 /// a chunk's answer costs nothing.)
@@ -175,27 +151,14 @@ impl Msg {
 /// What the panel shows, computed from the state (the page writes what changed).
 #[derive(Debug, Clone, PartialEq)]
 pub struct Status {
-    /// `data-state`.
-    pub state: &'static str,
-    /// The status line.
-    pub text: String,
+    /// What the map panel shows alike (Reset is enabled with Back; `invalid`: the form
+    /// field, `from`, `to` or `points`).
+    pub panel: PanelStatus,
     /// `data-columns` (None before the first sweep).
     pub columns: Option<usize>,
     /// The progress bar, 0 to 100 (None before the first sweep).
     pub percent: Option<f64>,
-    /// `data-elapsed-ms` of a finished sweep.
-    pub elapsed_ms: Option<f64>,
-    /// The Cancel button is enabled.
-    pub can_cancel: bool,
-    /// Zoom levels below the current view (Back and Reset are enabled when > 0).
-    pub zoom_depth: usize,
-    /// The message under the form (`#sweep-msg`).
-    pub message: String,
-    /// The form field marked invalid.
-    pub invalid: Option<&'static str>,
-    /// The note of the column set on the live panel (`#sweep-picked`).
-    pub picked: String,
-    /// The parameter value of that column (a marker on the diagram).
+    /// The parameter value of the column set on the live panel (a marker on the diagram).
     pub selected: Option<f64>,
 }
 
@@ -211,8 +174,7 @@ struct View {
 #[derive(Debug, Clone, Default)]
 pub struct SweepPanel {
     run: Option<SweepRun>,
-    phase: Phase,
-    generation: Generation,
+    dealer: Dealer,
     /// The integration window of sweeps (the link may set it; Fig. 4: 300 + 100 periods).
     window: Option<Window>,
     view_y: Option<(f64, f64)>,
@@ -220,7 +182,6 @@ pub struct SweepPanel {
     back: Vec<View>,
     selected: Option<f64>,
     preset: Option<String>,
-    crashes: u32,
     /// When the current sweep started and, once done, how long it took (ms).
     started_ms: f64,
     elapsed_ms: Option<f64>,
@@ -237,7 +198,7 @@ impl SweepPanel {
 
     /// Where the panel is.
     pub fn phase(&self) -> Phase {
-        self.phase
+        self.dealer.phase()
     }
 
     /// The paper figure shown, if any.
@@ -314,14 +275,14 @@ impl SweepPanel {
                 fx.push(Effect::WriteHash);
             }
             Msg::Cancel => {
-                if self.phase == Phase::Running {
+                if self.dealer.running() {
                     self.stop(&mut fx);
                 }
             }
             Msg::Zoom { lo, hi, y } => self.zoom(lo, hi, y, now_ms, &mut fx),
             Msg::Back { reset } => self.back(reset, now_ms, &mut fx),
             Msg::Chunk { id, held, answer } => {
-                if self.generation.owns(id) && self.phase == Phase::Running {
+                if self.dealer.current(id) {
                     let index = held.unwrap_or(task_index(id));
                     if let Some(run) = self.run.as_mut() {
                         run.accept(index, id, answer);
@@ -332,7 +293,7 @@ impl SweepPanel {
                 fx.push(Effect::Deal);
             }
             Msg::Events { id, held, events } => {
-                if self.generation.owns(id) && self.phase == Phase::Running {
+                if self.dealer.current(id) {
                     let index = held.unwrap_or(task_index(id));
                     if let Some(run) = self.run.as_mut() {
                         run.accept_events(index, events);
@@ -343,24 +304,24 @@ impl SweepPanel {
                 fx.push(Effect::Deal);
             }
             Msg::Failed { id, held, message } => {
-                if held && self.generation.owns(id) && self.phase == Phase::Running {
+                if held && self.dealer.current(id) {
                     self.stop(&mut fx);
                     self.message = format!("the sweep stopped: {message}");
                 }
             }
             Msg::Crashed { requeue, message } => {
-                self.crashes += 1;
+                let stops = self.dealer.crashed();
                 if let (Some(index), Some(run)) = (requeue, self.run.as_mut()) {
                     run.requeue(index);
                 }
-                if self.crashes > MAX_CRASHES && self.phase == Phase::Running {
+                if stops {
                     self.stop(&mut fx);
                     self.message =
                         format!("a sweep worker crashed repeatedly ({message}); sweep stopped");
                 }
             }
             Msg::StiffnessChanged => {
-                if self.phase == Phase::Running {
+                if self.dealer.running() {
                     self.stop(&mut fx);
                     self.message =
                         "the mesh stiffness changed: sweep cancelled; run it again".into();
@@ -373,7 +334,7 @@ impl SweepPanel {
 
     fn finish_if_complete(&mut self, now_ms: f64) {
         if self.run.as_ref().is_some_and(SweepRun::is_complete) {
-            self.phase = Phase::Done;
+            self.dealer.set_phase(Phase::Done);
             self.elapsed_ms = Some(now_ms - self.started_ms);
         }
     }
@@ -381,51 +342,31 @@ impl SweepPanel {
     /// The requests to post to the `idle` workers (none unless running): chunks and, for each
     /// finished direction, its events (see [`SweepRun::next_task`]).
     pub fn deal(&mut self, idle: &[usize]) -> Vec<Send> {
-        let mut out = Vec::new();
-        if self.phase != Phase::Running {
-            return out;
-        }
         let Some(run) = self.run.as_mut() else {
-            return out;
+            return Vec::new();
         };
-        for &worker in idle {
-            let Some((index, id, request)) = run.next_task(self.generation.base()) else {
-                break;
-            };
-            out.push(Send {
-                worker,
-                id,
-                index,
-                request,
-            });
-        }
-        out
+        self.dealer.deal(idle, |g| run.next_task(g.base()))
     }
 
     /// Start a sweep of `spec` over `base` (the zoom history is kept: the caller clears it).
     fn start(&mut self, spec: SweepSpec, base: Controls, now_ms: f64, fx: &mut Vec<Effect>) {
-        if self.phase == Phase::Running {
+        if self.dealer.start() {
             fx.push(Effect::StopWorkers);
-            self.generation.next();
         }
         self.message.clear();
         self.invalid = None;
         self.selected = None;
         self.picked.clear();
-        self.generation.next();
-        self.crashes = 0;
         self.started_ms = now_ms;
         self.elapsed_ms = None;
         self.run = Some(SweepRun::new(spec, base, self.window()));
-        self.phase = Phase::Running;
         fx.extend([Effect::Started, Effect::Deal, Effect::Redraw]);
     }
 
     /// Stop the workers: the answers still out belong to an old generation.
     fn stop(&mut self, fx: &mut Vec<Effect>) {
         fx.push(Effect::StopWorkers);
-        self.generation.next();
-        self.phase = Phase::Cancelled;
+        self.dealer.stop(Phase::Cancelled);
     }
 
     fn zoom(&mut self, lo: f64, hi: f64, y: Option<(f64, f64)>, now: f64, fx: &mut Vec<Effect>) {
@@ -447,7 +388,7 @@ impl SweepPanel {
             self.message = format!("zoom: {}", e.message);
             return;
         }
-        if self.phase == Phase::Running {
+        if self.dealer.running() {
             self.stop(fx);
         }
         self.back.push(View {
@@ -471,21 +412,19 @@ impl SweepPanel {
             self.back.pop()
         };
         let Some(view) = entry else { return };
-        if self.phase == Phase::Running {
-            fx.push(Effect::StopWorkers);
-            self.generation.next();
+        if self.dealer.running() {
+            self.stop(fx);
         }
         fx.push(Effect::FillForm(view.run.spec.clone()));
         self.view_y = view.y;
         self.selected = None;
         if view.run.is_complete() {
-            self.phase = Phase::Done;
+            self.dealer.set_phase(Phase::Done);
             self.elapsed_ms = view.elapsed_ms;
             self.run = Some(view.run);
             fx.push(Effect::Redraw);
         } else {
             // An unfinished view is computed again (its workers were stopped).
-            self.phase = Phase::Cancelled;
             let (spec, base) = (view.run.spec.clone(), view.run.base);
             self.run = Some(view.run);
             self.start(spec, base, now, fx);
@@ -519,7 +458,7 @@ impl SweepPanel {
     /// What the panel shows at `now_ms` with `workers` sweep workers.
     pub fn status(&self, now_ms: f64, workers: usize) -> Status {
         let elapsed = now_ms - self.started_ms;
-        let text = match (&self.run, self.phase) {
+        let text = match (&self.run, self.dealer.phase()) {
             (None, _) | (_, Phase::Idle) => "no sweep yet: pick a figure or press Run".into(),
             (Some(run), Phase::Running) if run.columns_complete() => format!(
                 "finding bifurcations: {} columns in · {workers} workers · {:.1} s",
@@ -550,22 +489,27 @@ impl SweepPanel {
                 run.events().len(),
                 self.elapsed_ms.unwrap_or(0.0) / 1000.0
             ),
-            (Some(run), Phase::Cancelled) => format!(
+            // (a sweep is never in Error)
+            (Some(run), Phase::Cancelled | Phase::Error) => format!(
                 "cancelled at {} / {} columns",
                 run.columns_done, run.total_columns
             ),
         };
         Status {
-            state: self.phase.name(),
-            text,
+            panel: PanelStatus {
+                state: self.dealer.phase().name(),
+                text,
+                elapsed_ms: self
+                    .elapsed_ms
+                    .filter(|_| self.dealer.phase() == Phase::Done),
+                can_cancel: self.dealer.running(),
+                zoom_depth: self.back.len(),
+                message: self.message.clone(),
+                invalid: self.invalid,
+                picked: self.picked.clone(),
+            },
             columns: self.run.as_ref().map(|r| r.columns_done),
             percent: self.run.as_ref().map(|r| r.percent()),
-            elapsed_ms: self.elapsed_ms.filter(|_| self.phase == Phase::Done),
-            can_cancel: self.phase == Phase::Running,
-            zoom_depth: self.back.len(),
-            message: self.message.clone(),
-            invalid: self.invalid,
-            picked: self.picked.clone(),
             selected: self.selected,
         }
     }
