@@ -31,6 +31,7 @@ use crate::ui::oppoint;
 use crate::ui::url_state::{self, Link, PageState, View};
 
 mod map_ui;
+mod pool_panel;
 mod stiffness_ui;
 mod stories_ui;
 mod sweep_ui;
@@ -158,6 +159,13 @@ fn listen(target: &web_sys::EventTarget, kind: &str, f: impl FnMut(Event) + 'sta
     let cb = Closure::<dyn FnMut(Event)>::new(f);
     let _ = target.add_event_listener_with_callback(kind, cb.as_ref().unchecked_ref());
     cb.forget();
+}
+
+/// Listen for clicks on element `id`, if the page has it.
+fn on_click(id: &str, f: impl FnMut(Event) + 'static) {
+    if let Some(b) = by_id(id) {
+        listen(&b, "click", f);
+    }
 }
 
 fn checkbox(id: &str) -> Option<HtmlInputElement> {
@@ -783,6 +791,15 @@ impl App {
                 readout::status("pinion speed: not applied; the last good result stays");
             }
         }
+    }
+
+    /// Set the live panel to `controls` (from a sweep column, a map pixel, a story step): the
+    /// inputs show them and they are solved, from rest when `from_rest`.
+    fn set_live(&mut self, controls: crate::model::Controls, from_rest: bool) {
+        self.state.controls = controls;
+        self.state.apart = controls.bearing1 != controls.bearing2;
+        self.sync_all_inputs();
+        self.request(from_rest);
     }
 
     /// Put the whole state into the inputs; what was being typed is dropped (the state was

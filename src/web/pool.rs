@@ -3,7 +3,8 @@
 
 use std::rc::Rc;
 
-use crate::protocol::Request;
+use crate::protocol::{Request, Response};
+use crate::ui::pool::Send;
 
 use super::worker_client::{WorkerClient, WorkerEvent};
 
@@ -132,4 +133,79 @@ pub fn restart_after_crash(pool: Option<&mut Pool>, i: usize, what: &str) -> Opt
         }
         None => None,
     }
+}
+
+/// Cancel the busy workers of `pool` (a panel's `StopWorkers`); a failure is told in the
+/// banner, naming `what`.
+pub fn stop_workers(pool: Option<&mut Pool>, what: &str) {
+    if let Some(Err(e)) = pool.map(Pool::cancel) {
+        super::dom::show_banner(&format!("{what}: {e}"), true);
+    }
+}
+
+/// Post what the panel deals (`sends`, given the idle workers) to the workers of `pool`.
+pub fn deal(pool: Option<&mut Pool>, sends: impl FnOnce(&[usize]) -> Vec<Send>) {
+    let Some(pool) = pool else {
+        return;
+    };
+    for s in sends(&pool.idle()) {
+        pool.send(s.worker, s.id, s.index, s.request);
+    }
+}
+
+/// A pool worker's event for the panel that owns the pool, once the pool has done its part
+/// ([`take`]). (An event is built once and consumed at once, so the size of an answer costs
+/// nothing.)
+#[allow(clippy::large_enum_variant)]
+pub enum PoolEvent {
+    /// The worker is ready: deal.
+    Ready,
+    /// An answer; `held` is the task index the pool had for its worker and request id (None:
+    /// not a dealt task's answer, or not outstanding).
+    Answer {
+        /// The answer.
+        response: Response,
+        /// The task index the pool held for it.
+        held: Option<usize>,
+    },
+    /// The worker crashed or panicked and was restarted; `requeue` is the task it held.
+    Crashed {
+        /// The task to deal again.
+        requeue: Option<usize>,
+        /// What the worker reported.
+        message: String,
+    },
+}
+
+/// Worker `i` of `pool` sent `event`: mark it ready, free it from the task answered, or
+/// restart it after a crash (a failed restart is told in the banner, naming `what`).
+pub fn take(pool: Option<&mut Pool>, i: usize, event: WorkerEvent, what: &str) -> PoolEvent {
+    let response = match event {
+        WorkerEvent::Crashed(message) => {
+            let requeue = restart_after_crash(pool, i, what);
+            return PoolEvent::Crashed { requeue, message };
+        }
+        WorkerEvent::Response(r) => *r,
+    };
+    // The answers to dealt tasks (a refusal included) echo the task's request id.
+    let id = match &response {
+        Response::Ready => {
+            if let Some(p) = pool {
+                p.mark_ready(i);
+            }
+            return PoolEvent::Ready;
+        }
+        Response::Panic { message } => {
+            let message = message.clone();
+            let requeue = restart_after_crash(pool, i, what);
+            return PoolEvent::Crashed { requeue, message };
+        }
+        Response::SweepChunk { id, .. }
+        | Response::SweepEvents { id, .. }
+        | Response::MapRows { id, .. }
+        | Response::Error { id, .. } => Some(*id),
+        Response::Live(_) | Response::Stiffness(_) => None,
+    };
+    let held = id.zip(pool).and_then(|(id, p)| p.finish(i, id));
+    PoolEvent::Answer { response, held }
 }

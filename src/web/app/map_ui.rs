@@ -28,13 +28,23 @@ use crate::ui::map_panel::{
 use crate::ui::sweep_panel::default_range;
 
 use super::super::charts::map::{self as chart, Geom};
-use super::super::dom::{
-    self, by_id, el, set_attr, set_disabled, set_text, set_value, show_banner, value_of,
-};
+use super::super::dom::{self, by_id, el, set_attr, set_text, set_value, show_banner, value_of};
 use super::super::export::{download_png, download_text, print_canvas};
-use super::super::pool::{pool_size, restart_after_crash, Pool};
+use super::super::pool::{self, pool_size, Pool, PoolEvent};
 use super::super::worker_client::{WorkerEvent, WORKER_URL};
-use super::{listen, with_app, App};
+use super::pool_panel::{self, StatusIds};
+use super::{listen, on_click, with_app, App};
+
+/// Where the map's [`Status`] is written.
+const STATUS_IDS: StatusIds = StatusIds {
+    status: "map-status",
+    cancel: "map-cancel",
+    back: &["map-back"],
+    message: "map-msg",
+    picked: "map-picked",
+    inputs: &FIELDS,
+    input_prefix: "",
+};
 
 /// The map panel: its state machine and what only the page has.
 #[derive(Default)]
@@ -134,15 +144,9 @@ pub fn build() {
             listen(&section, kind, |_| with_app(|app| app.ensure_map_pool()));
         }
     }
-    if let Some(b) = by_id("map-run") {
-        listen(&b, "click", |_| with_app(|app| app.run_map_from_form()));
-    }
-    if let Some(b) = by_id("map-cancel") {
-        listen(&b, "click", |_| with_app(|app| app.map(Msg::Cancel)));
-    }
-    if let Some(b) = by_id("map-back") {
-        listen(&b, "click", |_| with_app(|app| app.map(Msg::Back)));
-    }
+    on_click("map-run", |_| with_app(|app| app.run_map_from_form()));
+    on_click("map-cancel", |_| with_app(|app| app.map(Msg::Cancel)));
+    on_click("map-back", |_| with_app(|app| app.map(Msg::Back)));
     for p in presets() {
         let sel = format!("[data-preset=\"{}\"]", p.id);
         if let Ok(Some(b)) = dom::document().query_selector(&sel) {
@@ -177,24 +181,20 @@ pub fn build() {
             }
         });
     }
-    if let Some(b) = by_id("map-export-png") {
-        listen(&b, "click", |_| {
-            with_app(|app| {
-                if let Err(e) = app.export_map_png() {
-                    show_banner(&e, true);
-                }
-            })
-        });
-    }
-    if let Some(b) = by_id("map-export-csv") {
-        listen(&b, "click", |_| {
-            with_app(|app| {
-                if let Err(e) = app.export_map_csv() {
-                    show_banner(&e, true);
-                }
-            })
-        });
-    }
+    on_click("map-export-png", |_| {
+        with_app(|app| {
+            if let Err(e) = app.export_map_png() {
+                show_banner(&e, true);
+            }
+        })
+    });
+    on_click("map-export-csv", |_| {
+        with_app(|app| {
+            if let Err(e) = app.export_map_csv() {
+                show_banner(&e, true);
+            }
+        })
+    });
     if let Some(c) = by_id("map") {
         listen(&c, "mousedown", |e| {
             if let Some(p) = offset(&e) {
@@ -321,20 +321,11 @@ impl App {
         let effects = self.mp.panel.update(msg, dom::now_ms());
         for effect in effects {
             match effect {
-                Effect::StopWorkers => {
-                    if let Some(p) = self.mp.pool.as_mut() {
-                        if let Err(e) = p.cancel() {
-                            show_banner(&format!("map workers: {e}"), true);
-                        }
-                    }
-                }
+                Effect::StopWorkers => pool::stop_workers(self.mp.pool.as_mut(), "map workers"),
                 Effect::Deal => self.map_deal(),
                 Effect::FillForm(spec) => fill_form(&spec),
                 Effect::SetLive(controls) => {
-                    self.state.controls = controls;
-                    self.state.apart = controls.bearing1 != controls.bearing2;
-                    self.sync_all_inputs();
-                    self.request(true);
+                    self.set_live(controls, true);
                     self.write_hash();
                 }
                 Effect::WriteHash => self.write_hash(),
@@ -345,26 +336,14 @@ impl App {
     }
 
     fn map_deal(&mut self) {
-        let Some(pool) = self.mp.pool.as_mut() else {
-            return;
-        };
-        for s in self.mp.panel.deal(&pool.idle()) {
-            pool.send(s.worker, s.id, s.index, s.request);
-        }
+        pool::deal(self.mp.pool.as_mut(), |idle| self.mp.panel.deal(idle));
     }
 
     fn on_map_pool(&mut self, i: usize, event: WorkerEvent) {
-        let pool = self.mp.pool.as_mut();
-        match event {
-            WorkerEvent::Response(r) => match *r {
-                Response::Ready => {
-                    if let Some(p) = pool {
-                        p.mark_ready(i);
-                    }
-                    self.map_deal();
-                }
+        match pool::take(self.mp.pool.as_mut(), i, event, "map workers") {
+            PoolEvent::Ready => self.map_deal(),
+            PoolEvent::Answer { response, held } => match response {
                 Response::MapRows { id, rows } => {
-                    let held = pool.and_then(|p| p.finish(i, id));
                     let rows = rows
                         .into_iter()
                         .map(|(r, px)| (r, px.iter().map(|p| p.pixel()).collect()))
@@ -373,37 +352,25 @@ impl App {
                 }
                 // id 0 answers the stiffness preamble (its errors are the stiffness panel's).
                 Response::Error { id, field, message } if id != 0 => {
-                    let held = pool.and_then(|p| p.finish(i, id)).is_some();
                     self.map(Msg::Failed {
                         id,
-                        held,
+                        held: held.is_some(),
                         field,
                         message,
                     });
                 }
-                Response::Panic { message } => self.map_crash(i, message),
                 _ => {}
             },
-            WorkerEvent::Crashed(m) => self.map_crash(i, m),
+            PoolEvent::Crashed { requeue, message } => self.map(Msg::Crashed { requeue, message }),
         }
-    }
-
-    fn map_crash(&mut self, i: usize, message: String) {
-        let requeue = restart_after_crash(self.mp.pool.as_mut(), i, "map workers");
-        self.map(Msg::Crashed { requeue, message });
     }
 
     /// Write what changed of the panel's status.
     fn render_map(&mut self) {
         let now = self.mp.panel.status(dom::now_ms());
         let old = self.mp.shown.take();
+        pool_panel::render(&STATUS_IDS, old.as_ref().map(|o| &o.panel), &now.panel);
         let changed = |f: &dyn Fn(&Status) -> bool| old.as_ref().is_none_or(|o| !f(o));
-        if changed(&|o| o.text == now.text) {
-            set_text("map-status", &now.text);
-        }
-        if changed(&|o| o.state == now.state) {
-            set_attr("map-status", "data-state", now.state);
-        }
         if changed(&|o| o.pixels == now.pixels) {
             set_attr("map-status", "data-pixels", &now.pixels.to_string());
         }
@@ -413,35 +380,9 @@ impl App {
         if changed(&|o| o.percent == now.percent) {
             set_attr("map-progress", "value", &format!("{:.1}", now.percent));
         }
-        let (_, coarse_ms, elapsed) = self.mp.panel.timings();
+        let (_, coarse_ms, _) = self.mp.panel.timings();
         if let Some(ms) = coarse_ms {
             set_attr("map-status", "data-coarse-ms", &format!("{ms:.0}"));
-        }
-        if let Some(ms) = elapsed.filter(|_| changed(&|o| o.elapsed_ms == now.elapsed_ms)) {
-            set_attr("map-status", "data-elapsed-ms", &format!("{ms:.0}"));
-        }
-        if changed(&|o| o.can_cancel == now.can_cancel) {
-            set_disabled("map-cancel", !now.can_cancel);
-        }
-        if changed(&|o| o.zoom_depth == now.zoom_depth) {
-            set_disabled("map-back", now.zoom_depth == 0);
-        }
-        if changed(&|o| o.message == now.message) {
-            set_text("map-msg", &now.message);
-        }
-        if changed(&|o| o.invalid == now.invalid) {
-            for f in FIELDS {
-                if let Some(e) = by_id(f) {
-                    if now.invalid == Some(f) {
-                        let _ = e.set_attribute("aria-invalid", "true");
-                    } else {
-                        let _ = e.remove_attribute("aria-invalid");
-                    }
-                }
-            }
-        }
-        if changed(&|o| o.picked == now.picked) {
-            set_text("map-picked", &now.picked);
         }
         self.mp.shown = Some(now);
     }

@@ -197,10 +197,7 @@ impl App {
                     controls,
                     from_rest,
                 } => {
-                    self.state.controls = controls;
-                    self.state.apart = controls.bearing1 != controls.bearing2;
-                    self.sync_all_inputs();
-                    self.request(from_rest);
+                    self.set_live(controls, from_rest);
                     self.write_hash();
                 }
                 Effect::RunPreset(id) => self.story_preset(id),

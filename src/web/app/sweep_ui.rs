@@ -39,12 +39,24 @@ use crate::ui::url_state::Extras;
 use super::super::charts::bifurcation::{self, Geom, LabelBox, Marks, View};
 use super::super::charts::kv as kv_chart;
 use super::super::dom::{
-    self, by_id, el, input, set_attr, set_disabled, set_text, set_value, show_banner, value_of,
+    self, by_id, el, input, set_attr, set_text, set_value, show_banner, value_of,
 };
 use super::super::export::{download_png, download_text, print_canvas};
-use super::super::pool::{pool_size, restart_after_crash, Pool};
+use super::super::pool::{self, pool_size, Pool, PoolEvent};
 use super::super::worker_client::{WorkerEvent, WORKER_URL};
-use super::{draw_live, later, listen, with_app, App};
+use super::pool_panel::{self, StatusIds};
+use super::{draw_live, later, listen, on_click, with_app, App};
+
+/// Where the sweep's [`Status`] is written.
+const STATUS_IDS: StatusIds = StatusIds {
+    status: "sweep-status",
+    cancel: "sweep-cancel",
+    back: &["zoom-back", "zoom-reset"],
+    message: "sweep-msg",
+    picked: "sweep-picked",
+    inputs: &["from", "to", "points"],
+    input_prefix: "sweep-",
+};
 
 /// The sweep panel: its state machine and what only the page has (workers, clock, canvas
 /// geometry, the status last written).
@@ -256,22 +268,14 @@ pub fn build() {
         }
         let _ = caption.append_child(&span);
     }
-    if let Some(b) = by_id("sweep-run") {
-        listen(&b, "click", |_| with_app(|app| app.run_from_form()));
-    }
-    if let Some(b) = by_id("sweep-cancel") {
-        listen(&b, "click", |_| with_app(|app| app.sweep(Msg::Cancel)));
-    }
-    if let Some(b) = by_id("zoom-back") {
-        listen(&b, "click", |_| {
-            with_app(|app| app.sweep(Msg::Back { reset: false }))
-        });
-    }
-    if let Some(b) = by_id("zoom-reset") {
-        listen(&b, "click", |_| {
-            with_app(|app| app.sweep(Msg::Back { reset: true }))
-        });
-    }
+    on_click("sweep-run", |_| with_app(|app| app.run_from_form()));
+    on_click("sweep-cancel", |_| with_app(|app| app.sweep(Msg::Cancel)));
+    on_click("zoom-back", |_| {
+        with_app(|app| app.sweep(Msg::Back { reset: false }))
+    });
+    on_click("zoom-reset", |_| {
+        with_app(|app| app.sweep(Msg::Back { reset: true }))
+    });
     if let Some(s) = by_id("sweep-param") {
         listen(&s, "change", |_| {
             if let Some(p) = SweepParam::parse(&value_of("sweep-param")) {
@@ -386,13 +390,7 @@ impl App {
         let effects = self.sw.panel.update(msg, dom::now_ms());
         for effect in effects {
             match effect {
-                Effect::StopWorkers => {
-                    if let Some(p) = self.sw.pool.as_mut() {
-                        if let Err(e) = p.cancel() {
-                            show_banner(&format!("sweep workers: {e}"), true);
-                        }
-                    }
-                }
+                Effect::StopWorkers => pool::stop_workers(self.sw.pool.as_mut(), "sweep workers"),
                 Effect::Deal => self.deal(),
                 Effect::Started => {
                     self.sw.first_ms = None;
@@ -400,12 +398,7 @@ impl App {
                     set_attr("sweep-status", "data-elapsed-ms", "");
                 }
                 Effect::FillForm(spec) => fill_form(&spec),
-                Effect::SetLive(controls) => {
-                    self.state.controls = controls;
-                    self.state.apart = controls.bearing1 != controls.bearing2;
-                    self.sync_all_inputs();
-                    self.request(true);
-                }
+                Effect::SetLive(controls) => self.set_live(controls, true),
                 Effect::WriteHash => self.write_hash(),
                 Effect::Redraw => self.schedule_sweep_redraw(),
             }
@@ -415,12 +408,7 @@ impl App {
 
     /// Post chunks to every idle worker.
     fn deal(&mut self) {
-        let Some(pool) = self.sw.pool.as_mut() else {
-            return;
-        };
-        for s in self.sw.panel.deal(&pool.idle()) {
-            pool.send(s.worker, s.id, s.index, s.request);
-        }
+        pool::deal(self.sw.pool.as_mut(), |idle| self.sw.panel.deal(idle));
     }
 
     /// Write what changed of the panel's status: status line, progress, buttons, messages.
@@ -428,13 +416,8 @@ impl App {
         let workers = self.sw.pool.as_ref().map(|p| p.len()).unwrap_or(0);
         let now = self.sw.panel.status(dom::now_ms(), workers);
         let old = self.sw.shown.take();
+        pool_panel::render(&STATUS_IDS, old.as_ref().map(|o| &o.panel), &now.panel);
         let changed = |f: &dyn Fn(&Status) -> bool| old.as_ref().is_none_or(|o| !f(o));
-        if changed(&|o| o.text == now.text) {
-            set_text("sweep-status", &now.text);
-        }
-        if changed(&|o| o.state == now.state) {
-            set_attr("sweep-status", "data-state", now.state);
-        }
         if let Some(pct) = now
             .percent
             .filter(|_| changed(&|o| o.percent == now.percent))
@@ -447,36 +430,9 @@ impl App {
         {
             set_attr("sweep-status", "data-columns", &n.to_string());
         }
-        if let Some(ms) = now
-            .elapsed_ms
-            .filter(|_| changed(&|o| o.elapsed_ms == now.elapsed_ms))
-        {
-            set_attr("sweep-status", "data-elapsed-ms", &format!("{ms:.0}"));
-        }
-        if changed(&|o| o.can_cancel == now.can_cancel) {
-            set_disabled("sweep-cancel", !now.can_cancel);
-        }
-        if changed(&|o| o.zoom_depth == now.zoom_depth) {
-            set_disabled("zoom-back", now.zoom_depth == 0);
-            set_disabled("zoom-reset", now.zoom_depth == 0);
-            set_attr("zoom-back", "data-depth", &now.zoom_depth.to_string());
-        }
-        if changed(&|o| o.message == now.message) {
-            set_text("sweep-msg", &now.message);
-        }
-        if changed(&|o| o.invalid == now.invalid) {
-            for f in ["from", "to", "points"] {
-                if let Some(i) = input(&format!("sweep-{f}")) {
-                    if now.invalid == Some(f) {
-                        let _ = i.set_attribute("aria-invalid", "true");
-                    } else {
-                        let _ = i.remove_attribute("aria-invalid");
-                    }
-                }
-            }
-        }
-        if changed(&|o| o.picked == now.picked) {
-            set_text("sweep-picked", &now.picked);
+        let depth = now.panel.zoom_depth;
+        if changed(&|o| o.panel.zoom_depth == depth) {
+            set_attr("zoom-back", "data-depth", &depth.to_string());
         }
         if let Some(v) = now
             .selected
@@ -584,39 +540,25 @@ impl App {
     }
 
     fn on_pool(&mut self, i: usize, event: WorkerEvent) {
-        let pool = self.sw.pool.as_mut();
-        match event {
-            WorkerEvent::Response(r) => match *r {
-                Response::Ready => {
-                    if let Some(p) = pool {
-                        p.mark_ready(i);
-                    }
-                    self.deal();
+        match pool::take(self.sw.pool.as_mut(), i, event, "sweep workers") {
+            PoolEvent::Ready => self.deal(),
+            PoolEvent::Answer {
+                response: Response::Error { id, message, .. },
+                held,
+            } => self.sweep(Msg::Failed {
+                id,
+                held: held.is_some(),
+                message,
+            }),
+            PoolEvent::Answer { response, held } => {
+                if let Some(msg) = Msg::of_response(response, held) {
+                    self.sweep(msg);
                 }
-                r @ (Response::SweepChunk { .. } | Response::SweepEvents { .. }) => {
-                    let id = match &r {
-                        Response::SweepChunk { id, .. } | Response::SweepEvents { id, .. } => *id,
-                        _ => 0,
-                    };
-                    let held = pool.and_then(|p| p.finish(i, id));
-                    if let Some(msg) = Msg::of_response(r, held) {
-                        self.sweep(msg);
-                    }
-                }
-                Response::Error { id, message, .. } => {
-                    let held = pool.and_then(|p| p.finish(i, id)).is_some();
-                    self.sweep(Msg::Failed { id, held, message });
-                }
-                Response::Panic { message } => self.pool_crash(i, message),
-                Response::Live(_) | Response::Stiffness(_) | Response::MapRows { .. } => {}
-            },
-            WorkerEvent::Crashed(m) => self.pool_crash(i, m),
+            }
+            PoolEvent::Crashed { requeue, message } => {
+                self.sweep(Msg::Crashed { requeue, message })
+            }
         }
-    }
-
-    fn pool_crash(&mut self, i: usize, message: String) {
-        let requeue = restart_after_crash(self.sw.pool.as_mut(), i, "sweep workers");
-        self.sweep(Msg::Crashed { requeue, message });
     }
 
     fn schedule_sweep_redraw(&mut self) {
