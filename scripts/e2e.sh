@@ -17,26 +17,14 @@ if [ ! -d tests/e2e/node_modules/playwright-core ] || [ ! -d tests/e2e/node_modu
   (cd tests/e2e && PLAYWRIGHT_SKIP_BROWSER_DOWNLOAD=1 npm ci --no-audit --no-fund)
 fi
 status=0
-node tests/e2e/e2e.mjs dist || status=1
-node tests/e2e/sweep.mjs dist target/release/hcrg || status=1
-node tests/e2e/stiffness.mjs dist target/release/hcrg || status=1
-node tests/e2e/deploy.mjs dist || status=1
-node tests/e2e/offline.mjs dist || status=1
-node tests/e2e/hostile.mjs dist || status=1
-# Issue 13: worker faults (killed live / sweep workers, solver panic) and edge values.
-node tests/e2e/faults.mjs dist || status=1
-node tests/e2e/edges.mjs dist || status=1
-# Issue 12: the classroom (typed values applied on Enter / blur / pause; banners).
-node tests/e2e/classroom.mjs dist || status=1
-node tests/e2e/design.mjs dist target/release/hcrg || status=1
-node tests/e2e/map.mjs dist target/release/hcrg || status=1
-node tests/e2e/kv.mjs dist || status=1
-# Issue 12 item 3: the guided tours (stories).
-node tests/e2e/stories.mjs dist || status=1
-# Issue 12 item 4: the mesh canvas. (Item 6, the Ω drag at 4× CPU throttle, is a speed
-# target: it runs in scripts/bench-web.sh, as the brief keeps speed targets in benchmarks.)
-node tests/e2e/mesh.mjs dist || status=1
-node tests/e2e/units.mjs dist target/release/hcrg || status=1
-# Issue 11 item 5: the operating point's rpm row under Ω.
-node tests/e2e/oppoint.mjs dist target/release/hcrg || status=1
+# The page tests in order, each given dist/ and the CLI (those with parity checks use it):
+# issue 13's worker faults (killed live / sweep workers, solver panic) and edge values; issue
+# 12's classroom (typed values applied on Enter / blur / pause; banners), guided tours
+# (stories) and mesh canvas (item 6, the Ω drag at 4× CPU throttle, is a speed target: it runs
+# in scripts/bench-web.sh, as the brief keeps speed targets in benchmarks); issue 11 item 5's
+# operating-point rpm row under Ω (oppoint).
+for t in e2e sweep stiffness deploy offline hostile faults edges classroom design map kv \
+  stories mesh units oppoint; do
+  node "tests/e2e/$t.mjs" dist target/release/hcrg || status=1
+done
 exit $status

@@ -8,7 +8,7 @@ import fs from 'node:fs';
 import path from 'node:path';
 import zlib from 'node:zlib';
 import { fileURLToPath } from 'node:url';
-import { serve, launch, waitUpdate, waitOmega } from './lib.mjs';
+import { serve, launch, timedOmegaInput, waitUpdate, waitOmega } from './lib.mjs';
 
 const here = path.dirname(fileURLToPath(import.meta.url));
 const dist = process.argv[2] || path.join(here, '..', '..', 'dist');
@@ -41,27 +41,7 @@ const frame = [];
 const draw = [];
 for (let i = 0; i < changes; i++) {
   const v = i % 2 === 0 ? 1.01 : 1.0;
-  const r = await page.evaluate(async (value) => {
-    const m = document.querySelector('#motion');
-    const n0 = m.dataset.updates;
-    const done = new Promise((resolve) => {
-      const ob = new MutationObserver(() => {
-        if (m.dataset.updates !== n0) { ob.disconnect(); resolve(); }
-      });
-      ob.observe(m, { attributes: true });
-    });
-    const el = document.querySelector('#omega');
-    const t0 = performance.now();
-    el.value = String(value);
-    el.dispatchEvent(new Event('input', { bubbles: true }));
-    await done;
-    const drawn = Number(m.dataset.drawnAt) - t0;
-    await new Promise((r) => requestAnimationFrame(() => r()));
-    const framed = performance.now() - t0;
-    const s = document.querySelector('#status').textContent;
-    const d = /draw (\d+(?:\.\d+)?) ms/.exec(s);
-    return { drawn, framed, draw: d ? Number(d[1]) : NaN };
-  }, v);
+  const r = await timedOmegaInput(page, v);
   redraw.push(r.drawn); frame.push(r.framed); draw.push(r.draw);
 }
 // Sweeps: the Fig. 4 preset (1400 Ω values, 300 + 100 periods, LLE) on the worker pool, from

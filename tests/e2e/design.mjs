@@ -5,12 +5,11 @@
 // Usage: node design.mjs [dist-dir] [hcrg-cli]
 import path from 'node:path';
 import { execFileSync } from 'node:child_process';
-import { waitUpdate, waitOmega, tally, openPage, testPaths } from './lib.mjs';
+import { waitUpdate, waitOmega, pageTest, testPaths } from './lib.mjs';
 
 const { dist, cli, shots } = testPaths();
 
-const { check, finish } = tally();
-const { server, browser, page, errors } = await openPage(dist);
+const { check, server, page, run } = await pageTest(dist);
 
 const classify = (omega) => JSON.parse(execFileSync(cli, [
   'classify', '--json', '--omega', String(omega),
@@ -44,7 +43,7 @@ async function compareAt(omega, hash) {
   return v;
 }
 
-try {
+await run(async () => {
   const v1 = await compareAt(1.0, '');
   check('Ω = 1: the teeth separate (K_v > 1, separations > 0)', v1.dynamic_factor > 1 && v1.separations_per_period > 0, JSON.stringify(v1.separations_per_period));
   // every design cell and its key show their whole text (no ellipsis: scrollWidth fits)
@@ -57,11 +56,4 @@ try {
 
   const v2 = await compareAt(0.6, '#omega=0.6');
   check('Ω = 0.6: in contact throughout (0 separations)', v2.separations_per_period === 0, String(v2.separations_per_period));
-  check('no page errors', errors.length === 0, errors.join(' | '));
-} catch (e) {
-  check('design test ran to the end', false, String(e && e.stack || e));
-} finally {
-  await browser.close();
-  await server.close();
-}
-finish();
+});

@@ -4,34 +4,16 @@
 // shows its message beside #iso-grade and keeps the last chart, and a sweep of another
 // parameter hides the chart. Prints "e2e: N passed, M failed".
 // Usage: node kv.mjs [dist-dir]
-import fs from 'node:fs';
 import path from 'node:path';
-import { fileURLToPath } from 'node:url';
-import { tally, openPage, waitUpdate } from './lib.mjs';
+import { pageTest, runSweep, testPaths, waitUpdate } from './lib.mjs';
 
-const here = path.dirname(fileURLToPath(import.meta.url));
-const root = path.join(here, '..', '..');
-const dist = process.argv[2] || path.join(root, 'dist');
-const shots = path.join(here, 'screenshots');
-fs.mkdirSync(shots, { recursive: true });
+const { dist, shots } = testPaths();
 
-const { check, finish } = tally();
-const { server, browser, page, errors } = await openPage(dist);
+const { check, server, page, run } = await pageTest(dist);
 await page.setViewportSize({ width: 1440, height: 1000 });
 
 const kv = (name) => page.getAttribute('#sweep-kv', `data-${name}`);
 const hidden = () => page.evaluate(() => document.getElementById('sweep-kv-figure').hidden);
-async function sweep(param, from, to, points) {
-  await page.waitForFunction(() => /no sweep yet|done|cancelled/.test(document.querySelector('#sweep-status')?.textContent || ''), null, { timeout: 30000 });
-  await page.selectOption('#sweep-param', param);
-  await page.fill('#sweep-from', String(from));
-  await page.fill('#sweep-to', String(to));
-  await page.fill('#sweep-points', String(points));
-  await page.selectOption('#sweep-dir', 'up');
-  await page.click('#sweep-run');
-  await page.waitForFunction(() => document.querySelector('#sweep-status')?.dataset.state === 'running', null, { timeout: 15000 }).catch(() => {});
-  await page.waitForFunction(() => document.querySelector('#sweep-status')?.dataset.state === 'done', null, { timeout: 120000 });
-}
 /** Pixels of the K_v canvas in the model's blue and the ISO curve's green. */
 const inked = () => page.evaluate(() => {
   const c = document.getElementById('sweep-kv');
@@ -45,11 +27,11 @@ const inked = () => page.evaluate(() => {
   return { green, blue };
 });
 
-try {
+await run(async () => {
   await page.goto(server.url);
   await waitUpdate(page, 0, 30000);
   check('K_v chart hidden before any Ω sweep', await hidden(), '');
-  await sweep('omega', 0.5, 1.5, 24);
+  await runSweep(page, { param: 'omega', from: 0.5, to: 1.5, points: 24 });
   check('an Ω sweep shows the K_v chart', !(await hidden()), '');
   const n = Number(await kv('model-points'));
   check('the model K_v of every column is drawn', n === 24, String(n));
@@ -75,13 +57,6 @@ try {
   check('a good grade clears the message and redraws', (await page.textContent('#iso-grade-msg')).trim() === '' && (await kv('grade')) === '9' && (await page.getAttribute('#iso-grade', 'aria-invalid')) === null, await kv('grade'));
   await page.locator('#sweep-kv-figure').screenshot({ path: path.join(shots, '41-kv-grade9.png') });
 
-  await sweep('b', 0.2, 0.4, 6);
+  await runSweep(page, { param: 'b', from: 0.2, to: 0.4, points: 6 });
   check('a sweep of b hides the K_v chart', await hidden(), '');
-  check('no page errors', errors.length === 0, errors.join(' | '));
-} catch (e) {
-  check('kv test ran to the end', false, String(e && e.stack || e));
-} finally {
-  await browser.close();
-  await server.close();
-}
-finish();
+});

@@ -74,6 +74,21 @@ export async function updates(page) {
   return Number(await page.getAttribute('#motion', 'data-updates'));
 }
 
+/** Run a sweep from the panel as a user does: wait (up to `idle` ms) until none is running,
+ * set the parameter, range, points and direction, press Run, then wait (up to `timeout` ms)
+ * for the status to say done. */
+export async function runSweep(page, { param, from, to, points, dir = 'up', idle = 30000, timeout = 120000 }) {
+  await page.waitForFunction(() => /no sweep yet|done|cancelled/.test(document.querySelector('#sweep-status')?.textContent || ''), null, { timeout: idle });
+  await page.selectOption('#sweep-param', param);
+  await page.fill('#sweep-from', String(from));
+  await page.fill('#sweep-to', String(to));
+  await page.fill('#sweep-points', String(points));
+  await page.selectOption('#sweep-dir', dir);
+  await page.click('#sweep-run');
+  await page.waitForFunction(() => document.querySelector('#sweep-status')?.dataset.state === 'running', null, { timeout: 15000 }).catch(() => {});
+  await page.waitForFunction(() => document.querySelector('#sweep-status')?.dataset.state === 'done', null, { timeout });
+}
+
 /** Set a range input and fire its input event, as a drag does. */
 export async function setSlider(page, sel, value) {
   await page.evaluate(([s, v]) => {
@@ -81,6 +96,33 @@ export async function setSlider(page, sel, value) {
     el.value = String(v);
     el.dispatchEvent(new Event('input', { bubbles: true }));
   }, [sel, value]);
+}
+
+/** Move the Ω slider to `value` with one input event and time it in the page: `drawn` ms to
+ * the new result's #motion data-drawn-at, `framed` ms to the animation frame after it, `draw`
+ * the status line's "draw N ms" (NaN without one). */
+export async function timedOmegaInput(page, value) {
+  return page.evaluate(async (v) => {
+    const m = document.querySelector('#motion');
+    const n0 = m.dataset.updates;
+    const done = new Promise((resolve) => {
+      const ob = new MutationObserver(() => {
+        if (m.dataset.updates !== n0) { ob.disconnect(); resolve(); }
+      });
+      ob.observe(m, { attributes: true });
+    });
+    const el = document.querySelector('#omega');
+    const t0 = performance.now();
+    el.value = String(v);
+    el.dispatchEvent(new Event('input', { bubbles: true }));
+    await done;
+    const drawn = Number(m.dataset.drawnAt) - t0;
+    await new Promise((r) => requestAnimationFrame(() => r()));
+    const framed = performance.now() - t0;
+    const s = document.querySelector('#status').textContent;
+    const d = /draw (\d+(?:\.\d+)?) ms/.exec(s);
+    return { drawn, framed, draw: d ? Number(d[1]) : NaN };
+  }, value);
 }
 
 /** Wait until the result on screen is for Ω = `omega` and nothing newer is pending. */
@@ -168,6 +210,27 @@ export async function openPage(dist) {
   page.on('pageerror', (e) => errors.push(String(e)));
   const close = async () => { await browser.close(); await server.close(); };
   return { server, browser, page, errors, close };
+}
+
+// A page test on one open page: the tally's check/crashed/finish, openPage's server, page,
+// errors and close, and `run(body)`, the test's frame: it runs `body`, checks "no page errors"
+// after it (an exception in it is the `crashed` check instead), closes the browser and the
+// server and prints the closing line.
+export async function pageTest(dist) {
+  const t = tally();
+  const p = await openPage(dist);
+  const run = async (body) => {
+    try {
+      await body();
+      t.check('no page errors', p.errors.length === 0, p.errors.join(' | '));
+    } catch (e) {
+      t.crashed(e);
+    } finally {
+      await p.close();
+    }
+    t.finish();
+  };
+  return { ...t, ...p, run };
 }
 
 // ---- Additions for the deployment tests (deploy.mjs, offline.mjs, hostile.mjs, soak.mjs) ----

@@ -7,7 +7,7 @@
 import fs from 'node:fs';
 import path from 'node:path';
 import { execFileSync } from 'node:child_process';
-import { waitUpdate, setSlider, waitOmega, inkFraction, tally, openPage, testPaths } from './lib.mjs';
+import { waitUpdate, setSlider, waitOmega, inkFraction, tally, openPage, runSweep, testPaths } from './lib.mjs';
 
 const { dist, shots, here } = testPaths();
 // Optional CLI for the bit-for-bit check (argv[3], else target/{release,debug}/hcrg if built).
@@ -116,17 +116,7 @@ try {
 
   // The ISO 6336 K_v curve follows the applied pair; design check on the rpm axis.
   const kvAttr = (name) => page.getAttribute('#sweep-kv', `data-${name}`);
-  async function sweepOmega() {
-    await page.waitForFunction(() => /no sweep yet|done|cancelled/.test(document.querySelector('#sweep-status')?.textContent || ''), null, { timeout: 60000 });
-    await page.selectOption('#sweep-param', 'omega');
-    await page.fill('#sweep-from', '0.5');
-    await page.fill('#sweep-to', '1.5');
-    await page.fill('#sweep-points', '24');
-    await page.selectOption('#sweep-dir', 'up');
-    await page.click('#sweep-run');
-    await page.waitForFunction(() => document.querySelector('#sweep-status')?.dataset.state === 'running', null, { timeout: 15000 }).catch(() => {});
-    await page.waitForFunction(() => document.querySelector('#sweep-status')?.dataset.state === 'done', null, { timeout: 180000 });
-  }
+  const sweepOmega = () => runSweep(page, { param: 'omega', from: 0.5, to: 1.5, points: 24, idle: 60000, timeout: 180000 });
   await sweepOmega();
   const isoSmall = [await kvAttr('iso-teeth'), Number(await kvAttr('iso-kv-max'))];
   check('ISO curve of the applied pair (20/40)', isoSmall[0] === '20/40' && isoSmall[1] > 1, JSON.stringify(isoSmall));

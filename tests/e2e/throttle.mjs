@@ -10,7 +10,7 @@
 // main-thread time goes per pointer move (the table in BENCHMARKS.md, "Slow laptop").
 // Usage: node throttle.mjs [dist-dir]   (PROFILE=1 node throttle.mjs dist)
 import path from "node:path";
-import { waitUpdate, waitOmega, setSlider, tally, openPage, testPaths } from './lib.mjs';
+import { timedOmegaInput, waitUpdate, waitOmega, setSlider, tally, openPage, testPaths } from './lib.mjs';
 
 const { dist, shots } = testPaths();
 const PROFILE = process.env.PROFILE === '1';
@@ -110,20 +110,7 @@ try {
   const live = [];
   for (let i = 0; i < 20; i++) {
     const v = i % 2 === 0 ? 0.81 : 0.8;
-    live.push(await page.evaluate(async (value) => {
-      const m = document.querySelector('#motion');
-      const n0 = m.dataset.updates;
-      const done = new Promise((resolve) => {
-        const ob = new MutationObserver(() => { if (m.dataset.updates !== n0) { ob.disconnect(); resolve(); } });
-        ob.observe(m, { attributes: true });
-      });
-      const el = document.querySelector('#omega');
-      const t0 = performance.now();
-      el.value = String(value);
-      el.dispatchEvent(new Event('input', { bubbles: true }));
-      await done;
-      return Number(m.dataset.drawnAt) - t0;
-    }, v));
+    live.push((await timedOmegaInput(page, v)).drawn);
   }
   check(`unthrottled live update median ≤ ${LIVE_MEDIAN_MAX_MS} ms`, median(live) <= LIVE_MEDIAN_MAX_MS,
     `median ${f1(median(live))} ms, p90 ${f1(pct(live, 0.9))} ms`);

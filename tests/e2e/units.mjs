@@ -12,19 +12,12 @@ import fs from 'node:fs';
 import os from 'node:os';
 import path from 'node:path';
 import { execFileSync } from 'node:child_process';
-import { fileURLToPath } from 'node:url';
-import { tally, openPage, waitUpdate } from './lib.mjs';
+import { pageTest, runSweep, testPaths, waitUpdate } from './lib.mjs';
 
-const here = path.dirname(fileURLToPath(import.meta.url));
-const root = path.join(here, '..', '..');
-const dist = process.argv[2] || path.join(root, 'dist');
-const cli = process.argv[3] || path.join(root, 'target', 'release', 'hcrg');
-const shots = path.join(here, 'screenshots');
-fs.mkdirSync(shots, { recursive: true });
+const { dist, cli, shots } = testPaths();
 const tmp = fs.mkdtempSync(path.join(os.tmpdir(), 'hcrg-units-'));
 
-const { check, finish } = tally();
-const { server, browser, page, errors } = await openPage(dist);
+const { check, server, page, run: test } = await pageTest(dist);
 await page.setViewportSize({ width: 1440, height: 1000 });
 
 const LIVE = ['waveform', 'phase', 'poincare', 'spectrum'];
@@ -72,19 +65,8 @@ async function setUnits(u) {
   await page.selectOption('#units', u);
   await page.waitForFunction((u) => ['waveform', 'phase', 'poincare', 'spectrum'].every((id) => document.getElementById(id).dataset.units === u), u, { timeout: 10000 });
 }
-async function sweep(from, to, points) {
-  await page.waitForFunction(() => /no sweep yet|done|cancelled/.test(document.querySelector('#sweep-status')?.textContent || ''), null, { timeout: 30000 });
-  await page.selectOption('#sweep-param', 'omega');
-  await page.fill('#sweep-from', String(from));
-  await page.fill('#sweep-to', String(to));
-  await page.fill('#sweep-points', String(points));
-  await page.selectOption('#sweep-dir', 'up');
-  await page.click('#sweep-run');
-  await page.waitForFunction(() => document.querySelector('#sweep-status')?.dataset.state === 'running', null, { timeout: 15000 }).catch(() => {});
-  await page.waitForFunction(() => document.querySelector('#sweep-status')?.dataset.state === 'done', null, { timeout: 120000 });
-}
 
-try {
+await test(async () => {
   // Scales from the CLI's own physical output (not from the page).
   const k = {
     t: factor('simulate', [], 'tau', 't_ms'),
@@ -165,7 +147,7 @@ try {
   await page.waitForFunction(() => document.getElementById('waveform').dataset.quantity === 'u', null, { timeout: 10000 });
 
   // The sweep charts follow the switch; the K_v chart's axis too.
-  await sweep(0.5, 1.5, 16);
+  await runSweep(page, { param: 'omega', from: 0.5, to: 1.5, points: 16 });
   const bt = await titles('bifurcation'), lt = await titles('lle');
   check('bifurcation: pinion rpm and δ(kT) in µm', /rpm/.test(bt[0]) && /µm/.test(bt[1]), JSON.stringify(bt));
   check('LLE: pinion rpm and λ in 1/s', /rpm/.test(lt[0]) && /1\/s/.test(lt[1]), JSON.stringify(lt));
@@ -207,11 +189,4 @@ try {
   await waitUpdate(page, 0, 30000);
   await page.waitForFunction(() => document.querySelector('#sweep-status')?.dataset.state === 'done', null, { timeout: 120000 });
   check('reload: the K_v axis and grade come back', (await attr('sweep-kv', 'axis')) === 'rpm' && (await attr('sweep-kv', 'grade')) === '9' && (await page.inputValue('#iso-grade')) === '9' && (await page.inputValue('#sweep-kv-x')) === 'rpm', `${await attr('sweep-kv', 'axis')} ${await attr('sweep-kv', 'grade')}`);
-  check('no page errors', errors.length === 0, errors.join(' | '));
-} catch (e) {
-  check('units test ran to the end', false, String(e && e.stack || e));
-} finally {
-  await browser.close();
-  await server.close();
-}
-finish();
+});
