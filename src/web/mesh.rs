@@ -89,6 +89,8 @@ struct Mesh {
     /// The live charts are drawing in slices ([`set_busy`]); the last frame drawn, ms.
     busy: bool,
     drawn_at: f64,
+    /// A frame is waiting in a task of its own (see [`frame`]).
+    timer: bool,
     /// The canvas is on screen (an IntersectionObserver says); off screen nothing is drawn.
     visible: bool,
 }
@@ -160,6 +162,7 @@ pub fn init(nominal_m: f64) {
             projector: false,
             busy: false,
             drawn_at: 0.0,
+            timer: false,
             visible: true,
         })
     });
@@ -379,36 +382,65 @@ fn kick() {
 }
 
 fn frame() {
-    let again = MESH.with(|m| {
+    let (again, alone) = MESH.with(|m| {
         let mut m = m.borrow_mut();
         let Some(m) = m.as_mut() else {
-            return false;
+            return (false, false);
         };
         m.raf = false;
         if !m.visible {
-            return false; // the observer kicks again when it comes into view
+            return (false, false); // the observer kicks again when it comes into view
         }
-        let t0 = dom::now_ms();
-        if m.busy && t0 - m.drawn_at < BUSY_INTERVAL_MS {
-            return m.playing;
+        if m.busy {
+            // The live charts draw one slice per animation frame; the picture drawn in the same
+            // frame would run in the slice's task and push it over 50 ms on a slow machine.
+            // It is drawn in a task of its own instead, at most every BUSY_INTERVAL_MS.
+            let due = dom::now_ms() - m.drawn_at >= BUSY_INTERVAL_MS;
+            let alone = due && !m.timer;
+            m.timer |= alone;
+            return (m.playing, alone);
         }
-        m.drawn_at = t0;
-        m.draw(t0);
-        let cost = dom::now_ms() - t0;
-        m.costs.push(&JsValue::from_f64(cost));
-        if m.costs.length() > COSTS_KEPT {
-            m.costs.shift();
-        }
-        m.frames += 1;
-        let _ = Reflect::set(&m.stats, &"frames".into(), &(m.frames as f64).into());
-        m.playing && m.shown.is_some()
+        m.draw_timed();
+        (m.playing && m.shown.is_some(), false)
     });
+    if alone {
+        let cb = Closure::once_into_js(draw_alone);
+        if let Some(w) = web_sys::window() {
+            let _ = w.set_timeout_with_callback_and_timeout_and_arguments_0(cb.unchecked_ref(), 0);
+        }
+    }
     if again {
         kick();
     }
 }
 
+/// The frame [`frame`] left to a task of its own while the charts draw in slices.
+fn draw_alone() {
+    MESH.with(|m| {
+        if let Some(m) = m.borrow_mut().as_mut() {
+            m.timer = false;
+            if m.visible {
+                m.draw_timed();
+            }
+        }
+    });
+}
+
 impl Mesh {
+    /// Draw the picture now and keep the frame's cost for the browser test.
+    fn draw_timed(&mut self) {
+        let t0 = dom::now_ms();
+        self.drawn_at = t0;
+        self.draw(t0);
+        let cost = dom::now_ms() - t0;
+        self.costs.push(&JsValue::from_f64(cost));
+        if self.costs.length() > COSTS_KEPT {
+            self.costs.shift();
+        }
+        self.frames += 1;
+        let _ = Reflect::set(&self.stats, &"frames".into(), &(self.frames as f64).into());
+    }
+
     /// τ shown at `now_ms`: the clock runs SECONDS_PER_MESH_PERIOD per mesh period, looping
     /// over the waveform; paused or reduced motion: the still instant.
     fn tau_now(&self, now_ms: f64) -> f64 {
