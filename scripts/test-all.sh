@@ -30,6 +30,10 @@ cargo clippy --locked --target wasm32-unknown-unknown --lib --bins -- -D warning
 step "cargo build --lib --target wasm32-unknown-unknown"
 cargo build --locked --lib --target wasm32-unknown-unknown
 
+step "cargo doc (native and wasm32; every public item documented, links resolve)"
+RUSTDOCFLAGS="-D warnings" cargo doc --locked --no-deps --lib
+RUSTDOCFLAGS="-D warnings" cargo doc --locked --no-deps --lib --target wasm32-unknown-unknown
+
 step "native tests"
 cargo test --locked 2>&1 | tee -a "$log"
 

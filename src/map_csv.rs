@@ -139,8 +139,8 @@ pub fn write(settings: &MapSettings, shard: Shard, rows: &[Vec<Pixel>]) -> Strin
     write_in(settings, shard, rows, Units::Dimensionless)
 }
 
-/// [`write`] in `units` (the pair's scales from `settings.params`); dimensionless is
-/// [`write`]'s file byte for byte.
+/// [`write()`] in `units` (the pair's scales from `settings.params`); dimensionless is
+/// [`write()`]'s file byte for byte.
 pub fn write_in(settings: &MapSettings, shard: Shard, rows: &[Vec<Pixel>], units: Units) -> String {
     let csv_units = CsvUnits {
         units,

@@ -34,7 +34,7 @@
 //!
 //! **For a worker pool** the walk is four pure steps per direction: `plan_chunks` → `solve_chunk
 //! (plan, None)` on any worker, in any order → walking the plans in order, `accepts(previous,
-//! speculative)` → if not, `solve_chunk(plan, Some(previous.exit()))`. [`run_continued`] does
+//! speculative)` → if not, `solve_chunk(plan, Some(previous.exit()))`. `run_continued` (native) does
 //! this on rayon: one walker per direction (all cores when there are as many directions as
 //! cores), and speculative chunks on any further threads, far end first.
 

@@ -1,5 +1,5 @@
 //! Parameter sweeps (bifurcation diagrams): the plan in chunks, the family of systems, and the
-//! continued sweep ([`run_branches`], [`continuation`]).
+//! continued sweep (`run_branches` (native), [`continuation`]).
 
 use serde::{Deserialize, Serialize};
 

@@ -41,7 +41,7 @@ const CELLS: [(&str, &str, &str); 5] = [
     ),
 ];
 
-/// The cells' texts, in [`CELLS`] order ("—" for each when the window did not settle).
+/// The cells' texts, in the design row's cell order ("—" for each when the window did not settle).
 pub fn texts(d: &DesignSummary) -> [String; 5] {
     if d.state != WindowState::Settled {
         return std::array::from_fn(|_| "—".to_string());

@@ -114,7 +114,7 @@ fn solve_then_panic(handler: &mut Handler, request: Request) -> Response {
 }
 
 /// The message kind of the lanes benchmark (tests/e2e/bench.mjs posts `{kind}` to a worker of
-/// its own; the worker answers `{kind, result}` with [`bench_lanes`]'s JSON).
+/// its own; the worker answers `{kind, result}` with `bench_lanes`'s JSON).
 pub const BENCH_LANES: &str = "bench_lanes";
 
 fn on_message(worker: &Rc<RefCell<Worker>>, data: JsValue) {
