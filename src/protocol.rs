@@ -33,12 +33,24 @@ pub enum Request {
     },
     /// Choose the mesh stiffness of every later request: the paper's Table 2, or the TVMS
     /// computed from a gear geometry (which also sets the teeth, module and pressure angle).
-    /// The live state restarts from rest. Answered by [`Response::Stiffness`].
+    /// The input power set by [`Request::SetLoad`] stays. The live state restarts from rest.
+    /// Answered by [`Response::Stiffness`].
     SetStiffness {
         /// Request id, echoed by the answer.
         id: u64,
         /// The stiffness to use.
         source: StiffnessSource,
+    },
+    /// Set the input power P of every later request: the pair's `input_power_w` becomes
+    /// `model::units::power_w_from_kw(power_kw)`, the CLI's `--power-kw` conversion, so page
+    /// and CLI solve the same pair bit for bit. Checked against `model::limits::POWER_KW`. The
+    /// live state continues (a load change is like a control change). Answered by
+    /// [`Response::Load`].
+    SetLoad {
+        /// Request id, echoed by the answer.
+        id: u64,
+        /// P, kW.
+        power_kw: f64,
     },
     /// Solve one continuation chunk of a sweep (see `analysis::sweep::plan_chunks` and
     /// `analysis::continuation::solve_chunk`). Answered by [`Response::SweepChunk`].
@@ -441,6 +453,13 @@ pub enum Response {
     },
     /// The stiffness now in use.
     Stiffness(StiffnessResult),
+    /// The input power now in use ([`Request::SetLoad`] served).
+    Load {
+        /// Request id, echoed by the answer.
+        id: u64,
+        /// P, kW.
+        power_kw: f64,
+    },
     /// A request could not be served (bad input): `field` names the control.
     Error {
         /// Request id, echoed by the answer.
@@ -476,6 +495,8 @@ pub enum ErrorField {
     /// A regime map's input, named by its CLI flag (`--nx`, `--shard`, ...;
     /// [`crate::analysis::map::MapError::flag`]).
     MapFlag(String),
+    /// The input power of a [`Request::SetLoad`] (the page's kW box).
+    Power,
 }
 
 impl LiveResult {
@@ -535,7 +556,10 @@ pub fn serve(live: &mut crate::analysis::live::LiveSolver, request: &Request) ->
         },
         Request::SetStiffness { id, source } => match StiffnessResult::apply(*id, source) {
             Ok((params, result)) => {
-                live.params = params;
+                live.params = crate::model::GearPairParams {
+                    input_power_w: live.params.input_power_w,
+                    ..params
+                };
                 live.reset();
                 Response::Stiffness(result)
             }
@@ -545,6 +569,22 @@ pub fn serve(live: &mut crate::analysis::live::LiveSolver, request: &Request) ->
                 message: e.to_string(),
             },
         },
+        Request::SetLoad { id, power_kw } => {
+            match crate::model::limits::POWER_KW.check(*power_kw) {
+                Ok(kw) => {
+                    live.params.input_power_w = crate::model::units::power_w_from_kw(kw);
+                    Response::Load {
+                        id: *id,
+                        power_kw: kw,
+                    }
+                }
+                Err(e) => Response::Error {
+                    id: *id,
+                    field: Some(ErrorField::Power),
+                    message: format!("input power {} kW is outside {} kW", e.value, e.range),
+                },
+            }
+        }
         Request::SweepChunk {
             id,
             chunk,

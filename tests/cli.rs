@@ -324,6 +324,9 @@ fn bad_input_is_one_line_and_exit_2() {
         "classify --mass1-kg 0",
         "classify --omega abc",
         "tvms --module-mm nan",
+        "classify --power-kw 0",
+        "classify --power-kw 1e9",
+        "classify --torque-nm 1e9",
     ] {
         let args = words(case);
         let err = fails(&args);

@@ -637,3 +637,162 @@ fn chunk_answers_carry_the_librarys_branch_points() {
         assert_eq!(*p, n);
     }
 }
+
+/// `SetLoad` sets the pair's input power exactly as the CLI's `--power-kw` does (kW × 1000):
+/// the mean mesh force F_m = P / (ω_1 R_1) halves at half the power, and the live answer is
+/// bit for bit the one of a solver built with `input_power_w = 100e3`.
+#[test]
+fn set_load_sets_the_power_of_the_live_solve() {
+    let window = Window {
+        transient_periods: 40,
+        sampled_periods: 16,
+        steps_per_period: 128,
+        waveform_periods: 4,
+    };
+    let live = |id| Request::Live {
+        id,
+        controls: Controls::default(),
+        window,
+        reset: true,
+    };
+    let summary = |r: Response| match r {
+        Response::Live(l) => l,
+        other => panic!("{other:?}"),
+    };
+    let mut s = solver();
+    let at_200 = summary(serve(&mut s, &live(1)));
+    assert!(
+        (at_200.summary.mean_mesh_force_n - 3503.0).abs() < 1.0,
+        "{}",
+        at_200.summary.mean_mesh_force_n
+    );
+    match serve(
+        &mut s,
+        &Request::SetLoad {
+            id: 2,
+            power_kw: 100.0,
+        },
+    ) {
+        Response::Load { id, power_kw } => assert_eq!((id, power_kw), (2, 100.0)),
+        other => panic!("{other:?}"),
+    }
+    assert_eq!(s.params.input_power_w, 100e3);
+    let at_100 = summary(serve(&mut s, &live(3)));
+    let half = at_200.summary.mean_mesh_force_n / 2.0;
+    assert!(
+        (at_100.summary.mean_mesh_force_n - half).abs() <= 1e-9 * half,
+        "{} vs {half}",
+        at_100.summary.mean_mesh_force_n
+    );
+    // The same pair built directly (the CLI's `p.input_power_w = 100 * 1e3`): bit for bit.
+    let direct = GearPairParams {
+        input_power_w: 100.0 * 1e3,
+        ..GearPairParams::paper()
+    };
+    let mut d = LiveSolver::new(direct);
+    let direct = summary(serve(&mut d, &live(3)));
+    // Compared as their JSON (a NaN field would make `==` false even bit for bit).
+    let json = |r: &hcrg::protocol::LiveResult| serde_json::to_string(r).unwrap();
+    assert_eq!(json(&at_100), json(&direct));
+    assert_ne!(at_100.summary, at_200.summary);
+}
+
+/// A load change is like a control change: the live state continues (no restart from rest),
+/// and a later `SetStiffness` keeps the power.
+#[test]
+fn set_load_continues_and_set_stiffness_keeps_the_power() {
+    use hcrg::protocol::StiffnessSource;
+    let window = Window {
+        transient_periods: 10,
+        sampled_periods: 8,
+        steps_per_period: 64,
+        waveform_periods: 4,
+    };
+    let live = |id, reset| Request::Live {
+        id,
+        controls: Controls {
+            omega: 1.3,
+            ..Controls::default()
+        },
+        window,
+        reset,
+    };
+    // Served: 200 kW, then SetLoad 50 kW, then a continuing solve.
+    let mut s = solver();
+    serve(&mut s, &live(1, true));
+    serve(
+        &mut s,
+        &Request::SetLoad {
+            id: 2,
+            power_kw: 50.0,
+        },
+    );
+    let served = serve(&mut s, &live(3, false));
+    // By hand: the same solver continuing with its power changed in place.
+    let mut c = solver();
+    serve(&mut c, &live(1, true));
+    c.params.input_power_w = 50e3;
+    let continued = serve(&mut c, &live(3, false));
+    // And from rest at 50 kW (what a reset would give; a short transient tells them apart).
+    let mut r = solver();
+    r.params.input_power_w = 50e3;
+    let rest = serve(&mut r, &live(3, true));
+    let json = |r: &Response| serde_json::to_string(r).unwrap();
+    assert_eq!(json(&served), json(&continued));
+    assert_ne!(json(&served), json(&rest));
+    // SetStiffness (a geometry, then Table 2) keeps the 50 kW.
+    for source in [
+        StiffnessSource::Geometry {
+            geometry: hcrg::gear::GearPairGeometry::table1(),
+        },
+        StiffnessSource::Table2,
+    ] {
+        let r = serve(&mut s, &Request::SetStiffness { id: 4, source });
+        assert!(matches!(r, Response::Stiffness(_)), "{r:?}");
+        assert_eq!(s.params.input_power_w, 50e3);
+    }
+    assert_eq!(
+        s.params,
+        GearPairParams {
+            input_power_w: 50e3,
+            ..GearPairParams::paper()
+        }
+    );
+}
+
+/// A power outside `model::limits::POWER_KW` is refused, named as the kW box, and the pair
+/// keeps its power.
+#[test]
+fn bad_loads_are_refused_and_named() {
+    let mut s = solver();
+    for bad in [0.0, -1.0, f64::NAN, f64::INFINITY, 1e9, 0.001] {
+        match serve(
+            &mut s,
+            &Request::SetLoad {
+                id: 5,
+                power_kw: bad,
+            },
+        ) {
+            Response::Error {
+                id,
+                field: Some(f),
+                message,
+            } => {
+                assert_eq!(id, 5);
+                assert_eq!(f, ErrorField::Power);
+                assert_eq!(hcrg::ui::input_id(&f), Some(hcrg::ui::oppoint::POWER_INPUT));
+                assert!(message.contains("kW"), "{message}");
+            }
+            other => panic!("{bad}: {other:?}"),
+        }
+        assert_eq!(s.params.input_power_w, 200e3);
+    }
+    // SetLoad and its answer cross the wire as tagged JSON.
+    let r = Request::SetLoad {
+        id: 6,
+        power_kw: 100.0,
+    };
+    let text = serde_json::to_string(&r).unwrap();
+    assert!(text.contains("\"kind\":\"set_load\""), "{text}");
+    assert_eq!(serde_json::from_str::<Request>(&text).unwrap(), r);
+}

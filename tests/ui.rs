@@ -26,6 +26,8 @@ use panel::{fake_answer, pick_response_preset};
 /// apart, a sweep that validates against the link's controls.
 fn assert_valid(link: &Link) {
     let c = &link.page.controls;
+    let kw = link.page.power_kw;
+    assert!(hcrg::model::limits::POWER_KW.contains(kw), "kw = {kw}");
     for control in Control::ALL {
         let v = c.get(control);
         assert!(control.check(v).is_ok(), "{control} = {v}");
@@ -55,7 +57,7 @@ fn hashlike() -> impl Strategy<Value = String> {
     let key = prop::sample::select(vec![
         "omega", "b", "zeta", "fe", "b1", "b2", "apart", "log", "marks", "sp", "sf", "st", "sn",
         "sd", "tr", "pe", "preset", "stiff", "gz1", "gz2", "gm", "ga", "gha", "gx1", "gx2", "gb",
-        "gc", "grho", "x", "",
+        "gc", "grho", "kw", "x", "",
     ]);
     let value = prop_oneof![
         any::<f64>().prop_map(|v| v.to_string()),
@@ -110,6 +112,34 @@ proptest! {
         );
         assert_round_trip(&hash);
     }
+}
+
+/// `kw=`: the input power in kW, absent for the paper's 200 kW, exact through the link (a
+/// power from a typed torque reads back bit for bit); a bad value is a notice and 200 kW.
+#[test]
+fn the_power_travels_in_the_link() {
+    let (l, n) = Link::parse("#kw=100");
+    assert!(n.is_empty(), "{n:?}");
+    assert_eq!(l.page.power_kw, 100.0);
+    assert!(l.to_hash().contains("&kw=100"), "{}", l.to_hash());
+    let (d, _) = Link::parse("#omega=1");
+    assert_eq!(d.page.power_kw, 200.0);
+    assert_eq!(d.page.power_kw, GearPairParams::paper().input_power_w / 1e3);
+    assert!(!d.to_hash().contains("kw="), "{}", d.to_hash());
+    let odd = 143.2394487827058_f64;
+    let mut link = Link::default();
+    link.page.power_kw = odd;
+    let (back, n) = Link::parse(&link.to_hash());
+    assert!(n.is_empty(), "{n:?}");
+    assert_eq!(back.page.power_kw.to_bits(), odd.to_bits());
+    for bad in ["0", "-5", "abc", "1e9", "NaN", "inf", ""] {
+        let (l, n) = Link::parse(&format!("#kw={bad}"));
+        assert_eq!(l.page.power_kw, 200.0, "{bad}");
+        assert_eq!(n.len(), 1, "{bad}: {n:?}");
+        assert!(n[0].starts_with("kw = "), "{n:?}");
+    }
+    // A comma is read as the boxes read it.
+    assert_eq!(Link::parse("#kw=37,5").0.page.power_kw, 37.5);
 }
 
 #[test]
@@ -204,6 +234,45 @@ fn queue_serves_the_newest_live_request_first_and_the_others_in_order() {
         })
         .collect();
     assert_eq!(ids, [3, 10, 11]);
+    assert!(q.is_empty());
+}
+
+/// A live request sent after a pair change (`SetLoad`, `SetStiffness`) is solved after it,
+/// with the changed pair; one sent before it still goes first.
+#[test]
+fn queue_serves_a_pair_change_before_a_later_live_request() {
+    let set_load = |id: u64| Request::SetLoad {
+        id,
+        power_kw: 100.0,
+    };
+    let ids = |q: &mut RequestQueue| -> Vec<u64> {
+        std::iter::from_fn(|| q.pop())
+            .map(|r| match r {
+                Request::Live { id, .. }
+                | Request::SetLoad { id, .. }
+                | Request::SetStiffness { id, .. } => id,
+                other => panic!("{other:?}"),
+            })
+            .collect()
+    };
+    let mut q = RequestQueue::default();
+    q.push(live(1));
+    q.push(set_load(20));
+    q.push(live(2));
+    assert_eq!(ids(&mut q), [20, 2]);
+    // Live before the change: served first (it was meant for the old pair), then the change.
+    q.push(live(3));
+    q.push(set_load(21));
+    assert_eq!(ids(&mut q), [3, 21]);
+    // What came before the change is served before it; what came after it, after the live.
+    q.push(Request::SetStiffness {
+        id: 30,
+        source: StiffnessSource::Table2,
+    });
+    q.push(set_load(22));
+    q.push(live(4));
+    q.push(set_load(23));
+    assert_eq!(ids(&mut q), [30, 22, 4, 23]);
     assert!(q.is_empty());
 }
 
@@ -576,6 +645,14 @@ fn failures_crashes_and_a_stiffness_change_stop_a_running_sweep() {
         .status(5.0, 2)
         .message
         .contains("crashed repeatedly (trap)"));
+    // A load change cancels a running sweep, in its own words.
+    let (mut p, _) = running();
+    assert_eq!(p.update(Msg::LoadChanged, 1.0), [Effect::StopWorkers]);
+    assert!(p
+        .status(1.0, 2)
+        .message
+        .starts_with("the input power changed"));
+    assert!(p.update(Msg::LoadChanged, 2.0).is_empty());
     // A stiffness change cancels a running sweep, and nothing else.
     let (mut p, _) = running();
     assert_eq!(p.update(Msg::StiffnessChanged, 1.0), [Effect::StopWorkers]);

@@ -38,3 +38,12 @@ pub const CLI_TVMS_SAMPLES: Range = Range::counts(16, 100_000);
 
 /// Fourier orders of `hcrg tvms`'s fit: 1 to 64.
 pub const CLI_TVMS_ORDER: Range = Range::counts(1, 64);
+
+/// Input power P of the page's kW box, its `kw=` link key, the worker's `SetLoad` and the
+/// CLI's `--power-kw` (and the power a `--torque-nm` or a typed torque comes to): 0.01 kW to
+/// 20000 kW, 1/20000 to 100 times the paper's 200 kW. Below 10 W the mean mesh force of the
+/// paper's pair at Ω = 1 (0.18 N) is lost in the excitation of the transmission error
+/// (e_a k_0 ≈ 2.8 kN), so K_v = F_d / F_m (~10⁴) means nothing; above 20 MW its static
+/// deflection F_m / k_0 at Ω = 1 is about 60 b_c (0.6 mm), past any tooth's elastic range: a
+/// typed zero too many, not a load.
+pub const POWER_KW: Range = Range::closed(0.01, 20_000.0);

@@ -351,6 +351,27 @@ impl OperatingPoint {
     }
 }
 
+/// The input power P in W of a power in kW: `kW × 1000`. The one conversion of the CLI's
+/// `--power-kw`, the page's kW box and `kw=` key, and the worker's `SetLoad`, so page and
+/// CLI set the same `input_power_w` bit for bit.
+pub fn power_w_from_kw(kw: f64) -> f64 {
+    kw * W_PER_KW
+}
+
+/// The input power P of a pair in kW (`input_power_w / 1000`).
+pub fn power_kw_of(params: &GearPairParams) -> f64 {
+    params.input_power_w / W_PER_KW
+}
+
+/// The same pair with input power P = `kw` kW ([`power_w_from_kw`]); under the paper's
+/// constant-power model every Ω keeps this P and its torque follows (`T_1 = P / ω_1`).
+pub fn with_power_kw(params: &GearPairParams, kw: f64) -> GearPairParams {
+    GearPairParams {
+        input_power_w: power_w_from_kw(kw),
+        ..params.clone()
+    }
+}
+
 /// Ω at a pinion speed in rpm, checked (finite, > 0).
 pub fn omega_at_rpm(params: &GearPairParams, rpm: f64) -> Result<f64, OperatingError> {
     let rpm = positive_input("rpm", "pinion speed (rpm)", rpm)?;

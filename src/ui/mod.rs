@@ -41,12 +41,13 @@ pub mod url_state;
 use crate::protocol::ErrorField;
 
 /// The page input beside which a refused request's message is shown: a control's row, a
-/// geometry input (the Apply button for the pair as a whole), a map form input; `None` for a
-/// map flag with no input (`--shard`).
+/// geometry input (the Apply button for the pair as a whole), a map form input, the kW box;
+/// `None` for a map flag with no input (`--shard`).
 pub fn input_id(field: &ErrorField) -> Option<&'static str> {
     match field {
         ErrorField::Control(c) => Some(controls::spec(*c).id),
         ErrorField::Geometry(g) => Some(stiffness::field_input(*g)),
         ErrorField::MapFlag(flag) => map_panel::field_of_flag(flag),
+        ErrorField::Power => Some(oppoint::POWER_INPUT),
     }
 }

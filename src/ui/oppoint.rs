@@ -1,12 +1,15 @@
 //! The operating point in an engineer's terms (issue 11 item 5): pinion speed in rpm beside Ω,
-//! and the load it carries (power P and pinion torque T_1) as a read-out.
+//! and the load as input power P (kW) or pinion torque T_1 (N·m), each a number box.
 //!
 //! Ω stays the one control: a typed rpm becomes Ω through [`PhysicalScales::omega_from_rpm`]
 //! and is then checked by Ω's own range ([`Control::Omega`]), so the limits and the message
-//! are Ω's. The torque is [`OperatingPoint::of`]'s `T_1 = F_m R_1` (`= P / ω_1` at constant
-//! power): one formula, the model's.
+//! are Ω's. The load's state is the input power P (the paper's constant-power model): a typed
+//! power is P itself; a typed torque becomes P through [`with_load`] at the current Ω
+//! (`P = T_1 ω_1(Ω)`, the model's one formula), and both are checked by P's one range
+//! ([`POWER_KW`]). The torque shown is [`OperatingPoint::of`]'s `T_1 = F_m R_1` (`= P / ω_1`).
 
-use crate::model::units::{OperatingPoint, PhysicalScales};
+use crate::model::limits::POWER_KW;
+use crate::model::units::{power_kw_of, with_load, Load, OperatingPoint, PhysicalScales};
 use crate::model::{Control, GearPairParams};
 
 use super::controls::{group, range_message};
@@ -14,19 +17,32 @@ use super::controls::{group, range_message};
 /// The page id of the pinion-speed number box.
 pub const RPM_INPUT: &str = "op-rpm";
 
-/// Ω of a typed pinion speed: a number (comma or point), > 0, whose Ω lies in Ω's range.
-/// The error is the text shown beside the box, in rpm and Ω.
-pub fn parse_rpm(params: &GearPairParams, text: &str) -> Result<f64, String> {
+/// The page id of the input-power number box (kW).
+pub const POWER_INPUT: &str = "op-kw";
+
+/// The page id of the pinion-torque number box (N·m).
+pub const TORQUE_INPUT: &str = "op-nm";
+
+/// A typed number (comma or point as the decimal mark), or the message: `empty` when nothing
+/// was typed, "… is not a number" otherwise.
+fn number(text: &str, empty: &str) -> Result<f64, String> {
     let t = text.trim();
     if t.is_empty() {
-        return Err("enter a pinion speed in rpm".to_string());
+        return Err(empty.to_string());
     }
-    let rpm: f64 = t.replace(',', ".").parse().map_err(|_| {
+    t.replace(',', ".").parse().map_err(|_| {
         format!(
             "“{}” is not a number",
             t.chars().take(24).collect::<String>()
         )
-    })?;
+    })
+}
+
+/// Ω of a typed pinion speed: a number (comma or point), > 0, whose Ω lies in Ω's range.
+/// The error is the text shown beside the box, in rpm and Ω.
+pub fn parse_rpm(params: &GearPairParams, text: &str) -> Result<f64, String> {
+    let t = text.trim();
+    let rpm = number(t, "enter a pinion speed in rpm")?;
     if !rpm.is_finite() || rpm <= 0.0 {
         return Err(format!("pinion speed must be a number > 0 rpm, got {t}"));
     }
@@ -44,29 +60,94 @@ pub fn parse_rpm(params: &GearPairParams, text: &str) -> Result<f64, String> {
     })
 }
 
+/// A bound of P's range as a message says it: grouped from 1000 up, as written below.
+fn bound(v: f64) -> String {
+    if v.abs() >= 1000.0 {
+        group(v)
+    } else {
+        format!("{v}")
+    }
+}
+
+/// P's range as a message says it: `0.01 … 20 000 kW`.
+fn power_range() -> String {
+    format!("{} … {} kW", bound(POWER_KW.low), bound(POWER_KW.high))
+}
+
+/// P in kW of a typed input power: a number (comma or point), > 0, in [`POWER_KW`]. The error
+/// is the text shown beside the box (and in a link's notice for `kw=`).
+pub fn parse_power(text: &str) -> Result<f64, String> {
+    let t = text.trim();
+    let kw = number(t, "enter an input power in kW")?;
+    if !kw.is_finite() || kw <= 0.0 {
+        return Err(format!(
+            "input power must be a number > 0 kW, got {}",
+            t.chars().take(24).collect::<String>()
+        ));
+    }
+    POWER_KW.check(kw).map_err(|_| {
+        format!(
+            "{} kW is outside the power range {}",
+            bound(kw),
+            power_range()
+        )
+    })
+}
+
+/// P in kW of a typed pinion torque T_1 at Ω: [`with_load`]'s power for this torque at Ω
+/// (`P = T_1 ω_1(Ω)` under constant power), a number > 0 whose power lies in [`POWER_KW`].
+/// The error is the text shown beside the box, in N·m (with the torques P's range allows at
+/// this speed).
+pub fn parse_torque(params: &GearPairParams, omega: f64, text: &str) -> Result<f64, String> {
+    let t = text.trim();
+    let nm = number(t, "enter a pinion torque in N·m")?;
+    if !nm.is_finite() || nm <= 0.0 {
+        return Err(format!(
+            "pinion torque must be a number > 0 N·m, got {}",
+            t.chars().take(24).collect::<String>()
+        ));
+    }
+    let q = with_load(params, omega, Load::TorqueNm(nm)).map_err(|e| e.message)?;
+    let kw = power_kw_of(&q);
+    POWER_KW.check(kw).map_err(|_| {
+        // T_1 is proportional to P at a given speed: the torques of P's bounds.
+        let per_kw = nm / kw;
+        format!(
+            "{} N·m is P = {} kW at this speed, outside the power range {} ({} … {} N·m here)",
+            bound(nm),
+            bound(kw),
+            power_range(),
+            fmt_2(POWER_KW.low * per_kw),
+            group(POWER_KW.high * per_kw)
+        )
+    })
+}
+
+/// `v` rounded to 0.01 (the boxes' precision: a typed value comes back as typed to it).
+fn fmt_2(v: f64) -> String {
+    format!("{}", (v * 100.0).round() / 100.0)
+}
+
 /// The rpm box's text at Ω: the pinion speed rounded to 0.01 rpm (a typed rpm comes back as
 /// typed to that precision).
 pub fn rpm_text(params: &GearPairParams, omega: f64) -> String {
-    let rpm = PhysicalScales::of(params).pinion_rpm(omega);
-    format!("{}", (rpm * 100.0).round() / 100.0)
+    fmt_2(PhysicalScales::of(params).pinion_rpm(omega))
 }
 
-/// The load read-out beside the rpm box at Ω: power P (kW) and pinion torque T_1 (N·m).
+/// The kW box's text: P rounded to 0.01 kW.
+pub fn power_text(power_kw: f64) -> String {
+    fmt_2(power_kw)
+}
+
+/// The N·m box's text at Ω for a pair carrying the page's power: T_1 = P / ω_1 rounded to
+/// 0.01 N·m.
+pub fn torque_text(params: &GearPairParams, omega: f64) -> String {
+    fmt_2(OperatingPoint::of(params, omega).pinion_torque_nm)
+}
+
+/// The read-out beside the load boxes at Ω, for a pair carrying the page's power: the mean
+/// mesh force F_m = T_1 / R_1 it puts on the teeth.
 pub fn load_text(params: &GearPairParams, omega: f64) -> String {
     let op = OperatingPoint::of(params, omega);
-    format!(
-        "P = {} kW · T₁ = {} N·m",
-        fmt_sig(op.power_kw),
-        group(op.pinion_torque_nm)
-    )
-}
-
-/// A value with one decimal below 1000, grouped above.
-fn fmt_sig(v: f64) -> String {
-    if v.abs() < 1000.0 {
-        let r = (v * 10.0).round() / 10.0;
-        format!("{r}")
-    } else {
-        group(v)
-    }
+    format!("F_m = {} N", group(op.mean_mesh_force_n))
 }

@@ -3,7 +3,10 @@
 //!
 //! The worker queues messages as they arrive and serves one per macrotask, so the messages
 //! that arrived during a solve are queued before the next one starts; of those only the
-//! newest live request is solved.
+//! newest live request is solved. A live request goes first, except past a request that
+//! changes the pair ([`Request::SetLoad`], [`Request::SetStiffness`]) sent before it: the live
+//! request was meant for the changed pair, so that request (and what is queued before it) is
+//! served first.
 
 use std::collections::VecDeque;
 
@@ -14,6 +17,9 @@ use crate::protocol::Request;
 pub struct RequestQueue {
     live: Option<Request>,
     others: VecDeque<Request>,
+    /// Requests at the front of `others` to serve before `live`: up to the last one that
+    /// changes the pair and arrived before it.
+    before_live: usize,
     /// Live requests replaced by a newer one before they were served.
     pub coalesced: u64,
 }
@@ -26,14 +32,23 @@ impl RequestQueue {
                 if self.live.replace(request).is_some() {
                     self.coalesced += 1;
                 }
+                self.before_live = self
+                    .others
+                    .iter()
+                    .rposition(changes_pair)
+                    .map_or(0, |i| i + 1);
             }
             other => self.others.push_back(other),
         }
     }
 
     /// The next request to serve: the newest live request first (the user is waiting on it),
-    /// then the other kinds in arrival order.
+    /// after any pair change sent before it, then the other kinds in arrival order.
     pub fn pop(&mut self) -> Option<Request> {
+        if self.before_live > 0 {
+            self.before_live -= 1;
+            return self.others.pop_front();
+        }
         self.live.take().or_else(|| self.others.pop_front())
     }
 
@@ -46,4 +61,12 @@ impl RequestQueue {
     pub fn len(&self) -> usize {
         usize::from(self.live.is_some()) + self.others.len()
     }
+}
+
+/// Whether a request changes the pair later requests are solved with.
+fn changes_pair(request: &Request) -> bool {
+    matches!(
+        request,
+        Request::SetLoad { .. } | Request::SetStiffness { .. }
+    )
 }

@@ -128,6 +128,8 @@ pub enum Msg {
     },
     /// The mesh stiffness changed: a running sweep's columns would mix two stiffnesses.
     StiffnessChanged,
+    /// The input power changed: a running sweep's columns would mix two loads.
+    LoadChanged,
     /// A click on the diagram.
     Pick {
         /// The parameter value under the pointer.
@@ -359,11 +361,15 @@ impl SweepPanel {
                         format!("a sweep worker crashed repeatedly ({message}); sweep stopped");
                 }
             }
-            Msg::StiffnessChanged => {
+            changed @ (Msg::StiffnessChanged | Msg::LoadChanged) => {
                 if self.phase == Phase::Running {
                     self.stop(&mut fx);
-                    self.message =
-                        "the mesh stiffness changed: sweep cancelled; run it again".into();
+                    let what = if changed == Msg::LoadChanged {
+                        "input power"
+                    } else {
+                        "mesh stiffness"
+                    };
+                    self.message = format!("the {what} changed: sweep cancelled; run it again");
                 }
             }
             Msg::Pick { value } => self.pick(value, &mut fx),

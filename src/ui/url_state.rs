@@ -1,13 +1,16 @@
 //! The page's whole state in the URL hash, so a reload or a shared link restores it.
 //!
-//! Format: `#omega=1&b=4&zeta=0.04&fe=0.5&b1=1&b2=1&apart=0&log=1&marks=1`. Parsing never
+//! Format: `#omega=1&b=4&zeta=0.04&fe=0.5&b1=1&b2=1&apart=0&log=1&marks=1` (then the keys
+//! written only when not their defaults: `view=`, `units=`, `kw=`, …). Parsing never
 //! fails: a missing key takes its default silently; a broken or hostile value (not a number,
 //! out of range, unknown key, absurd length) takes its default and adds a notice.
 
 use crate::analysis::sweep::{Direction, SweepParam, SweepSpec};
 use crate::analysis::Window;
 use crate::gear::GearPairGeometry;
-use crate::model::limits::PAGE_SWEEP_POINTS;
+use crate::model::limits::{PAGE_SWEEP_POINTS, POWER_KW};
+use crate::model::units::power_kw_of;
+use crate::model::GearPairParams;
 use crate::model::Range;
 use crate::model::{Control, Controls};
 use crate::protocol::StiffnessSource;
@@ -40,6 +43,15 @@ pub struct PageState {
     pub kv_axis: KvAxis,
     /// The ISO accuracy grade of the K_v chart's curve (`grade=9`; the default is not written).
     pub iso_grade: u8,
+    /// Input power P, kW (`kw=100`; the paper's 200 kW is not written), within
+    /// [`crate::model::limits::POWER_KW`]. Under the paper's constant-power model it is the
+    /// load's state: a changed Ω keeps it and changes the pinion torque.
+    pub power_kw: f64,
+}
+
+/// The paper's input power, kW (Table 1's 200 kW, from [`GearPairParams::paper`]).
+pub fn paper_power_kw() -> f64 {
+    power_kw_of(&GearPairParams::paper())
 }
 
 /// How the page is drawn: for a screen at arm's length, or for a projector (high contrast,
@@ -83,6 +95,7 @@ impl Default for PageState {
             wave: WaveQuantity::Deflection,
             kv_axis: KvAxis::Omega,
             iso_grade: crate::gear::iso6336::DEFAULT_GRADE,
+            power_kw: paper_power_kw(),
         }
     }
 }
@@ -171,6 +184,10 @@ pub fn to_hash(s: &PageState) -> String {
     }
     if s.iso_grade != crate::gear::iso6336::DEFAULT_GRADE {
         parts.push(format!("grade={}", s.iso_grade));
+    }
+    if s.power_kw != paper_power_kw() && POWER_KW.contains(s.power_kw) {
+        // Exact (Rust's shortest round trip): a power from a typed torque reads back the same.
+        parts.push(format!("kw={}", s.power_kw));
     }
     format!("#{}", parts.join("&"))
 }
@@ -290,6 +307,11 @@ pub fn from_hash(hash: &str) -> (PageState, Vec<String>) {
             match super::kv::parse_grade(v) {
                 Ok(g) => state.iso_grade = g,
                 Err(e) => notices.push(format!("grade = “{}”: {e}", shown(v))),
+            }
+        } else if k == "kw" {
+            match super::oppoint::parse_power(v) {
+                Ok(kw) => state.power_kw = kw,
+                Err(e) => notices.push(format!("kw = “{}”: {e}", shown(v))),
             }
         } else if !EXTRA_KEYS.contains(&k)
             && !STIFF_KEYS.contains(&k)

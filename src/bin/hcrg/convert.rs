@@ -9,7 +9,7 @@ use hcrg::analysis::Window;
 use hcrg::gear::{compute_tvms, GearPairGeometry, GeometryError, GeometryField, TvmsReport};
 use hcrg::integrate::dopri::Tolerances;
 use hcrg::model::limits::*;
-use hcrg::model::units::{omega_at_rpm, with_load, Load};
+use hcrg::model::units::{omega_at_rpm, power_kw_of, power_w_from_kw, with_load, Load};
 use hcrg::model::{Control, Controls, ForceModel, GearPairParams, GearSystem, Range, REST};
 
 use crate::args::*;
@@ -172,11 +172,22 @@ impl ModelArgs {
     }
 
     /// The physical inputs, `--torque-nm` applied at the controls' Ω
-    /// (`model::units::with_load`: the input power that gives this pinion torque).
+    /// (`model::units::with_load`: the input power that gives this pinion torque), whose
+    /// power must lie in `model::limits::POWER_KW` as `--power-kw` must.
     pub fn params(&self) -> Result<GearPairParams> {
         let p = self.pair()?;
         match self.torque_nm {
-            Some(t) => Ok(with_load(&p, self.controls()?.omega, Load::TorqueNm(t))?),
+            Some(t) => {
+                let q = with_load(&p, self.controls()?.omega, Load::TorqueNm(t))?;
+                let kw = power_kw_of(&q);
+                if POWER_KW.check(kw).is_err() {
+                    return fail(format!(
+                        "--torque-nm: {t} N·m is P = {kw} kW at this speed, outside the power \
+                         range {POWER_KW} kW"
+                    ));
+                }
+                Ok(q)
+            }
             None => Ok(p),
         }
     }
@@ -196,7 +207,13 @@ impl ModelArgs {
         p.module_m = positive("module-mm", self.geometry.module_mm)? / 1e3;
         p.pressure_angle_rad =
             positive("pressure-angle-deg", self.geometry.pressure_angle_deg)?.to_radians();
-        p.input_power_w = positive("power-kw", self.power_kw)? * 1e3;
+        let kw = positive("power-kw", self.power_kw)?;
+        if POWER_KW.check(kw).is_err() {
+            return fail(format!(
+                "--power-kw: input power must be in {POWER_KW} kW, got {kw}"
+            ));
+        }
+        p.input_power_w = power_w_from_kw(kw);
         p.nominal_dimension_m = positive("bc-um", self.bc_um)? / 1e6;
         p.mass_kg = [
             positive("mass1-kg", self.mass1_kg)?,
