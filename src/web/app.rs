@@ -30,6 +30,7 @@ use crate::ui::inputs::{Tick, TypedDraft, TYPING_PAUSE_MS};
 use crate::ui::oppoint;
 use crate::ui::url_state::{self, Link, PageState, View};
 
+mod load_ui;
 mod map_ui;
 mod stiffness_ui;
 mod stories_ui;
@@ -70,6 +71,8 @@ pub struct App {
     drafts: BTreeMap<Control, TypedDraft>,
     /// Text typed in the operating point's rpm box (as `drafts`).
     rpm_draft: TypedDraft,
+    /// The operating point's load: the P and T_1 boxes, and the power the workers hold.
+    load: load_ui::LoadUi,
     /// Id and u range of the last result drawn, for the read-out's jump line.
     last_range: Option<(u64, URange)>,
     /// Jumps named so far (`#jump`'s `data-jumps`).
@@ -268,7 +271,8 @@ fn build_row(list: &web_sys::Element, s: &ControlSpec) {
 }
 
 /// The operating point's row under Ω (issue 11 item 5): the pinion speed in rpm, typed as a
-/// number box is (applied on Enter, blur or a pause), and the load P, T_1 it carries.
+/// number box is (applied on Enter, blur or a pause), and the mean mesh force F_m of the load
+/// (the load's own boxes are the next row, [`load_ui::build_row`]).
 fn build_oppoint_row(list: &web_sys::Element) {
     let id = oppoint::RPM_INPUT;
     let row = el("div", "control oppoint", None);
@@ -472,6 +476,7 @@ pub fn start() {
         st: stiffness_ui::StiffUi::default(),
         drafts: BTreeMap::new(),
         rpm_draft: TypedDraft::default(),
+        load: load_ui::LoadUi::default(),
         last_range: None,
         jumps: 0,
         mp: map_ui::MapUi::default(),
@@ -483,6 +488,7 @@ pub fn start() {
             build_row(&list, s);
             if s.control == Control::Omega {
                 build_oppoint_row(&list);
+                load_ui::build_row(&list);
             }
         }
     }
@@ -503,6 +509,8 @@ pub fn start() {
         app.start_stiffness(stiffness);
         app.request(false);
         app.start_pool();
+        // The link's power (the live worker now exists; the sweep workers too).
+        app.send_load();
         app.start_from_link(extras);
         app.start_map_from_link(&location_hash());
         app.story(crate::ui::stories::Msg::FromLink(story));
@@ -719,7 +727,8 @@ impl App {
         self.st.pair_params().unwrap_or(&self.params)
     }
 
-    /// The rpm box (unless something is being typed in it) and the load read-out at Ω.
+    /// The rpm box (unless something is being typed in it), the load boxes and the F_m
+    /// read-out at Ω.
     fn sync_oppoint(&self, number_too: bool) {
         let omega = self.state.controls.omega;
         let p = self.op_params();
@@ -728,16 +737,17 @@ impl App {
                 n.set_value(&oppoint::rpm_text(p, omega));
             }
         }
-        dom::set_text("op-load", &oppoint::load_text(p, omega));
         if !self.rpm_draft.is_pending() {
-            self.set_rpm_message("");
+            self.set_box_message(oppoint::RPM_INPUT, "");
         }
+        self.sync_load(omega);
     }
 
-    /// The message beside the rpm box ("" clears it) and the box's invalid state.
-    fn set_rpm_message(&self, message: &str) {
-        self.set_message(oppoint::RPM_INPUT, message);
-        if let Some(n) = input(oppoint::RPM_INPUT) {
+    /// The message beside an operating-point box `id` ("" clears it) and the box's invalid
+    /// state.
+    fn set_box_message(&self, id: &str, message: &str) {
+        self.set_message(id, message);
+        if let Some(n) = input(id) {
             if message.is_empty() {
                 let _ = n.remove_attribute("aria-invalid");
             } else {
@@ -751,7 +761,7 @@ impl App {
         let m = oppoint::parse_rpm(self.op_params(), text)
             .err()
             .unwrap_or_default();
-        self.set_rpm_message(&m);
+        self.set_box_message(oppoint::RPM_INPUT, &m);
         self.rpm_draft.keystroke(text, dom::now_ms());
         after_ms(TYPING_PAUSE_MS, || with_app(|app| app.on_rpm_tick()));
     }
@@ -779,7 +789,7 @@ impl App {
                 self.apply(Control::Omega, omega, true);
             }
             Err(m) => {
-                self.set_rpm_message(&m);
+                self.set_box_message(oppoint::RPM_INPUT, &m);
                 readout::status("pinion speed: not applied; the last good result stays");
             }
         }
@@ -790,6 +800,7 @@ impl App {
     fn sync_all_inputs(&mut self) {
         self.drafts.clear();
         self.rpm_draft.cancel();
+        self.load.cancel_drafts();
         for s in &SPECS {
             self.sync_input(s, true);
         }
@@ -805,6 +816,7 @@ impl App {
         self.sync_apart();
         self.apply_view();
         self.sync_units();
+        self.send_load();
     }
 
     /// Projector mode on or off: the page's class (CSS: palette, text sizes), the toggle's
@@ -1141,7 +1153,9 @@ impl App {
             }
             Ok(Response::Live(result)) => self.on_result(result),
             Ok(Response::Error { id, field, message }) => {
-                if self.on_stiffness_error(id, field.as_ref(), &message) {
+                if self.on_stiffness_error(id, field.as_ref(), &message)
+                    || self.on_load_error(id, &message)
+                {
                     return;
                 }
                 let spec = match field {
@@ -1161,7 +1175,8 @@ impl App {
             }
             Ok(Response::Stiffness(result)) => self.on_stiffness(result),
             Ok(
-                Response::SweepChunk { .. }
+                Response::Load { .. }
+                | Response::SweepChunk { .. }
                 | Response::SweepEvents { .. }
                 | Response::MapRows { .. },
             ) => {}

@@ -73,10 +73,10 @@ impl Pool {
         self.slots.iter().filter(|s| s.busy.is_some()).count()
     }
 
-    /// Every worker (and every respawned one, before its first chunk) gets `request` first.
-    pub fn set_preamble(&mut self, request: Option<Request>) {
+    /// Every worker (and every respawned one, before its first chunk) gets `requests` first.
+    pub fn set_preamble(&mut self, requests: Vec<Request>) {
         for s in &mut self.slots {
-            s.client.set_preamble(request.clone(), true);
+            s.client.set_preamble(requests.clone(), true);
         }
     }
 

@@ -59,9 +59,9 @@ pub struct WorkerClient {
     _on_error: Closure<dyn FnMut(ErrorEvent)>,
     /// Times the worker was (re)started.
     pub starts: u32,
-    /// Sent first whenever the worker becomes ready (the stiffness choice: a restarted
-    /// worker must use it before its first request).
-    preamble: Option<Request>,
+    /// Sent first, in order, whenever the worker becomes ready (the stiffness choice and the
+    /// load: a restarted worker must use them before its first request).
+    preamble: Vec<Request>,
     /// The serial of the running worker (its lock's name ends with it); 0 while the page
     /// itself is stopping it, so the lock it releases is not taken for a loss.
     current: Rc<Cell<u64>>,
@@ -158,7 +158,7 @@ impl WorkerClient {
             _on_message: on_message,
             _on_error: on_error,
             starts: 1,
-            preamble: None,
+            preamble: Vec::new(),
             current: Rc::new(Cell::new(serial)),
             serial,
         })
@@ -178,7 +178,7 @@ impl WorkerClient {
         self.ready = true;
         test_hook::event(&self.label, "ready");
         self.watch();
-        if let Some(p) = self.preamble.clone() {
+        for p in self.preamble.clone() {
             self.send(p);
         }
         if let Some(r) = self.waiting.take() {
@@ -233,12 +233,12 @@ impl WorkerClient {
         }
     }
 
-    /// Set the request sent first after every (re)start; with `now`, also post it now (or
+    /// Set the requests sent first after every (re)start; with `now`, also post them now (or
     /// as soon as the worker is ready).
-    pub fn set_preamble(&mut self, request: Option<Request>, now: bool) {
-        self.preamble = request;
+    pub fn set_preamble(&mut self, requests: Vec<Request>, now: bool) {
+        self.preamble = requests;
         if now && self.ready {
-            if let Some(p) = self.preamble.clone() {
+            for p in self.preamble.clone() {
                 self.send(p);
             }
         }

@@ -19,7 +19,7 @@ use web_sys::MouseEvent;
 
 use crate::analysis::sweep::SweepParam;
 use crate::model::GearPairParams;
-use crate::protocol::{Request, Response, StiffnessResult, StiffnessSource};
+use crate::protocol::Response;
 use crate::ui::controls::fmt_value;
 use crate::ui::map_link::{self, MapLink};
 use crate::ui::map_panel::{
@@ -295,17 +295,11 @@ impl App {
 
     fn map_start(&mut self, spec: crate::analysis::map::MapSpec, window: crate::analysis::Window) {
         self.ensure_map_pool();
-        // The map's workers use the stiffness in use now; its CSV records the same pair.
-        let source = self.st.applied.clone();
-        let params = StiffnessResult::apply(0, &source)
-            .map(|(p, _)| p)
-            .unwrap_or_else(|_| GearPairParams::paper());
-        self.mp.params = Some(params);
+        // The map's workers use the pair in use now (stiffness and load); its CSV records it.
+        self.mp.params = Some(self.pair_params());
+        let preamble = self.pool_preamble();
         if let Some(p) = self.mp.pool.as_mut() {
-            p.set_preamble(match source {
-                StiffnessSource::Table2 => None,
-                source => Some(Request::SetStiffness { id: 0, source }),
-            });
+            p.set_preamble(preamble);
         }
         set_attr("map-status", "data-coarse-ms", "");
         set_attr("map-status", "data-elapsed-ms", "");

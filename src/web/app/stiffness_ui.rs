@@ -197,9 +197,13 @@ impl App {
         set_text("geo-apply-msg", "computing the mesh stiffness…");
         set_attr("tvms-readout", "aria-busy", "true");
         let request = Request::SetStiffness { id, source };
+        let preamble = self.live_preamble();
         if let Some(c) = self.client.as_mut() {
             // Sent now (or first when the worker becomes ready), and again after a restart.
-            c.set_preamble(Some(request), true);
+            c.set_preamble(preamble, false);
+            if c.is_ready() {
+                c.send(request);
+            }
         }
     }
 
@@ -208,6 +212,17 @@ impl App {
             id,
             source: self.st.applied.clone(),
         })
+    }
+
+    /// The live worker's stiffness request: the one being computed, else the applied one.
+    pub(super) fn stiffness_request(&self) -> Option<Request> {
+        match &self.st.pending {
+            Some((id, source)) => Some(Request::SetStiffness {
+                id: *id,
+                source: source.clone(),
+            }),
+            None => self.applied_request(),
+        }
     }
 
     /// The live worker answered a stiffness request.
@@ -225,8 +240,7 @@ impl App {
                 self.st.last = Some(result);
                 self.show_stiffness();
                 self.sync_radio();
-                let preamble = self.applied_request();
-                self.set_pool_stiffness(preamble);
+                self.set_pool_preamble(crate::ui::sweep_panel::Msg::StiffnessChanged);
                 self.write_hash();
                 if changed {
                     self.request(true);
@@ -282,7 +296,7 @@ impl App {
                 false,
             );
         }
-        let preamble = self.applied_request();
+        let preamble = self.live_preamble();
         if let Some(c) = self.client.as_mut() {
             c.set_preamble(preamble, false);
         }

@@ -27,7 +27,7 @@ use crate::analysis::sweep::{Direction, SweepParam, SweepSpec};
 use crate::gear::iso6336::DEFAULT_GRADE;
 use crate::model::units::PhysicalScales;
 use crate::presets::{presets, Preset, PresetKind};
-use crate::protocol::{Column, Request, Response};
+use crate::protocol::{Column, Response};
 use crate::ui::controls::fmt_value;
 use crate::ui::export::{kv_csv, live_csv_in, sweep_csv, Chart, Format, LiveUnits};
 use crate::ui::kv::{self, KvAxis};
@@ -574,12 +574,14 @@ impl App {
         self.show_caption();
     }
 
-    /// Every sweep worker (and every respawned one) takes `request` (the stiffness) before
-    /// its next chunk; a running sweep is cancelled (its columns used the old stiffness).
-    pub(super) fn set_pool_stiffness(&mut self, request: Option<Request>) {
-        self.sweep(Msg::StiffnessChanged);
+    /// Every sweep worker (and every respawned one) takes the pair's preamble (the stiffness
+    /// and the load, [`App::pool_preamble`]) before its next chunk; a running sweep is
+    /// cancelled by `changed` (its columns used the old pair).
+    pub(super) fn set_pool_preamble(&mut self, changed: Msg) {
+        self.sweep(changed);
+        let preamble = self.pool_preamble();
         if let Some(p) = self.sw.pool.as_mut() {
-            p.set_preamble(request);
+            p.set_preamble(preamble);
         }
     }
 
@@ -608,7 +610,10 @@ impl App {
                     self.sweep(Msg::Failed { id, held, message });
                 }
                 Response::Panic { message } => self.pool_crash(i, message),
-                Response::Live(_) | Response::Stiffness(_) | Response::MapRows { .. } => {}
+                Response::Live(_)
+                | Response::Stiffness(_)
+                | Response::Load { .. }
+                | Response::MapRows { .. } => {}
             },
             WorkerEvent::Crashed(m) => self.pool_crash(i, m),
         }
@@ -765,7 +770,7 @@ impl App {
         let axis = self.state.kv_axis;
         // The pair the stiffness panel applied (Table 1's for Table 2): the same geometry
         // and parameters the sweep workers solve with.
-        let applied = self.st.applied_pair();
+        let applied = self.applied_pair();
         let params = applied.as_ref().map(|(p, _)| p.clone()).unwrap_or_default();
         let scales = PhysicalScales::of(&params);
         let cols: Vec<&Column> = run.columns().collect();
@@ -979,7 +984,7 @@ impl App {
             let text = if chart == Chart::Kv {
                 let run = self.sw.panel.run().ok_or("no sweep to export yet")?;
                 // The same pair as the chart's ISO curve: the one the stiffness panel applied.
-                let (params, pair) = self.st.applied_pair()?;
+                let (params, pair) = self.applied_pair()?;
                 let grade = self.state.iso_grade;
                 kv_csv(run, self.state.kv_axis, &params, &pair, grade, stiffness)
             } else if chart.is_sweep() {

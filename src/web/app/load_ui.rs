@@ -1,0 +1,309 @@
+//! The operating point's load (issue 11 item 5): the input power P (kW) and pinion torque T_1
+//! (N·m) number boxes under the rpm row, typed values applied on Enter, blur or a pause (never
+//! per keystroke), and the load carried to every worker.
+//!
+//! The state is the page's P ([`crate::ui::url_state::PageState::power_kw`], `kw=` in the
+//! link). A typed torque becomes P at the current Ω ([`oppoint::parse_torque`]); moving Ω
+//! keeps P and changes T_1 (the paper's constant power). The workers hear of P by
+//! [`Request::SetLoad`]: the live worker at once, then the live request (its queue serves a
+//! pair change before a live request sent after it, `ui::queue`; the live state continues, as
+//! after a control change), and every sweep and map worker in its preamble
+//! ([`App::pool_preamble`], with the stiffness), so live, sweep and map results are of the
+//! page's power.
+
+use wasm_bindgen::JsCast;
+use web_sys::HtmlInputElement;
+
+use crate::gear::PairGeometry;
+use crate::model::units::with_power_kw;
+use crate::model::GearPairParams;
+use crate::protocol::Request;
+use crate::ui::inputs::{Tick, TypedDraft, TYPING_PAUSE_MS};
+use crate::ui::oppoint::{self, POWER_INPUT, TORQUE_INPUT};
+use crate::ui::sweep_panel::Msg as SweepMsg;
+use crate::ui::url_state::paper_power_kw;
+
+use super::super::dom::{self, el, input};
+use super::super::readout;
+use super::{after_ms, listen, with_app, App};
+
+/// Which load box.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum LoadBox {
+    /// Input power P, kW.
+    Power,
+    /// Pinion torque T_1, N·m.
+    Torque,
+}
+
+impl LoadBox {
+    /// The box's page id.
+    fn id(self) -> &'static str {
+        match self {
+            LoadBox::Power => POWER_INPUT,
+            LoadBox::Torque => TORQUE_INPUT,
+        }
+    }
+
+    /// What the status line calls it.
+    fn name(self) -> &'static str {
+        match self {
+            LoadBox::Power => "input power",
+            LoadBox::Torque => "pinion torque",
+        }
+    }
+}
+
+/// The load's state on the page side.
+#[derive(Default)]
+pub struct LoadUi {
+    /// The last [`Request::SetLoad`] sent: its id and power (kW). `None`: the workers were
+    /// never told, so they hold the paper's power.
+    told: Option<(u64, f64)>,
+    /// Text typed in the kW box.
+    power_draft: TypedDraft,
+    /// Text typed in the N·m box.
+    torque_draft: TypedDraft,
+}
+
+impl LoadUi {
+    fn draft(&mut self, b: LoadBox) -> &mut TypedDraft {
+        match b {
+            LoadBox::Power => &mut self.power_draft,
+            LoadBox::Torque => &mut self.torque_draft,
+        }
+    }
+
+    /// Drop what was being typed (the state was replaced by defaults, a link or a preset).
+    pub fn cancel_drafts(&mut self) {
+        self.power_draft.cancel();
+        self.torque_draft.cancel();
+    }
+}
+
+/// Build the load row (P and T_1 boxes, each with its message) into `list`, after the rpm row.
+pub fn build_row(list: &web_sys::Element) {
+    let row = el("div", "control oppoint op-load-row", None);
+    row.set_id("op-load-row");
+    for (b, sym, meaning, unit, aria) in [
+        (
+            LoadBox::Power,
+            "P",
+            "input power",
+            "kW",
+            "input power P in kW",
+        ),
+        (
+            LoadBox::Torque,
+            "T<sub>1</sub>",
+            "pinion torque",
+            "N·m",
+            "pinion torque T1 in N·m (sets P at this speed)",
+        ),
+    ] {
+        let id = b.id();
+        let field = el("div", "op-field", None);
+        let label = el("label", "control-head", None);
+        let _ = label.set_attribute("for", id);
+        label.set_inner_html(&format!(
+            "<span class=\"sym\">{sym}</span> <span class=\"meaning\">{meaning}</span> <span class=\"unit\">[{unit}]</span>"
+        ));
+        let num = el("input", "num op-num", None);
+        for (k, v) in [
+            ("type", "text".to_string()),
+            ("id", id.to_string()),
+            ("inputmode", "decimal".to_string()),
+            ("autocomplete", "off".to_string()),
+            ("spellcheck", "false".to_string()),
+            ("aria-label", aria.to_string()),
+            ("aria-describedby", format!("{id}-msg")),
+        ] {
+            let _ = num.set_attribute(k, &v);
+        }
+        let msg = el("div", "msg", None);
+        msg.set_id(&format!("{id}-msg"));
+        let _ = msg.set_attribute("role", "alert");
+        let _ = msg.set_attribute("aria-live", "polite");
+        for child in [&label, &num, &msg] {
+            let _ = field.append_child(child);
+        }
+        let _ = row.append_child(&field);
+        listen(&num, "input", move |e| {
+            if let Some(t) = e
+                .target()
+                .and_then(|t| t.dyn_into::<HtmlInputElement>().ok())
+            {
+                let text = t.value();
+                with_app(move |app| app.on_load_keystroke(b, &text));
+            }
+        });
+        listen(&num, "keydown", move |e| {
+            let enter = e
+                .dyn_ref::<web_sys::KeyboardEvent>()
+                .is_some_and(|k| k.key() == "Enter");
+            if enter {
+                with_app(move |app| app.on_load_done(b, false));
+            }
+        });
+        listen(&num, "blur", move |_| {
+            with_app(move |app| app.on_load_done(b, true))
+        });
+    }
+    let _ = list.append_child(&row);
+}
+
+impl App {
+    /// The page's pair: the applied stiffness's parameters carrying the page's power P.
+    pub(super) fn pair_params(&self) -> GearPairParams {
+        with_power_kw(self.op_params(), self.state.power_kw)
+    }
+
+    /// The pair the applied stiffness describes (Table 1's for Table 2), carrying the page's
+    /// power: the parameters and geometry the sweep workers solve with (for the ISO 6336 K_v
+    /// curve, whose load is this power's F_m).
+    pub(super) fn applied_pair(&self) -> Result<(GearPairParams, PairGeometry), String> {
+        self.st
+            .applied_pair()
+            .map(|(p, g)| (with_power_kw(&p, self.state.power_kw), g))
+    }
+
+    /// The requests a sweep or map worker takes before its first task: the applied stiffness
+    /// (once one was chosen) and the page's power (once it was changed), so it solves the
+    /// page's pair. Pool requests use id 0 (their answers are not the panels').
+    pub(super) fn pool_preamble(&self) -> Vec<Request> {
+        let mut v = Vec::new();
+        if self.st.applied_id.is_some() {
+            v.push(Request::SetStiffness {
+                id: 0,
+                source: self.st.applied.clone(),
+            });
+        }
+        if let Some((_, power_kw)) = self.load.told {
+            v.push(Request::SetLoad { id: 0, power_kw });
+        }
+        v
+    }
+
+    /// The requests the live worker takes first after every (re)start: the stiffness (being
+    /// computed, else the applied one) and the page's power.
+    pub(super) fn live_preamble(&self) -> Vec<Request> {
+        let mut v: Vec<Request> = self.stiffness_request().into_iter().collect();
+        if let Some((id, power_kw)) = self.load.told {
+            v.push(Request::SetLoad { id, power_kw });
+        }
+        v
+    }
+
+    /// Tell every worker the page's power if it is not the one they hold: the live worker at
+    /// once (the caller posts the live request after it), the sweep workers before their next
+    /// chunk (a running sweep is cancelled: its columns would mix two loads). A map keeps the
+    /// pair it started with (its CSV records it); the next map takes this one.
+    pub(super) fn send_load(&mut self) {
+        if self.client.is_none() {
+            return; // at start, before the live worker: `start` calls this again
+        }
+        let kw = self.state.power_kw;
+        let told = self.load.told.map(|(_, kw)| kw).unwrap_or(paper_power_kw());
+        if kw == told {
+            return;
+        }
+        self.next_id += 1;
+        let id = self.next_id;
+        self.load.told = Some((id, kw));
+        let preamble = self.live_preamble();
+        if let Some(c) = self.client.as_mut() {
+            c.set_preamble(preamble, false);
+            if c.is_ready() {
+                c.send(Request::SetLoad { id, power_kw: kw });
+            }
+        }
+        self.set_pool_preamble(SweepMsg::LoadChanged);
+    }
+
+    /// The live worker refused the page's power (the page checks it first with the same
+    /// limit, so this is a bug, not a typo): its message beside the kW box. Returns whether it
+    /// was the load request.
+    pub(super) fn on_load_error(&mut self, id: u64, message: &str) -> bool {
+        if self.load.told.map(|(told, _)| told) != Some(id) {
+            return false;
+        }
+        self.set_box_message(POWER_INPUT, &format!("{message} — not applied"));
+        true
+    }
+
+    /// The load boxes at Ω (a box being typed in keeps its text) and the F_m read-out.
+    pub(super) fn sync_load(&self, omega: f64) {
+        let p = self.pair_params();
+        for (b, text) in [
+            (LoadBox::Power, oppoint::power_text(self.state.power_kw)),
+            (LoadBox::Torque, oppoint::torque_text(&p, omega)),
+        ] {
+            let typing = match b {
+                LoadBox::Power => self.load.power_draft.is_pending(),
+                LoadBox::Torque => self.load.torque_draft.is_pending(),
+            };
+            if !typing {
+                if let Some(n) = input(b.id()) {
+                    n.set_value(&text);
+                }
+                self.set_box_message(b.id(), "");
+            }
+        }
+        dom::set_text("op-load", &oppoint::load_text(&p, omega));
+    }
+
+    /// What a box's text is as P in kW, or the message beside it.
+    fn parse_load(&self, b: LoadBox, text: &str) -> Result<f64, String> {
+        match b {
+            LoadBox::Power => oppoint::parse_power(text),
+            LoadBox::Torque => {
+                oppoint::parse_torque(&self.pair_params(), self.state.controls.omega, text)
+            }
+        }
+    }
+
+    /// A keystroke in a load box: checked at once, applied on Enter, blur or a pause.
+    fn on_load_keystroke(&mut self, b: LoadBox, text: &str) {
+        let m = self.parse_load(b, text).err().unwrap_or_default();
+        self.set_box_message(b.id(), &m);
+        self.load.draft(b).keystroke(text, dom::now_ms());
+        after_ms(TYPING_PAUSE_MS, move || {
+            with_app(move |app| app.on_load_tick(b))
+        });
+    }
+
+    fn on_load_tick(&mut self, b: LoadBox) {
+        match self.load.draft(b).tick(dom::now_ms()) {
+            Tick::Commit(text) => self.on_load_text(b, &text),
+            Tick::Wait(ms) => after_ms(ms, move || with_app(move |app| app.on_load_tick(b))),
+            Tick::Idle => {}
+        }
+    }
+
+    fn on_load_done(&mut self, b: LoadBox, blur: bool) {
+        let d = self.load.draft(b);
+        if let Some(text) = if blur { d.blur() } else { d.enter() } {
+            self.on_load_text(b, &text);
+        }
+    }
+
+    /// Apply a typed power or torque: P becomes the page's power; both boxes show the point.
+    fn on_load_text(&mut self, b: LoadBox, text: &str) {
+        match self.parse_load(b, text) {
+            Ok(kw) => {
+                self.state.power_kw = kw;
+                self.sync_load(self.state.controls.omega);
+                self.send_load();
+                self.request(false);
+                self.write_hash();
+            }
+            Err(m) => {
+                self.set_box_message(b.id(), &m);
+                readout::status(&format!(
+                    "{}: not applied; the last good result stays",
+                    b.name()
+                ));
+            }
+        }
+    }
+}
