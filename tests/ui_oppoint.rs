@@ -195,7 +195,7 @@ fn bad_torques_give_messages_in_n_m() {
     // torques that are allowed here.
     let e = parse_torque(&p, 1.0, "1e7").unwrap_err();
     assert!(
-        e.contains("outside") && e.contains("kW") && e.contains("N·m here"),
+        e.contains("outside") && e.contains("kW") && e.contains("N·m at this speed"),
         "{e}"
     );
     let w1 = pinion_rad_s(&p, 1.0);

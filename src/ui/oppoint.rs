@@ -113,8 +113,7 @@ pub fn parse_torque(params: &GearPairParams, omega: f64, text: &str) -> Result<f
         // T_1 is proportional to P at a given speed: the torques of P's bounds.
         let per_kw = nm / kw;
         format!(
-            "{} N·m is P = {} kW at this speed, outside the power range {} ({} … {} N·m here)",
-            bound(nm),
+            "P = {} kW here, outside {}: T₁ {} … {} N·m at this speed",
             bound(kw),
             power_range(),
             fmt_2(POWER_KW.low * per_kw),

@@ -507,10 +507,11 @@ pub fn start() {
             Err(e) => show_banner(&e, true),
         }
         app.start_stiffness(stiffness);
-        app.request(false);
         app.start_pool();
-        // The link's power (the live worker now exists; the sweep workers too).
+        // The link's power (the live worker and the sweep workers now exist), before the first
+        // live request (ids are shared: a request after it is the newest).
         app.send_load();
+        app.request(false);
         app.start_from_link(extras);
         app.start_map_from_link(&location_hash());
         app.story(crate::ui::stories::Msg::FromLink(story));

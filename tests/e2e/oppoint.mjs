@@ -76,23 +76,21 @@ async function download(id) {
   return file;
 }
 
-/** The rows' box (Ω, rpm, load) for a screenshot, and what in them is cut or too small. */
+/** The rows' box (rpm, load) for a screenshot, and what in them is cut or too small. */
 async function rowsShot(file, minTarget) {
   await page.locator('#op-load-row').scrollIntoViewIfNeeded();
   const g = await page.evaluate(() => {
-    const rows = ['omega-row', 'op-row', 'op-load-row'].map((id) => document.getElementById(id).getBoundingClientRect());
     const boxes = ['op-rpm', 'op-kw', 'op-nm'].map((id) => {
       const r = document.getElementById(id).getBoundingClientRect();
       return { id, w: r.width, h: r.height, right: r.right, left: r.left };
     });
     const cut = [...document.querySelectorAll('#op-row .control-head, #op-load-row .control-head, #op-load')]
       .filter((e) => e.scrollWidth > e.clientWidth + 1).map((e) => e.textContent);
-    return {
-      clip: { x: Math.min(...rows.map((r) => r.left)), y: rows[0].top, width: Math.max(...rows.map((r) => r.width)), height: rows[2].bottom - rows[0].top },
-      boxes, cut, vw: window.innerWidth,
-    };
+    return { boxes, cut, vw: window.innerWidth };
   });
-  await page.screenshot({ path: file, clip: g.clip });
+  // The screen as it is (the rows in their panel) and the load row alone.
+  await page.screenshot({ path: `${file}.png` });
+  await page.locator('#op-load-row').screenshot({ path: `${file}-row.png` });
   const small = g.boxes.filter((b) => b.h < minTarget || b.w < minTarget || b.right > g.vw || b.left < 0);
   return { small, cut: g.cut };
 }
@@ -139,7 +137,8 @@ async function loadTests() {
   check('100 N·m typed: the kW box shows P = T₁ ω₁', Math.abs(kw - wantKw) <= 0.006, `${kw} vs ${wantKw}`);
   check('…the N·m box shows 100', (await value('#op-nm')) === '100', await value('#op-nm'));
   const linkKw = Number((page.url().match(/[#&]kw=([^&]+)/) || [])[1]);
-  check('…and the link carries that power', Math.abs(linkKw - wantKw) < 1e-9 * wantKw, `${linkKw}`);
+  // (wantKw is from the rpm box's 0.01 rpm: 1e-6 relative)
+  check('…and the link carries that power, unrounded', Math.abs(linkKw - wantKw) < 1e-6 * wantKw && Math.abs(linkKw - kw) <= 0.005 && linkKw !== kw, `${linkKw} vs ${wantKw}`);
   await page.waitForFunction(() => !/solving/.test(document.querySelector('#status').textContent), null, { timeout: 30000 });
   const fT = await force();
   check('…the read-out\'s F_m is that power\'s (F_m ∝ P: 3 503 N × P / 200 kW)', Math.abs(fT - 3503 * wantKw / 200) <= 1.5, `${fT} vs ${3503 * wantKw / 200}`);
@@ -147,7 +146,7 @@ async function loadTests() {
   // ---- Bad loads: the message beside the box, the last result kept.
   const nBad = await updates(page);
   const fBad = await force();
-  for (const [sel, t, words] of [['#op-kw', '-5', '> 0 kW'], ['#op-kw', '1e9', 'outside'], ['#op-kw', 'abc', 'not a number'], ['#op-nm', '0', '> 0 N·m'], ['#op-nm', '1e9', 'N·m here']]) {
+  for (const [sel, t, words] of [['#op-kw', '-5', '> 0 kW'], ['#op-kw', '1e9', 'outside'], ['#op-kw', 'abc', 'not a number'], ['#op-nm', '0', '> 0 N·m'], ['#op-nm', '1e9', 'N·m at this speed']]) {
     await typeIn(sel, t);
     await page.waitForTimeout(300);
     const m = await text(`${sel}-msg`);
@@ -156,7 +155,7 @@ async function loadTests() {
   }
   check('bad loads: the result stays (no new solve, same F_m, same link power)', (await updates(page)) === nBad && (await force()) === fBad && Number((page.url().match(/[#&]kw=([^&]+)/) || [])[1]) === linkKw, `${await updates(page)} vs ${nBad}`);
   await page.setViewportSize({ width: 1440, height: 900 });
-  const wide = await rowsShot(path.join(shots, 'oppoint-load-1440.png'), 20);
+  const wide = await rowsShot(path.join(shots, 'oppoint-load-1440'), 20);
   check('1440×900: the rows show every label and box whole', wide.cut.length === 0 && wide.small.length === 0, JSON.stringify(wide));
   // A good value clears the message.
   await typeIn('#op-kw', '150');
@@ -166,7 +165,7 @@ async function loadTests() {
   // ---- Phone: 390×844, touch targets ≥ 44 px, nothing cut.
   await page.setViewportSize({ width: 390, height: 844 });
   await page.waitForTimeout(300);
-  const phone = await rowsShot(path.join(shots, 'oppoint-load-390.png'), 44);
+  const phone = await rowsShot(path.join(shots, 'oppoint-load-390'), 44);
   check('390×844: the three boxes are ≥ 44 px touch targets inside the screen', phone.small.length === 0, JSON.stringify(phone.small));
   check('390×844: no label cut off', phone.cut.length === 0, JSON.stringify(phone.cut));
   await page.setViewportSize({ width: 1440, height: 1000 });
