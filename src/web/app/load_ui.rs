@@ -242,14 +242,28 @@ impl App {
                 LoadBox::Power => self.load.power_draft.is_pending(),
                 LoadBox::Torque => self.load.torque_draft.is_pending(),
             };
+            // Only what changed is written (this runs at every frame of an Ω drag).
             if !typing {
-                if let Some(n) = input(b.id()) {
+                if let Some(n) = input(b.id()).filter(|n| n.value() != text) {
                     n.set_value(&text);
                 }
-                self.set_box_message(b.id(), "");
+                let msg = dom::by_id(&format!("{}-msg", b.id()));
+                if msg
+                    .and_then(|m| m.text_content())
+                    .is_some_and(|t| !t.is_empty())
+                {
+                    self.set_box_message(b.id(), "");
+                }
             }
         }
-        dom::set_text("op-load", &oppoint::load_text(&p, omega));
+        let load = oppoint::load_text(&p, omega);
+        if dom::by_id("op-load")
+            .and_then(|e| e.text_content())
+            .as_deref()
+            != Some(load.as_str())
+        {
+            dom::set_text("op-load", &load);
+        }
     }
 
     /// What a box's text is as P in kW, or the message beside it.
