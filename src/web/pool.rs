@@ -74,10 +74,10 @@ impl Pool {
         self.slots.iter().filter(|s| s.busy.is_some()).count()
     }
 
-    /// Every worker (and every respawned one, before its first chunk) gets `request` first.
-    pub fn set_preamble(&mut self, request: Option<Request>) {
+    /// Every worker (and every respawned one, before its first chunk) gets `requests` first.
+    pub fn set_preamble(&mut self, requests: Vec<Request>) {
         for s in &mut self.slots {
-            s.client.set_preamble(request.clone(), true);
+            s.client.set_preamble(requests.clone(), true);
         }
     }
 
@@ -204,7 +204,7 @@ pub fn take(pool: Option<&mut Pool>, i: usize, event: WorkerEvent, what: &str) -
         | Response::SweepEvents { id, .. }
         | Response::MapRows { id, .. }
         | Response::Error { id, .. } => Some(*id),
-        Response::Live(_) | Response::Stiffness(_) => None,
+        Response::Live(_) | Response::Stiffness(_) | Response::Load { .. } => None,
     };
     let held = id.zip(pool).and_then(|(id, p)| p.finish(i, id));
     PoolEvent::Answer { response, held }
