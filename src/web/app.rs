@@ -164,6 +164,61 @@ fn listen(target: &web_sys::EventTarget, kind: &str, f: impl FnMut(Event) + 'sta
     cb.forget();
 }
 
+/// A typed number box (issue 12 item 1: applied on Enter, blur or a pause, never per
+/// keystroke): text with the decimal keypad, no autocomplete or spelling, its accessible name
+/// and the ids that describe it.
+fn number_box(class: &str, id: &str, aria_label: &str, described_by: &str) -> web_sys::Element {
+    let num = el("input", class, None);
+    for (k, v) in [
+        ("type", "text"),
+        ("id", id),
+        ("inputmode", "decimal"),
+        ("autocomplete", "off"),
+        ("spellcheck", "false"),
+        ("aria-label", aria_label),
+        ("aria-describedby", described_by),
+    ] {
+        let _ = num.set_attribute(k, v);
+    }
+    num
+}
+
+/// The message line beside an input `id` (`{id}-msg`), announced politely.
+fn message_line(id: &str) -> web_sys::Element {
+    let msg = el("div", "msg", None);
+    msg.set_id(&format!("{id}-msg"));
+    let _ = msg.set_attribute("role", "alert");
+    let _ = msg.set_attribute("aria-live", "polite");
+    msg
+}
+
+/// Forward a typed number box's events: each keystroke's text to `keystroke` (checked at
+/// once), Enter to `done(false)`, leaving the box to `done(true)`.
+fn wire_typed(
+    num: &web_sys::Element,
+    keystroke: impl Fn(&mut App, &str) + Copy + 'static,
+    done: impl Fn(&mut App, bool) + Copy + 'static,
+) {
+    listen(num, "input", move |e| {
+        if let Some(t) = e
+            .target()
+            .and_then(|t| t.dyn_into::<HtmlInputElement>().ok())
+        {
+            let text = t.value();
+            with_app(move |app| keystroke(app, &text));
+        }
+    });
+    listen(num, "keydown", move |e| {
+        let enter = e
+            .dyn_ref::<web_sys::KeyboardEvent>()
+            .is_some_and(|k| k.key() == "Enter");
+        if enter {
+            with_app(move |app| done(app, false));
+        }
+    });
+    listen(num, "blur", move |_| with_app(move |app| done(app, true)));
+}
+
 /// Listen for clicks on element `id`, if the page has it.
 fn on_click(id: &str, f: impl FnMut(Event) + 'static) {
     if let Some(b) = by_id(id) {
@@ -208,7 +263,12 @@ fn build_row(list: &web_sys::Element, s: &ControlSpec) {
     ));
     let inputs = el("div", "control-inputs", None);
     let range = el("input", "range", None);
-    let num = el("input", "num", None);
+    let num = number_box(
+        "num",
+        &format!("{}-num", s.id),
+        &format!("{} {} (number)", plain(s.symbol()), s.meaning()),
+        &format!("{}-msg", s.id),
+    );
     for (k, v) in [
         ("type", "range".to_string()),
         ("id", s.id.to_string()),
@@ -219,28 +279,11 @@ fn build_row(list: &web_sys::Element, s: &ControlSpec) {
     ] {
         let _ = range.set_attribute(k, &v);
     }
-    for (k, v) in [
-        ("type", "text".to_string()),
-        ("id", format!("{}-num", s.id)),
-        ("inputmode", "decimal".to_string()),
-        ("autocomplete", "off".to_string()),
-        ("spellcheck", "false".to_string()),
-        (
-            "aria-label",
-            format!("{} {} (number)", plain(s.symbol()), s.meaning()),
-        ),
-        ("aria-describedby", format!("{0}-msg", s.id)),
-    ] {
-        let _ = num.set_attribute(k, &v);
-    }
     let _ = inputs.append_child(&range);
     let _ = inputs.append_child(&num);
     let phys = el("div", "phys", None);
     phys.set_id(&format!("{}-phys", s.id));
-    let msg = el("div", "msg", None);
-    msg.set_id(&format!("{}-msg", s.id));
-    let _ = msg.set_attribute("role", "alert");
-    let _ = msg.set_attribute("aria-live", "polite");
+    let msg = message_line(s.id);
     for child in [&label, &inputs, &phys, &msg] {
         let _ = row.append_child(child);
     }
@@ -256,26 +299,11 @@ fn build_row(list: &web_sys::Element, s: &ControlSpec) {
             with_app(move |app| app.on_slider(key, v));
         }
     });
-    listen(&num, "input", move |e| {
-        if let Some(t) = e
-            .target()
-            .and_then(|t| t.dyn_into::<HtmlInputElement>().ok())
-        {
-            let text = t.value();
-            with_app(move |app| app.on_keystroke(key, &text));
-        }
-    });
-    listen(&num, "keydown", move |e| {
-        let enter = e
-            .dyn_ref::<web_sys::KeyboardEvent>()
-            .is_some_and(|k| k.key() == "Enter");
-        if enter {
-            with_app(move |app| app.on_typed_done(key, false));
-        }
-    });
-    listen(&num, "blur", move |_| {
-        with_app(move |app| app.on_typed_done(key, true))
-    });
+    wire_typed(
+        &num,
+        move |app, text| app.on_keystroke(key, text),
+        move |app, blur| app.on_typed_done(key, blur),
+    );
 }
 
 /// The operating point's row under Ω (issue 11 item 5): the pinion speed in rpm, typed as a
@@ -291,50 +319,26 @@ fn build_oppoint_row(list: &web_sys::Element) {
         "<span class=\"sym\">n<sub>1</sub></span> <span class=\"meaning\">pinion speed (sets Ω)</span> <span class=\"unit\">[rpm]</span>",
     );
     let inputs = el("div", "control-inputs", None);
-    let num = el("input", "num op-num", None);
-    for (k, v) in [
-        ("type", "text".to_string()),
-        ("id", id.to_string()),
-        ("inputmode", "decimal".to_string()),
-        ("autocomplete", "off".to_string()),
-        ("spellcheck", "false".to_string()),
-        ("aria-label", "pinion speed n1 in rpm (sets Ω)".to_string()),
-        ("aria-describedby", format!("{id}-msg op-load")),
-    ] {
-        let _ = num.set_attribute(k, &v);
-    }
+    let num = number_box(
+        "num op-num",
+        id,
+        "pinion speed n1 in rpm (sets Ω)",
+        &format!("{id}-msg op-load"),
+    );
     let load = el("span", "phys op-load", None);
     load.set_id("op-load");
     let _ = inputs.append_child(&num);
     let _ = inputs.append_child(&load);
-    let msg = el("div", "msg", None);
-    msg.set_id(&format!("{id}-msg"));
-    let _ = msg.set_attribute("role", "alert");
-    let _ = msg.set_attribute("aria-live", "polite");
+    let msg = message_line(id);
     for child in [&label, &inputs, &msg] {
         let _ = row.append_child(child);
     }
     let _ = list.append_child(&row);
-    listen(&num, "input", move |e| {
-        if let Some(t) = e
-            .target()
-            .and_then(|t| t.dyn_into::<HtmlInputElement>().ok())
-        {
-            let text = t.value();
-            with_app(move |app| app.on_rpm_keystroke(&text));
-        }
-    });
-    listen(&num, "keydown", move |e| {
-        let enter = e
-            .dyn_ref::<web_sys::KeyboardEvent>()
-            .is_some_and(|k| k.key() == "Enter");
-        if enter {
-            with_app(move |app| app.on_rpm_done(false));
-        }
-    });
-    listen(&num, "blur", move |_| {
-        with_app(move |app| app.on_rpm_done(true))
-    });
+    wire_typed(
+        &num,
+        |app, text| app.on_rpm_keystroke(text),
+        |app, blur| app.on_rpm_done(blur),
+    );
 }
 
 /// Call `f` after `ms` milliseconds.
@@ -721,14 +725,29 @@ impl App {
                 n.set_value(&controls::fmt_value(v));
             }
         }
-        dom::set_text(
-            &format!("{}-phys", s.id),
-            &controls::physical(s.control, v, &self.state.controls, &self.params),
-        );
+        self.sync_physical(s);
         self.set_message(s.id, "");
         if s.control == Control::Omega {
             self.sync_oppoint(number_too);
         }
+    }
+
+    /// A control's physical equivalent (rpm and Hz, µm, N·s/m) under the page's pair.
+    fn sync_physical(&self, s: &ControlSpec) {
+        let v = self.state.controls.get(s.control);
+        dom::set_text(
+            &format!("{}-phys", s.id),
+            &controls::physical(s.control, v, &self.state.controls, &self.pair_params()),
+        );
+    }
+
+    /// Every control's physical equivalent and the operating point, after the pair changed
+    /// (another stiffness or geometry: other k_0, masses, teeth).
+    pub(super) fn sync_pair_texts(&self) {
+        for s in &SPECS {
+            self.sync_physical(s);
+        }
+        self.sync_oppoint(true);
     }
 
     /// The parameters the operating point is converted with: the applied pair's.

@@ -256,6 +256,21 @@ try {
   check('the message clears once the value is good', (await text('#op-rpm-msg')) === '');
 
   await loadTests();
+
+  // Another gear pair (40/42 teeth, 2 mm): the Ω row's rpm is the applied pair's, as the rpm
+  // box's (and as `hcrg classify --teeth1 40 --teeth2 42 --module-mm 2 --stiffness geometry`).
+  await page.goto('about:blank');
+  await page.goto(`${server.url}#omega=1&stiff=geometry&gz1=40&gz2=42&gm=2`);
+  await page.waitForFunction(() => document.querySelector('#tvms-readout')?.dataset.source === 'geometry'
+    && !document.querySelector('#tvms-readout').hasAttribute('aria-busy'), null, { timeout: 60000 });
+  await waitUpdate(page, 0, 30000);
+  const geoCli = JSON.parse(execFileSync(cli, ['classify', '--json', '--omega', '1', '--stiffness', 'geometry',
+    '--teeth1', '40', '--teeth2', '42', '--module-mm', '2', '--transient', '20', '--periods', '8'], { encoding: 'utf8' }));
+  const phys = await text('#omega-phys');
+  const physRpm = num(phys.split('rpm')[0]);
+  const boxRpm = Number(await value('#op-rpm'));
+  check('another pair: the Ω row\'s rpm is the rpm box\'s', Math.abs(physRpm - boxRpm) <= 0.5 && Math.abs(boxRpm - rpmPerOmega) > 10, `${phys} vs ${boxRpm}`);
+  check('…and the CLI\'s for that pair', Math.abs(physRpm - geoCli.pinion_rpm) <= 0.5, `${physRpm} vs ${geoCli.pinion_rpm}`);
   check('no console errors', errors.length === 0, errors.join(' | '));
 } catch (e) {
   crashed(e);

@@ -11,9 +11,6 @@
 //! ([`App::pool_preamble`], with the stiffness), so live, sweep and map results are of the
 //! page's power.
 
-use wasm_bindgen::JsCast;
-use web_sys::HtmlInputElement;
-
 use crate::gear::PairGeometry;
 use crate::model::units::with_power_kw;
 use crate::model::GearPairParams;
@@ -25,7 +22,7 @@ use crate::ui::url_state::paper_power_kw;
 
 use super::super::dom::{self, el, input};
 use super::super::readout;
-use super::{after_ms, listen, with_app, App};
+use super::{after_ms, message_line, number_box, wire_typed, with_app, App};
 
 /// Which load box.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -108,46 +105,17 @@ pub fn build_row(list: &web_sys::Element) {
         label.set_inner_html(&format!(
             "<span class=\"sym\">{sym}</span> <span class=\"meaning\">{meaning}</span> <span class=\"unit\">[{unit}]</span>"
         ));
-        let num = el("input", "num op-num", None);
-        for (k, v) in [
-            ("type", "text".to_string()),
-            ("id", id.to_string()),
-            ("inputmode", "decimal".to_string()),
-            ("autocomplete", "off".to_string()),
-            ("spellcheck", "false".to_string()),
-            ("aria-label", aria.to_string()),
-            ("aria-describedby", format!("{id}-msg")),
-        ] {
-            let _ = num.set_attribute(k, &v);
-        }
-        let msg = el("div", "msg", None);
-        msg.set_id(&format!("{id}-msg"));
-        let _ = msg.set_attribute("role", "alert");
-        let _ = msg.set_attribute("aria-live", "polite");
+        let num = number_box("num op-num", id, aria, &format!("{id}-msg"));
+        let msg = message_line(id);
         for child in [&label, &num, &msg] {
             let _ = field.append_child(child);
         }
         let _ = row.append_child(&field);
-        listen(&num, "input", move |e| {
-            if let Some(t) = e
-                .target()
-                .and_then(|t| t.dyn_into::<HtmlInputElement>().ok())
-            {
-                let text = t.value();
-                with_app(move |app| app.on_load_keystroke(b, &text));
-            }
-        });
-        listen(&num, "keydown", move |e| {
-            let enter = e
-                .dyn_ref::<web_sys::KeyboardEvent>()
-                .is_some_and(|k| k.key() == "Enter");
-            if enter {
-                with_app(move |app| app.on_load_done(b, false));
-            }
-        });
-        listen(&num, "blur", move |_| {
-            with_app(move |app| app.on_load_done(b, true))
-        });
+        wire_typed(
+            &num,
+            move |app, text| app.on_load_keystroke(b, text),
+            move |app, blur| app.on_load_done(b, blur),
+        );
     }
     let _ = list.append_child(&row);
 }

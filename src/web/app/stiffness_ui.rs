@@ -233,7 +233,7 @@ impl App {
                 self.st.pair = crate::ui::stiffness::applied_pair(&source).ok();
                 self.st.applied = source;
                 self.st.applied_id = Some(id);
-                self.sync_oppoint(true);
+                self.sync_pair_texts();
                 set_text("geo-apply-msg", "");
                 self.check_geometry_form();
                 let _ = dom::by_id("tvms-readout").map(|e| e.remove_attribute("aria-busy"));

@@ -91,7 +91,7 @@ impl App {
         live_view(
             r,
             &r.controls,
-            &scales_of(r, &self.params),
+            &scales_of(r, &self.pair_params()),
             self.state.units,
             self.state.wave,
         )
@@ -166,6 +166,10 @@ impl App {
 
     /// The read-out's unit-dependent texts of `r`.
     pub(super) fn readout_texts(&self, r: &LiveResult) -> crate::ui::units::ReadoutTexts {
-        crate::ui::units::readout_texts(&r.summary, &scales_of(r, &self.params), self.state.units)
+        crate::ui::units::readout_texts(
+            &r.summary,
+            &scales_of(r, &self.pair_params()),
+            self.state.units,
+        )
     }
 }
