@@ -1273,7 +1273,14 @@ impl App {
         // animation frame: a message handler that draws after the input handlers' DOM writes
         // forces a synchronous layout, and the frame lays out again after it.
         if self.ld.chart_ms.iter().sum::<f64>() <= 0.5 * SLICE_BUDGET_MS {
+            let t = dom::now_ms();
             self.draw_slice();
+            if dom::now_ms() - t > SLICE_BUDGET_MS {
+                // Slower than the estimate (the machine just became slow): the frame that
+                // paints these charts is heavy, so the mesh picture waits as during slices.
+                super::mesh::set_busy(true);
+                super::mesh::set_busy(false);
+            }
         } else {
             super::mesh::set_busy(true);
             self.schedule_slice();

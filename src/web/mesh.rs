@@ -32,9 +32,10 @@ pub const SECONDS_PER_MESH_PERIOD: f64 = 2.0;
 pub const DRAWN_LIMIT_MODULES: f64 = 0.5;
 /// Frame costs kept for the browser test.
 const COSTS_KEPT: u32 = 600;
-/// While the live charts are being drawn in slices (a slow machine), the picture is redrawn
-/// at most this often, ms: the charts and the slider's thumb come first.
-const BUSY_INTERVAL_MS: f64 = 100.0;
+/// On a slow machine the picture waits while the live charts are drawn in slices (a slider
+/// being dragged), and this long after the last slice, ms: the charts and the slider's thumb
+/// come first, and the picture moves again once the drag has stopped.
+const QUIET_MS: f64 = 400.0;
 
 const BODY: [&str; 2] = ["#dfe6f1", "#e9e4f2"];
 const EDGE: &str = "#3a4252";
@@ -86,11 +87,10 @@ struct Mesh {
     costs: Array,
     frames: u64,
     projector: bool,
-    /// The live charts are drawing in slices ([`set_busy`]); the last frame drawn, ms.
+    /// The live charts are drawing in slices ([`set_busy`]).
     busy: bool,
-    drawn_at: f64,
-    /// A frame is waiting in a task of its own (see [`frame`]).
-    timer: bool,
+    /// No frame before this time, ms: the charts' slices ended [`QUIET_MS`] before it.
+    quiet_from: f64,
     /// The canvas is on screen (an IntersectionObserver says); off screen nothing is drawn.
     visible: bool,
 }
@@ -161,8 +161,7 @@ pub fn init(nominal_m: f64) {
             frames: 0,
             projector: false,
             busy: false,
-            drawn_at: 0.0,
-            timer: false,
+            quiet_from: 0.0,
             visible: true,
         })
     });
@@ -349,15 +348,26 @@ fn describe(pic: Option<&MeshPicture>, u: &[f64], b: f64, gain: f64) {
     dom::set_attr("mesh", "aria-label", &text);
 }
 
-/// The live charts are (or no longer) being drawn in slices: redraw less often meanwhile.
+/// The live charts are (or no longer) being drawn in slices: the picture waits meanwhile, and
+/// [`QUIET_MS`] after.
 pub fn set_busy(busy: bool) {
     let was = MESH.with(|m| {
-        m.borrow_mut()
-            .as_mut()
-            .map(|m| std::mem::replace(&mut m.busy, busy))
+        m.borrow_mut().as_mut().map(|m| {
+            if m.busy && !busy {
+                m.quiet_from = dom::now_ms() + QUIET_MS;
+            }
+            std::mem::replace(&mut m.busy, busy)
+        })
     });
     if was == Some(true) && !busy {
-        kick(); // a frame skipped while busy is drawn now
+        // the frame skipped while busy is drawn once the quiet time has passed
+        let cb = Closure::once_into_js(kick);
+        if let Some(w) = web_sys::window() {
+            let _ = w.set_timeout_with_callback_and_timeout_and_arguments_0(
+                cb.unchecked_ref(),
+                QUIET_MS as i32 + 1,
+            );
+        }
     }
 }
 
@@ -382,55 +392,34 @@ fn kick() {
 }
 
 fn frame() {
-    let (again, alone) = MESH.with(|m| {
+    let again = MESH.with(|m| {
         let mut m = m.borrow_mut();
         let Some(m) = m.as_mut() else {
-            return (false, false);
+            return false;
         };
         m.raf = false;
         if !m.visible {
-            return (false, false); // the observer kicks again when it comes into view
+            return false; // the observer kicks again when it comes into view
         }
-        if m.busy {
-            // The live charts draw one slice per animation frame; the picture drawn in the same
-            // frame would run in the slice's task and push it over 50 ms on a slow machine.
-            // It is drawn in a task of its own instead, at most every BUSY_INTERVAL_MS.
-            let due = dom::now_ms() - m.drawn_at >= BUSY_INTERVAL_MS;
-            let alone = due && !m.timer;
-            m.timer |= alone;
-            return (m.playing, alone);
+        if m.busy || dom::now_ms() < m.quiet_from {
+            // A slow machine is drawing the live charts in slices (a drag): the animation
+            // stops until QUIET_MS after the last slice ([`set_busy`] restarts it). Running,
+            // even with nothing drawn, its frame loop pushes slices' frames over 50 ms at 4×
+            // CPU throttle (BENCHMARKS.md); stopped, none does.
+            return false;
         }
         m.draw_timed();
-        (m.playing && m.shown.is_some(), false)
+        m.playing && m.shown.is_some()
     });
-    if alone {
-        let cb = Closure::once_into_js(draw_alone);
-        if let Some(w) = web_sys::window() {
-            let _ = w.set_timeout_with_callback_and_timeout_and_arguments_0(cb.unchecked_ref(), 0);
-        }
-    }
     if again {
         kick();
     }
-}
-
-/// The frame [`frame`] left to a task of its own while the charts draw in slices.
-fn draw_alone() {
-    MESH.with(|m| {
-        if let Some(m) = m.borrow_mut().as_mut() {
-            m.timer = false;
-            if m.visible {
-                m.draw_timed();
-            }
-        }
-    });
 }
 
 impl Mesh {
     /// Draw the picture now and keep the frame's cost for the browser test.
     fn draw_timed(&mut self) {
         let t0 = dom::now_ms();
-        self.drawn_at = t0;
         self.draw(t0);
         let cost = dom::now_ms() - t0;
         self.costs.push(&JsValue::from_f64(cost));
