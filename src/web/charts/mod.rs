@@ -17,6 +17,7 @@ use plotters::coord::types::RangedCoordf64;
 use plotters::coord::Shift;
 use plotters::prelude::*;
 use plotters_canvas::CanvasBackend;
+use wasm_bindgen::JsCast as _;
 use web_sys::HtmlCanvasElement;
 
 use crate::ui::classroom::Palette;
@@ -116,24 +117,54 @@ pub fn held(key: &'static str, computed: (f64, f64)) -> (f64, f64) {
 }
 
 thread_local! {
-    /// Text sizes measured so far, by (text, font size bits): plotters measures a text by
-    /// adding a span to the page and reading its size, a forced layout of the whole page per
-    /// call; axis names and tick labels repeat from one redraw to the next.
+    /// Text sizes measured so far, by (text, font size bits): axis names and tick labels repeat
+    /// from one redraw to the next.
     static TEXT_SIZES: std::cell::RefCell<std::collections::HashMap<(String, u64), (u32, u32)>> =
         std::cell::RefCell::new(std::collections::HashMap::new());
+    /// The line height of each font size (plotters' own measure, once per size: it adds a span
+    /// to the page and reads its size, a forced layout of the whole page).
+    static LINE_HEIGHTS: std::cell::RefCell<std::collections::HashMap<u64, u32>> =
+        std::cell::RefCell::new(std::collections::HashMap::new());
+    /// A detached canvas whose `measureText` gives a text's advance width without any layout
+    /// (during a drag each new tick label used to force one, 20-30 ms at 4x CPU throttle).
+    static MEASURE: Option<web_sys::CanvasRenderingContext2d> = web_sys::window()
+        .and_then(|w| w.document())
+        .and_then(|d| d.create_element("canvas").ok())
+        .and_then(|c| c.dyn_into::<HtmlCanvasElement>().ok())
+        .and_then(|c| c.get_context("2d").ok().flatten())
+        .and_then(|c| c.dyn_into::<web_sys::CanvasRenderingContext2d>().ok());
 }
 
 /// Entries kept in the text-size cache before it starts over.
 const TEXT_SIZE_CACHE: usize = 2048;
 
-/// The size of `text` in the charts' font at `size` canvas px (measured once, then cached).
+/// The size of `text` in the charts' font at `size` canvas px: its advance width from the
+/// canvas's `measureText` (rounded, as the page's own measure rounds it) and the font's line
+/// height; plotters' measure where the canvas cannot.
 pub fn text_size(root: &Area, text: &str, size: f64) -> Option<(u32, u32)> {
     let key = (text.to_string(), size.to_bits());
     if let Some(s) = TEXT_SIZES.with(|c| c.borrow().get(&key).copied()) {
         return Some(s);
     }
     let style = TextStyle::from((FONT, size).into_font());
-    let s = root.estimate_text_size(text, &style).ok()?;
+    let height = match LINE_HEIGHTS.with(|h| h.borrow().get(&size.to_bits()).copied()) {
+        Some(h) => h,
+        None => {
+            let (_, h) = root.estimate_text_size("0", &style).ok()?;
+            LINE_HEIGHTS.with(|m| m.borrow_mut().insert(size.to_bits(), h));
+            h
+        }
+    };
+    let width = MEASURE.with(|m| {
+        m.as_ref().and_then(|ctx| {
+            ctx.set_font(&format!("{size}px {FONT}"));
+            ctx.measure_text(text).ok().map(|t| t.width())
+        })
+    });
+    let s = match width {
+        Some(w) if w.is_finite() && w >= 0.0 => (w.round() as u32, height),
+        _ => root.estimate_text_size(text, &style).ok()?,
+    };
     TEXT_SIZES.with(|c| {
         let mut c = c.borrow_mut();
         if c.len() >= TEXT_SIZE_CACHE {
