@@ -349,7 +349,7 @@ fn describe(pic: Option<&MeshPicture>, u: &[f64], b: f64, gain: f64) {
 }
 
 /// The live charts are (or no longer) being drawn in slices: the picture waits meanwhile, and
-/// [`QUIET_MS`] after.
+/// `QUIET_MS` after.
 pub fn set_busy(busy: bool) {
     let was = MESH.with(|m| {
         m.borrow_mut().as_mut().map(|m| {
