@@ -23,29 +23,37 @@ pub const POWER_INPUT: &str = "op-kw";
 /// The page id of the pinion-torque number box (N·m).
 pub const TORQUE_INPUT: &str = "op-nm";
 
-/// A typed number (comma or point as the decimal mark), or the message: `empty` when nothing
-/// was typed, "… is not a number" otherwise.
-fn number(text: &str, empty: &str) -> Result<f64, String> {
+/// A typed number > 0 (comma or point as the decimal mark) of `what` in `unit`, or the message
+/// beside its box: "enter a {what} in {unit}" when nothing was typed, "… is not a number", or
+/// "{what} must be a number > 0 {unit}".
+fn positive_number(text: &str, what: &str, unit: &str) -> Result<f64, String> {
     let t = text.trim();
+    let shown = || t.chars().take(24).collect::<String>();
     if t.is_empty() {
-        return Err(empty.to_string());
+        let article = if what.starts_with(['a', 'e', 'i', 'o', 'u']) {
+            "an"
+        } else {
+            "a"
+        };
+        return Err(format!("enter {article} {what} in {unit}"));
     }
-    t.replace(',', ".").parse().map_err(|_| {
-        format!(
-            "“{}” is not a number",
-            t.chars().take(24).collect::<String>()
-        )
-    })
+    let v: f64 = t
+        .replace(',', ".")
+        .parse()
+        .map_err(|_| format!("“{}” is not a number", shown()))?;
+    if !v.is_finite() || v <= 0.0 {
+        return Err(format!(
+            "{what} must be a number > 0 {unit}, got {}",
+            shown()
+        ));
+    }
+    Ok(v)
 }
 
 /// Ω of a typed pinion speed: a number (comma or point), > 0, whose Ω lies in Ω's range.
 /// The error is the text shown beside the box, in rpm and Ω.
 pub fn parse_rpm(params: &GearPairParams, text: &str) -> Result<f64, String> {
-    let t = text.trim();
-    let rpm = number(t, "enter a pinion speed in rpm")?;
-    if !rpm.is_finite() || rpm <= 0.0 {
-        return Err(format!("pinion speed must be a number > 0 rpm, got {t}"));
-    }
+    let rpm = positive_number(text, "pinion speed", "rpm")?;
     let omega = PhysicalScales::of(params).omega_from_rpm(rpm);
     Control::Omega.check(omega).map_err(|e| {
         let r = Control::Omega.range();
@@ -77,14 +85,7 @@ fn power_range() -> String {
 /// P in kW of a typed input power: a number (comma or point), > 0, in [`POWER_KW`]. The error
 /// is the text shown beside the box (and in a link's notice for `kw=`).
 pub fn parse_power(text: &str) -> Result<f64, String> {
-    let t = text.trim();
-    let kw = number(t, "enter an input power in kW")?;
-    if !kw.is_finite() || kw <= 0.0 {
-        return Err(format!(
-            "input power must be a number > 0 kW, got {}",
-            t.chars().take(24).collect::<String>()
-        ));
-    }
+    let kw = positive_number(text, "input power", "kW")?;
     POWER_KW.check(kw).map_err(|_| {
         format!(
             "{} kW is outside the power range {}",
@@ -99,14 +100,7 @@ pub fn parse_power(text: &str) -> Result<f64, String> {
 /// The error is the text shown beside the box, in N·m (with the torques P's range allows at
 /// this speed).
 pub fn parse_torque(params: &GearPairParams, omega: f64, text: &str) -> Result<f64, String> {
-    let t = text.trim();
-    let nm = number(t, "enter a pinion torque in N·m")?;
-    if !nm.is_finite() || nm <= 0.0 {
-        return Err(format!(
-            "pinion torque must be a number > 0 N·m, got {}",
-            t.chars().take(24).collect::<String>()
-        ));
-    }
+    let nm = positive_number(text, "pinion torque", "N·m")?;
     let q = with_load(params, omega, Load::TorqueNm(nm)).map_err(|e| e.message)?;
     let kw = power_kw_of(&q);
     POWER_KW.check(kw).map_err(|_| {

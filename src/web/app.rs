@@ -732,12 +732,12 @@ impl App {
         }
     }
 
-    /// A control's physical equivalent (rpm and Hz, µm, N·s/m) under the page's pair.
+    /// A control's physical equivalent (rpm and Hz, µm, N·s/m) under the applied pair.
     fn sync_physical(&self, s: &ControlSpec) {
         let v = self.state.controls.get(s.control);
         dom::set_text(
             &format!("{}-phys", s.id),
-            &controls::physical(s.control, v, &self.state.controls, &self.pair_params()),
+            &controls::physical(s.control, v, &self.state.controls, self.op_params()),
         );
     }
 
@@ -750,7 +750,9 @@ impl App {
         self.sync_oppoint(true);
     }
 
-    /// The parameters the operating point is converted with: the applied pair's.
+    /// The applied pair's parameters (its geometry and stiffness; the page's power is
+    /// [`App::pair_params`]'s): what rpm, Hz, µm and c_m are converted with, none of which
+    /// depends on the power.
     fn op_params(&self) -> &GearPairParams {
         self.st.pair_params().unwrap_or(&self.params)
     }
@@ -1277,9 +1279,8 @@ impl App {
             self.draw_slice();
             if dom::now_ms() - t > SLICE_BUDGET_MS {
                 // Slower than the estimate (the machine just became slow): the frame that
-                // paints these charts is heavy, so the mesh picture waits as during slices.
-                super::mesh::set_busy(true);
-                super::mesh::set_busy(false);
+                // paints these charts is heavy, so the mesh picture waits as after slices.
+                super::mesh::hold();
             }
         } else {
             super::mesh::set_busy(true);

@@ -349,18 +349,28 @@ fn describe(pic: Option<&MeshPicture>, u: &[f64], b: f64, gain: f64) {
 }
 
 /// The live charts are (or no longer) being drawn in slices: the picture waits meanwhile, and
-/// `QUIET_MS` after.
+/// `QUIET_MS` after ([`hold`]).
 pub fn set_busy(busy: bool) {
     let was = MESH.with(|m| {
-        m.borrow_mut().as_mut().map(|m| {
-            if m.busy && !busy {
-                m.quiet_from = dom::now_ms() + QUIET_MS;
-            }
-            std::mem::replace(&mut m.busy, busy)
-        })
+        m.borrow_mut()
+            .as_mut()
+            .map(|m| std::mem::replace(&mut m.busy, busy))
     });
     if was == Some(true) && !busy {
-        // the frame skipped while busy is drawn once the quiet time has passed
+        hold();
+    }
+}
+
+/// The picture waits `QUIET_MS` from now (the frame a slow chart drawing paints is heavy),
+/// then its animation resumes.
+pub fn hold() {
+    let held = MESH.with(|m| {
+        m.borrow_mut()
+            .as_mut()
+            .map(|m| m.quiet_from = dom::now_ms() + QUIET_MS)
+            .is_some()
+    });
+    if held {
         let cb = Closure::once_into_js(kick);
         if let Some(w) = web_sys::window() {
             let _ = w.set_timeout_with_callback_and_timeout_and_arguments_0(

@@ -71,6 +71,14 @@ impl LoadUi {
         }
     }
 
+    /// Something typed in box `b` is waiting to be applied.
+    fn is_typing(&self, b: LoadBox) -> bool {
+        match b {
+            LoadBox::Power => self.power_draft.is_pending(),
+            LoadBox::Torque => self.torque_draft.is_pending(),
+        }
+    }
+
     /// Drop what was being typed (the state was replaced by defaults, a link or a preset).
     pub fn cancel_drafts(&mut self) {
         self.power_draft.cancel();
@@ -206,12 +214,8 @@ impl App {
             (LoadBox::Power, oppoint::power_text(self.state.power_kw)),
             (LoadBox::Torque, oppoint::torque_text(&p, omega)),
         ] {
-            let typing = match b {
-                LoadBox::Power => self.load.power_draft.is_pending(),
-                LoadBox::Torque => self.load.torque_draft.is_pending(),
-            };
             // Only what changed is written (this runs at every frame of an Ω drag).
-            if !typing {
+            if !self.load.is_typing(b) {
                 if let Some(n) = input(b.id()).filter(|n| n.value() != text) {
                     n.set_value(&text);
                 }

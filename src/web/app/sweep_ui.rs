@@ -610,7 +610,7 @@ impl App {
         let axes = SweepAxes::new(
             run.spec.param,
             self.state.units,
-            &PhysicalScales::of(&self.pair_params()),
+            &PhysicalScales::of(self.op_params()),
         );
         let g = draw_sweep_chart(chart, canvas, &cols, &axes, &view, &marks)?;
         let y = if chart == Chart::Lle {
@@ -930,14 +930,14 @@ impl App {
                 let run = self.sw.panel.run().ok_or("no sweep to export yet")?;
                 let units = crate::export::CsvUnits {
                     units: self.state.units,
-                    scales: PhysicalScales::of(&self.pair_params()),
+                    scales: PhysicalScales::of(self.op_params()),
                 };
                 sweep_csv(chart, run, &units, stiffness)?
             } else {
                 let r = self.last.as_ref().ok_or("no live result to export yet")?;
                 let units = LiveUnits {
                     units: self.state.units,
-                    scales: crate::ui::units::scales_of(r, &self.pair_params()),
+                    scales: crate::ui::units::scales_of(r, self.op_params()),
                     wave: self.state.wave,
                 };
                 live_csv_in(chart, r, &self.window, stiffness, &units).ok_or("no data")?

@@ -91,7 +91,7 @@ impl App {
         live_view(
             r,
             &r.controls,
-            &scales_of(r, &self.pair_params()),
+            &scales_of(r, self.op_params()),
             self.state.units,
             self.state.wave,
         )
@@ -168,7 +168,7 @@ impl App {
     pub(super) fn readout_texts(&self, r: &LiveResult) -> crate::ui::units::ReadoutTexts {
         crate::ui::units::readout_texts(
             &r.summary,
-            &scales_of(r, &self.pair_params()),
+            &scales_of(r, self.op_params()),
             self.state.units,
         )
     }
