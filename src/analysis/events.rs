@@ -239,11 +239,10 @@ fn leading_real(o: &PeriodicOrbit) -> f64 {
 
 /// Where a followed orbit ends between its seed's value and `to`.
 struct BranchEnd {
-    /// Last value with a stable continued orbit.
-    last: f64,
-    /// The nearest value beyond it (within [`REFINE_TOLERANCE`]) where continuation failed.
-    failed: f64,
-    /// The orbit at `last` (None when the first step already failed).
+    /// The last value with a stable continued orbit, and the nearest beyond it (within
+    /// [`REFINE_TOLERANCE`]) where continuation failed.
+    span: OrbitEnd,
+    /// The orbit at `span.last` (None when the first step already failed).
     orbit: Option<PeriodicOrbit>,
 }
 
@@ -259,17 +258,19 @@ fn follow_to_end(
     let mut s = seed.clone();
     let mut step = 0.5 * (to - seed.value);
     let mut end = BranchEnd {
-        last: seed.value,
-        failed: to,
+        span: OrbitEnd {
+            last: seed.value,
+            failed: to,
+        },
         orbit: None,
     };
     // Every trial lies strictly between `last` and `failed`; the gap shrinks each time.
-    while (end.failed - end.last).abs() > REFINE_TOLERANCE {
-        let gap = end.failed - end.last;
+    while (end.span.failed - end.span.last).abs() > REFINE_TOLERANCE {
+        let gap = end.span.failed - end.span.last;
         let v = if step.abs() < 0.5 * gap.abs() {
-            end.last + step
+            end.span.last + step
         } else {
-            end.last + 0.5 * gap
+            end.span.last + 0.5 * gap
         };
         let sys = family.system_at(v)?;
         match continue_orbit(&sys, &s, v) {
@@ -280,12 +281,12 @@ fn follow_to_end(
                     state: o.state,
                     previous: Some((s.value, s.state)),
                 };
-                end.last = v;
+                end.span.last = v;
                 end.orbit = Some(o);
             }
             _ => {
-                end.failed = v;
-                step = 0.5 * (v - end.last);
+                end.span.failed = v;
+                step = 0.5 * (v - end.span.last);
             }
         }
     }
@@ -403,7 +404,7 @@ fn orbit_events(
     } else if q.branch_ended {
         let end = follow_to_end(family, seed, vq)?;
         let last = end.orbit.as_ref().or(p.orbit.as_ref());
-        let value = 0.5 * (end.last + end.failed);
+        let value = 0.5 * (end.span.last + end.span.failed);
         match last {
             Some(o) if leading_real(o) > FOLD_MULTIPLIER => out.push(Event {
                 direction,
@@ -422,10 +423,7 @@ fn orbit_events(
             }),
             _ => {}
         }
-        return Ok(Some(OrbitEnd {
-            last: end.last,
-            failed: end.failed,
-        }));
+        return Ok(Some(end.span));
     } else if let (Some(ep), Some(eq), Some(oq)) = (&p.extrema, &q.extrema, &q.orbit) {
         if q.route != super::continuation::Route::Newton {
             return Ok(None);
@@ -479,9 +477,9 @@ fn chaos_events(
     end: Option<OrbitEnd>,
 ) -> Result<Option<Event>, SweepRunError> {
     let (vp, vq) = (p.point.value, q.point.value);
-    let at = |v: f64| -> Result<BranchPoint, SweepRunError> {
+    let at = |v: f64, carry: &Carry| -> Result<BranchPoint, SweepRunError> {
         let sys = family.system_at(v)?;
-        Ok(solve_value(&sys, v, direction, window, &p.exit))
+        Ok(solve_value(&sys, v, direction, window, carry))
     };
     let chaotic = |m: Motion| m == Motion::Chaotic;
     if !chaotic(p.point.motion) && chaotic(q.point.motion) {
@@ -498,9 +496,7 @@ fn chaos_events(
                 Some(e) if e.past_at(vp, v) => &integrated,
                 _ => &p.exit,
             };
-            family.system_at(v).map_or(true, |sys| {
-                !chaotic(solve_value(&sys, v, direction, window, carry).point.motion)
-            })
+            at(v, carry).map_or(true, |b| !chaotic(b.point.motion))
         };
         let (_, value) = bisect(vp, vq, regular);
         Ok(Some(Event {
@@ -512,7 +508,7 @@ fn chaos_events(
     } else if size_jumps {
         let (sp, sq) = (p.section_size, q.section_size);
         let (_, value) = bisect(vp, vq, |v| {
-            at(v).map_or(true, |b| {
+            at(v, &p.exit).map_or(true, |b| {
                 (b.section_size - sp).abs() < (b.section_size - sq).abs()
             })
         });
