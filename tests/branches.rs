@@ -833,3 +833,110 @@ fn chaos_onset_lies_where_the_converged_exponent_turns_positive() {
         onset + d
     );
 }
+
+/// The transient a continued value discards: the whole window's from rest and after a jump
+/// (the previous value's orbit ended or lost stability), a third of it from the previous
+/// value's settled quasi-periodic or chaotic motion.
+#[test]
+fn a_continued_value_discards_a_third_of_the_transient_and_a_jump_all_of_it() {
+    use hcrg::analysis::continuation::{transient_periods, Carry, Fallback};
+    use hcrg::analysis::shooting::newton_orbit;
+    let window = Window::default();
+    let none = Fallback {
+        lost: None,
+        branch_ended: false,
+    };
+    let settled = Carry {
+        state: [0.1, 0.0, 4.5, 0.0, 0.0, 0.0],
+        orbit: None,
+    };
+    assert_eq!(transient_periods(&window, &Carry::REST, &none), 300);
+    assert_eq!(transient_periods(&window, &settled, &none), 100);
+    let ended = Fallback {
+        lost: None,
+        branch_ended: true,
+    };
+    assert_eq!(transient_periods(&window, &settled, &ended), 300);
+    let sys = family(&paper(), Controls::default(), SweepParam::Omega, 256)
+        .system_at(0.9)
+        .unwrap();
+    let orbit = newton_orbit(
+        &sys,
+        &analyse(&sys, REST, &window, false, true).final_state,
+        1,
+        8,
+    );
+    let lost = Fallback {
+        lost: orbit,
+        branch_ended: false,
+    };
+    assert!(lost.lost.is_some());
+    assert_eq!(transient_periods(&window, &settled, &lost), 300);
+    let odd = Window {
+        transient_periods: 100,
+        ..window
+    };
+    assert_eq!(transient_periods(&odd, &settled, &none), 34, "rounded up");
+}
+
+/// The shorter transient of a continued value lands on the attractor the whole transient
+/// reaches: deep in the crisis chaos (Ω = 2.0) and in the weak chaos of Fig. 5 (Ω = 1.22), the
+/// value after a settled one, solved as the sweep solves it (a third of the transient), is
+/// chaotic like the same start run over the whole transient, its section on the attractor a
+/// long run traces, and its exponent within the window estimates' scatter.
+#[test]
+fn the_continued_transient_reaches_the_attractor_the_whole_transient_reaches() {
+    use hcrg::analysis::continuation::{solve_value, Carry};
+    let window = Window::default();
+    let params = paper();
+    let f = family(&params, Controls::default(), SweepParam::Omega, 256);
+    for (v0, v1) in [(2.0, 2.002), (1.22, 1.222)] {
+        let s0 = f.system_at(v0).unwrap();
+        let first = solve_value(&s0, v0, Direction::Up, &window, &Carry::REST);
+        assert_eq!(first.point.motion, Motion::Chaotic, "Ω = {v0}");
+        assert!(first.exit.orbit.is_none());
+        let s1 = f.system_at(v1).unwrap();
+        let continued = solve_value(&s1, v1, Direction::Up, &window, &first.exit);
+        let whole = analyse(&s1, first.exit.state, &window, false, true);
+        assert_eq!(continued.point.motion, Motion::Chaotic, "Ω = {v1}");
+        assert_eq!(whole.motion, Motion::Chaotic, "Ω = {v1}");
+        // The attractor's section over a long run (2000 periods on from the whole transient):
+        // the continued value's 100 points lie on it and have its mean u.
+        let long = run(
+            &s1,
+            whole.final_state,
+            0,
+            2000,
+            Record {
+                series: false,
+                lyapunov: false,
+            },
+        );
+        let us: Vec<f64> = long.poincare.iter().map(|p| p[2]).collect();
+        let mean = |u: &[f64]| u.iter().sum::<f64>() / u.len() as f64;
+        let (m, n) = (mean(&us), us.len() as f64);
+        let sd = (us.iter().map(|u| (u - m).powi(2)).sum::<f64>() / n).sqrt();
+        let (lo, hi) = us
+            .iter()
+            .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), u| {
+                (a.min(*u), b.max(*u))
+            });
+        let mine: Vec<f64> = continued.point.poincare.iter().map(|p| p[0]).collect();
+        let slack = 0.05 * (hi - lo);
+        assert!(
+            mine.iter().all(|u| (lo - slack..=hi + slack).contains(u)),
+            "Ω = {v1}: a continued section point off the attractor's u range [{lo}, {hi}]"
+        );
+        // 100 correlated samples: their mean within 0.4 standard deviations of the long run's.
+        assert!(
+            (mean(&mine) - m).abs() < 0.4 * sd,
+            "Ω = {v1}: mean u {} continued, {m} ± {sd} over 2000 periods",
+            mean(&mine)
+        );
+        let (l1, l2) = (continued.point.lle, whole.lle);
+        assert!(
+            (l1 - l2).abs() < 0.5 * l1.abs().max(l2.abs()),
+            "Ω = {v1}: LLE {l1} continued, {l2} whole transient"
+        );
+    }
+}

@@ -886,3 +886,24 @@ fn page_spec_checks_points_then_the_library_ranges() {
     let e = page_spec(SweepParam::Omega, (0.5, 99.0), 200.0, up(), false, &base).unwrap_err();
     assert_eq!(e.field, "to");
 }
+
+/// A running sweep redraws its charts at most every `PROGRESS_REDRAW_MS` (the main thread
+/// stays free to deal the workers' next chunks); its first columns, a finished sweep and
+/// anything drawn while no sweep runs are drawn at the next frame.
+#[test]
+fn a_running_sweep_redraws_at_most_four_times_a_second() {
+    use hcrg::ui::sweep_panel::{redraw_delay_ms, PROGRESS_REDRAW_MS};
+    assert_eq!(PROGRESS_REDRAW_MS, 250.0);
+    assert_eq!(
+        redraw_delay_ms(true, None, 1000.0),
+        0.0,
+        "first columns at once"
+    );
+    assert_eq!(redraw_delay_ms(true, Some(900.0), 1000.0), 150.0);
+    assert_eq!(redraw_delay_ms(true, Some(700.0), 1000.0), 0.0);
+    assert_eq!(
+        redraw_delay_ms(false, Some(990.0), 1000.0),
+        0.0,
+        "finished: at once"
+    );
+}

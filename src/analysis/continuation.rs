@@ -313,11 +313,41 @@ pub fn solve_value(
 ) -> BranchPoint {
     match solve_by_newton(sys, value, direction, window, carry) {
         Ok(bp) => bp,
-        Err(fallback) => {
-            let mut peaks = MeshForcePeaks::of_system(sys);
-            let a = analyse_observed(sys, carry.state, window, false, true, &mut peaks);
-            solve_integrated(sys, value, direction, window, a, fallback, Some(&peaks))
-        }
+        Err(fallback) => solve_after(sys, value, direction, window, carry, fallback),
+    }
+}
+
+/// The integrated half of [`solve_value`], once Newton gave `fallback`: the point analysis of
+/// `carry.state` over the window with [`transient_periods`], observed for K_v.
+pub fn solve_after(
+    sys: &GearSystem,
+    value: f64,
+    direction: Direction,
+    window: &Window,
+    carry: &Carry,
+    fallback: Fallback,
+) -> BranchPoint {
+    let mut peaks = MeshForcePeaks::of_system(sys);
+    let started = Window {
+        transient_periods: transient_periods(window, carry, &fallback),
+        ..*window
+    };
+    let a = analyse_observed(sys, carry.state, &started, false, true, &mut peaks);
+    solve_integrated(sys, value, direction, window, a, fallback, Some(&peaks))
+}
+
+/// Mesh periods a value integrated from `carry` discards before sampling, once Newton gave
+/// `fallback`: the window's whole transient from rest, and where the previous value's orbit
+/// ended or lost stability here (the motion moves to another attractor: a jump);
+/// [`Window::continued_transient_periods`] from the previous value's quasi-periodic or
+/// chaotic motion, which one grid step of the swept parameter leaves next to this value's
+/// attractor.
+pub fn transient_periods(window: &Window, carry: &Carry, fallback: &Fallback) -> u32 {
+    let jump = fallback.lost.is_some() || fallback.branch_ended;
+    if *carry == Carry::REST || jump {
+        window.transient_periods
+    } else {
+        window.continued_transient_periods()
     }
 }
 

@@ -19,7 +19,8 @@ use serde::{Deserialize, Serialize};
 
 use super::classify::Motion;
 use super::continuation::{
-    continue_orbit, orbit_points, solve_value, Branch, BranchPoint, Carry, Family, OrbitSeed,
+    continue_orbit, orbit_points, solve_after, solve_value, Branch, BranchPoint, Carry, Fallback,
+    Family, OrbitSeed,
 };
 use super::shooting::PeriodicOrbit;
 use super::sweep::{Direction, SweepRunError};
@@ -485,18 +486,22 @@ fn chaos_events(
     if !chaotic(p.point.motion) && chaotic(q.point.motion) {
         // Where the orbit events found p's orbit's end, a trial on its stable side is periodic
         // and one past its end needs no second continuation: it is found from p's state by
-        // integration alone (as `solve_value` does once Newton fails).
-        let integrated = Carry {
-            state: p.exit.state,
-            orbit: None,
+        // integration alone, as `solve_value` does once Newton fails there.
+        let past_end = |v: f64| -> Result<BranchPoint, SweepRunError> {
+            let sys = family.system_at(v)?;
+            let ended = Fallback {
+                lost: None,
+                branch_ended: true,
+            };
+            Ok(solve_after(&sys, v, direction, window, &p.exit, ended))
         };
         let regular = |v: f64| -> bool {
-            let carry = match end {
+            let trial = match end {
                 Some(e) if e.periodic_at(vp, v) => return true,
-                Some(e) if e.past_at(vp, v) => &integrated,
-                _ => &p.exit,
+                Some(e) if e.past_at(vp, v) => past_end(v),
+                _ => at(v, &p.exit),
             };
-            at(v, carry).map_or(true, |b| !chaotic(b.point.motion))
+            trial.map_or(true, |b| !chaotic(b.point.motion))
         };
         let (_, value) = bisect(vp, vq, regular);
         Ok(Some(Event {

@@ -254,10 +254,7 @@ pub fn solve_row_group(
             )
         })
         .collect();
-    let (transient, sampled) = (
-        window.transient_periods as usize,
-        window.sampled_periods as usize,
-    );
+    let sampled = window.sampled_periods as usize;
     let mut carries = vec![Carry::REST; ys.len()];
     let mut rows: Vec<Vec<Pixel>> = ys.iter().map(|_| Vec::with_capacity(xs.len())).collect();
     for &x in &xs {
@@ -273,40 +270,41 @@ pub fn solve_row_group(
                 Err(f) => pending.push((r, f)),
             }
         }
-        // The sampled window's mesh-force peaks (K_v of a value that is not a confirmed
-        // orbit), observed in the same pass as `continuation::solve_value` observes them.
+        // Rows discarding the same transient (`continuation::transient_periods`) integrate
+        // together, and the sampled window's mesh-force peaks (K_v of a value that is not a
+        // confirmed orbit) are observed in the same pass as `continuation::solve_value`
+        // observes them.
+        let mut pending: Vec<(usize, continuation::Fallback, usize)> = pending
+            .into_iter()
+            .map(|(r, f)| {
+                let t = continuation::transient_periods(window, &carries[r], &f) as usize;
+                (r, f, t)
+            })
+            .collect();
+        pending.sort_by_key(|p| p.2);
         let mut peaks: Vec<MeshForcePeaks> = pending
             .iter()
-            .map(|(r, _)| MeshForcePeaks::of_system(&systems[*r]))
+            .map(|(r, _, _)| MeshForcePeaks::of_system(&systems[*r]))
             .collect();
-        // One row alone integrates on the scalar path where the lanes are wide (a padded
-        // AVX-512 vector costs more than one scalar point) and on lanes where they are two
-        // wide (SSE2, wasm simd128: a padded pair is still faster than the scalar step).
-        let runs: Vec<SteadyRun> = if pending.len() == 1 && Backend::best().width() > 2 {
-            let r = pending[0].0;
-            let record = Record {
-                series: false,
-                lyapunov: true,
-            };
-            let one = run_observed(
-                &systems[r],
-                carries[r].state,
+        let mut runs: Vec<SteadyRun> = Vec::with_capacity(pending.len());
+        let mut lo = 0;
+        while lo < pending.len() {
+            let transient = pending[lo].2;
+            let hi = lo + pending[lo..].partition_point(|p| p.2 == transient);
+            let group = &pending[lo..hi];
+            let sys: Vec<&GearSystem> = group.iter().map(|(r, _, _)| &systems[*r]).collect();
+            let starts: Vec<State> = group.iter().map(|(r, _, _)| carries[*r].state).collect();
+            runs.extend(first_windows(
+                &sys,
+                &starts,
                 transient,
                 sampled,
-                record,
-                Integrator::Rk4,
-                &mut peaks[0],
-            );
-            vec![one.map_err(|e| e.to_string())?]
-        } else if pending.is_empty() {
-            Vec::new()
-        } else {
-            let sys: Vec<&GearSystem> = pending.iter().map(|(r, _)| &systems[*r]).collect();
-            let starts: Vec<State> = pending.iter().map(|(r, _)| carries[*r].state).collect();
-            steady_runs_observed(&sys, &starts, transient, sampled, true, &mut peaks)
-                .map_err(|e| e.to_string())?
-        };
-        for (((r, fallback), run0), peaks) in pending.into_iter().zip(runs).zip(&peaks) {
+                &mut peaks[lo..hi],
+            )?);
+            lo = hi;
+        }
+        let pending = pending.into_iter().map(|(r, f, _)| (r, f));
+        for (((r, fallback), run0), peaks) in pending.zip(runs).zip(&peaks) {
             let a = analyse_run(&systems[r], run0, window, true);
             solved[r] = Some(continuation::solve_integrated(
                 &systems[r],
@@ -337,6 +335,39 @@ pub fn solve_row_group(
         rows.iter_mut().for_each(|r| r.reverse());
     }
     Ok(rows)
+}
+
+/// The first windows (`transient` + `sampled` periods, exponent on, `peaks` observing) of
+/// `systems` from `starts`: on SIMD lanes ([`steady_runs_observed`]), except one system alone
+/// where the lanes are wide (a padded AVX-512 vector costs more than one scalar point; a
+/// padded pair on SSE2 or wasm simd128 is still faster than the scalar step).
+fn first_windows(
+    systems: &[&GearSystem],
+    starts: &[State],
+    transient: usize,
+    sampled: usize,
+    peaks: &mut [MeshForcePeaks],
+) -> Result<Vec<SteadyRun>, String> {
+    if let ([sys], [start], [peaks]) = (systems, starts, &mut *peaks) {
+        if Backend::best().width() > 2 {
+            let record = Record {
+                series: false,
+                lyapunov: true,
+            };
+            let one = run_observed(
+                sys,
+                *start,
+                transient,
+                sampled,
+                record,
+                Integrator::Rk4,
+                peaks,
+            );
+            return Ok(vec![one.map_err(|e| e.to_string())?]);
+        }
+    }
+    steady_runs_observed(systems, starts, transient, sampled, true, peaks)
+        .map_err(|e| e.to_string())
 }
 
 /// Solve the rows `rows` (indices into the y axis) of a map in groups of [`LANE_ROWS`]

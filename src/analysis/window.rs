@@ -75,7 +75,19 @@ fn within(range: Range, n: u32) -> bool {
     range.contains(n as f64)
 }
 
+/// A value continued from the previous value's settled quasi-periodic or chaotic motion
+/// discards this fraction, 1/3, of the transient ([`Window::continued_transient_periods`]).
+pub const CONTINUED_TRANSIENT_DIVISOR: u32 = 3;
+
 impl Window {
+    /// Mesh periods discarded before sampling a value of a continuation that starts from the
+    /// previous value's settled motion (one grid step of the swept parameter away): a third of
+    /// [`transient_periods`](Self::transient_periods), rounded up. A start from rest, or from
+    /// an orbit that ended or lost stability here, discards the whole transient.
+    pub fn continued_transient_periods(&self) -> u32 {
+        self.transient_periods.div_ceil(CONTINUED_TRANSIENT_DIVISOR)
+    }
+
     /// Within `model::limits` ([`STEPS_PER_PERIOD`], [`SAMPLED_PERIODS`],
     /// [`TRANSIENT_PERIODS`]) and waveform ≤ sampled.
     pub fn validate(&self) -> Result<(), WindowError> {

@@ -245,9 +245,9 @@ impl SweepRun {
         if let Some(k) = self.event_pending.pop_front() {
             self.events[k].out = true;
             let t = &self.events[k];
-            let points = self.branch_states(t.dir);
             let lo = t.pairs[0].saturating_sub(crate::protocol::EVENT_CONTEXT);
-            let hi = (t.pairs[1] + 1 + crate::protocol::EVENT_CONTEXT).min(points.len());
+            let hi = t.pairs[1] + 1 + crate::protocol::EVENT_CONTEXT;
+            let points = self.branch_stretch(t.dir, lo, hi);
             let id = id | (self.plans.len() + k) as u64;
             let request = Request::SweepEvents {
                 id,
@@ -255,7 +255,7 @@ impl SweepRun {
                 direction: self.spec.directions[t.dir],
                 base: self.base,
                 window: self.window,
-                points: points[lo..hi].to_vec(),
+                points,
                 pairs: [t.pairs[0] - lo, t.pairs[1] - lo],
             };
             return Some((self.plans.len() + k, id, request));
@@ -352,7 +352,7 @@ impl SweepRun {
         }
         // Events of every stretch whose pairs and context are final (found on the workers while
         // the walk goes on).
-        let states = self.branch_states(d);
+        let final_values = self.final_len(d);
         let n = self.branch_len(d);
         let complete_data = self.dirs[d][..self.frontier[d]].iter().all(|&i| {
             self.results[i]
@@ -362,7 +362,7 @@ impl SweepRun {
         while complete_data && self.events_next[d] + 1 < n {
             let lo = self.events_next[d];
             let hi = (lo + EVENT_PAIRS).min(n - 1);
-            if states.len() < (hi + 1 + crate::protocol::EVENT_CONTEXT).min(n) {
+            if final_values < (hi + 1 + crate::protocol::EVENT_CONTEXT).min(n) {
                 break;
             }
             self.event_pending.push_back(self.events.len());
@@ -420,6 +420,28 @@ impl SweepRun {
             .collect()
     }
 
+    /// Values of direction `d` with their branch data final (what [`Self::branch_states`]
+    /// holds, counted without copying it).
+    fn final_len(&self, d: usize) -> usize {
+        self.dirs[d]
+            .iter()
+            .filter_map(|&i| self.results[i].as_ref())
+            .map(|a| a.points.len())
+            .sum()
+    }
+
+    /// The branch data of direction `d`'s final values `lo..hi` (fewer at the branch's end).
+    fn branch_stretch(&self, d: usize, lo: usize, hi: usize) -> Vec<BranchPoint> {
+        self.dirs[d]
+            .iter()
+            .map_while(|&i| self.results[i].as_ref())
+            .flat_map(|a| &a.points)
+            .skip(lo)
+            .take(hi - lo)
+            .cloned()
+            .collect()
+    }
+
     /// Take the answer of events task `index` (a task index above the plans). Refused (false)
     /// if unknown or already answered.
     pub fn accept_events(&mut self, index: usize, events: Vec<Event>) -> bool {
@@ -449,8 +471,7 @@ impl SweepRun {
 
     /// Every branch's events are in (false while a branch is unfinished).
     pub fn events_complete(&self) -> bool {
-        self.is_complete()
-            && (0..self.dirs.len()).all(|d| self.branch_states(d).len() == self.branch_len(d))
+        self.is_complete() && (0..self.dirs.len()).all(|d| self.final_len(d) == self.branch_len(d))
     }
 
     /// The events found so far, by direction (in `spec.directions` order), then in sweep order:

@@ -21,6 +21,22 @@ pub use super::pool::Phase;
 use super::pool::{Dealer, PanelStatus};
 pub use super::pool::{Send, GEN_SHIFT, MAX_CRASHES};
 
+/// Least time between two redraws of the sweep charts while a sweep runs (ms). Redrawing a
+/// growing diagram at every answer took a third of the main thread's time in the Fig. 4
+/// continuation, and a worker's answer waiting behind a redraw leaves that worker idle; four
+/// redraws a second still show the diagram grow.
+pub const PROGRESS_REDRAW_MS: f64 = 250.0;
+
+/// How long to wait before the next redraw of the sweep charts (ms; 0 = at the next frame):
+/// while a sweep is running, until [`PROGRESS_REDRAW_MS`] after the last redraw; otherwise
+/// (the first columns, the finished sweep, a zoom) at once.
+pub fn redraw_delay_ms(running: bool, last_drawn_ms: Option<f64>, now_ms: f64) -> f64 {
+    match last_drawn_ms {
+        Some(t) if running => (t + PROGRESS_REDRAW_MS - now_ms).max(0.0),
+        _ => 0.0,
+    }
+}
+
 /// What happens to the panel. (A message is built once and consumed at once, so the size of
 /// a chunk's answer costs nothing.)
 #[allow(clippy::large_enum_variant)]

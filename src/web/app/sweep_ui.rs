@@ -32,7 +32,9 @@ use crate::ui::controls::fmt_value;
 use crate::ui::export::{kv_csv, live_csv_in, sweep_csv, Chart, Format, LiveUnits};
 use crate::ui::kv::{self, KvAxis};
 use crate::ui::sweep::{coexistence_attr, event_text, param_options};
-use crate::ui::sweep_panel::{default_range, figure_number, Effect, Form, Msg, Status, SweepPanel};
+use crate::ui::sweep_panel::{
+    default_range, figure_number, redraw_delay_ms, Effect, Form, Msg, Phase, Status, SweepPanel,
+};
 use crate::ui::units::SweepAxes;
 use crate::ui::url_state::Extras;
 
@@ -67,6 +69,10 @@ pub struct SweepUi {
     first_ms: Option<f64>,
     geom: Option<Geom>,
     redraw_pending: bool,
+    /// A progress redraw is waiting for its turn (`ui::sweep_panel::redraw_delay_ms`).
+    redraw_timer: bool,
+    /// When the charts last drew columns (ms, `dom::now_ms`), during the current sweep.
+    drawn_ms: Option<f64>,
     /// Drag start (CSS px relative to the canvas) while the mouse is down on the diagram.
     drag: Option<(f64, f64)>,
     /// The status as last written to the DOM (only changes are written).
@@ -394,6 +400,7 @@ impl App {
                 Effect::Deal => self.deal(),
                 Effect::Started => {
                     self.sw.first_ms = None;
+                    self.sw.drawn_ms = None;
                     set_attr("sweep-status", "data-first-ms", "");
                     set_attr("sweep-status", "data-elapsed-ms", "");
                 }
@@ -564,6 +571,20 @@ impl App {
     }
 
     fn schedule_sweep_redraw(&mut self) {
+        let running = self.sw.panel.phase() == Phase::Running;
+        let delay = redraw_delay_ms(running, self.sw.drawn_ms, dom::now_ms());
+        if delay > 0.0 {
+            if !self.sw.redraw_timer && !self.sw.redraw_pending {
+                self.sw.redraw_timer = true;
+                super::after_ms(delay, || {
+                    with_app(|app| {
+                        app.sw.redraw_timer = false;
+                        app.schedule_sweep_redraw();
+                    })
+                });
+            }
+            return;
+        }
         if self.sw.redraw_pending {
             return;
         }
@@ -669,6 +690,9 @@ impl App {
             }
         }
         self.draw_kv();
+        if drawn > 0 {
+            self.sw.drawn_ms = Some(dom::now_ms());
+        }
         if self.sw.first_ms.is_none() && drawn > 0 {
             let ms = dom::now_ms() - self.sw.panel.started_ms();
             self.sw.first_ms = Some(ms);
