@@ -7,8 +7,8 @@
 //! the motion type per column.
 
 use plotters::prelude::*;
-use wasm_bindgen::{Clamped, JsCast};
-use web_sys::{CanvasRenderingContext2d, HtmlCanvasElement, ImageData};
+use wasm_bindgen::Clamped;
+use web_sys::{HtmlCanvasElement, ImageData};
 
 use crate::analysis::events::Event;
 use crate::analysis::sweep::Direction;
@@ -16,7 +16,7 @@ use crate::protocol::Column;
 use crate::ui::sweep::{event_label, MotionClass};
 pub use crate::ui::units::SweepAxes;
 
-use super::{area, err, extent, frame, tick, Area, Chart, Metrics, REF};
+use super::{area, ctx2d, err, extent, frame, tick, Area, Chart, Metrics, REF};
 
 /// Up-sweep samples.
 pub const UP: [u8; 3] = [31, 78, 153];
@@ -200,15 +200,6 @@ fn sweep_frame<'a>(
         &|v| tick(*v),
         Some(m.px(Y_AREA_CSS_PX)),
     )
-}
-
-fn ctx2d(canvas: &HtmlCanvasElement) -> Result<CanvasRenderingContext2d, String> {
-    canvas
-        .get_context("2d")
-        .ok()
-        .flatten()
-        .and_then(|c| c.dyn_into().ok())
-        .ok_or_else(|| "canvas has no 2d context".to_string())
 }
 
 /// u range of the finished, non-diverged columns.

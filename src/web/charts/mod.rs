@@ -349,6 +349,50 @@ pub fn area(canvas: &HtmlCanvasElement) -> Result<(Area, Metrics), String> {
     Ok((root, m))
 }
 
+/// The canvas's 2D context (the one plotters draws on).
+pub fn ctx2d(canvas: &HtmlCanvasElement) -> Result<web_sys::CanvasRenderingContext2d, String> {
+    canvas
+        .get_context("2d")
+        .ok()
+        .flatten()
+        .and_then(|c| c.dyn_into().ok())
+        .ok_or_else(|| "canvas has no 2d context".to_string())
+}
+
+/// A dashed polyline through `points` (data coordinates of `chart`) as one stroke with the
+/// canvas's own line dash (`dash`: on and off, canvas pixels), in `colour`, `width` canvas
+/// pixels wide. Plotters' `DashedLineSeries` strokes every dash as a path of its own, about
+/// fifty strokes per chart-wide line, and on a slow laptop those strokes were a large part
+/// of a live chart's raster time (issue 12, BENCHMARKS.md "Slow laptop").
+pub fn dashed(
+    canvas: &HtmlCanvasElement,
+    chart: &Chart,
+    points: &[(f64, f64)],
+    dash: (u32, u32),
+    colour: RGBColor,
+    width: u32,
+) -> Result<(), String> {
+    let ctx = ctx2d(canvas)?;
+    ctx.save();
+    let pattern = js_sys::Array::of2(&f64::from(dash.0).into(), &f64::from(dash.1).into());
+    let _ = ctx.set_line_dash(&pattern);
+    ctx.set_line_width(f64::from(width));
+    ctx.set_stroke_style_str(&format!("rgb({},{},{})", colour.0, colour.1, colour.2));
+    ctx.begin_path();
+    for (i, p) in points.iter().enumerate() {
+        let (x, y) = chart.backend_coord(p);
+        let (x, y) = (f64::from(x), f64::from(y));
+        if i == 0 {
+            ctx.move_to(x, y);
+        } else {
+            ctx.line_to(x, y);
+        }
+    }
+    ctx.stroke();
+    ctx.restore();
+    Ok(())
+}
+
 /// A plotters error as the one-line message the page shows.
 pub fn err<E: std::fmt::Debug>(e: E) -> String {
     format!("drawing failed: {e:?}")

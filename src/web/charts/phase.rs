@@ -39,17 +39,17 @@ pub fn draw(
     let mut chart = frame(&root, &m, x, y, titles.0, titles.1, &y_fmt, None)?;
     for r in [backlash, -backlash] {
         if r > x.0 && r < x.1 {
-            chart
-                .draw_series(DashedLineSeries::new(
-                    [(r, y.0), (r, y.1)],
-                    m.px(6.0),
-                    m.px(5.0),
-                    m.ref_colour().stroke_width(m.line(1.5)),
-                ))
-                .map_err(err)?;
+            super::dashed(
+                canvas,
+                &chart,
+                &[(r, y.0), (r, y.1)],
+                (m.px(6.0), m.px(5.0)),
+                m.ref_colour(),
+                m.line(1.5),
+            )?;
         }
     }
-    let step = super::stride(n, 6 * m.width as usize);
+    let step = super::stride(n, 3 * m.width as usize);
     chart
         .draw_series(LineSeries::new(
             u[..n]

@@ -111,14 +111,14 @@ pub fn draw(
         let mut k = 1;
         while k as f64 * omega <= x.1 && k <= 12 {
             let f = k as f64 * omega;
-            chart
-                .draw_series(DashedLineSeries::new(
-                    [(f, y.0), (f, y.1)],
-                    m.px(5.0),
-                    m.px(5.0),
-                    m.ref_colour().stroke_width(m.line(1.2)),
-                ))
-                .map_err(err)?;
+            super::dashed(
+                canvas,
+                &chart,
+                &[(f, y.0), (f, y.1)],
+                (m.px(5.0), m.px(5.0)),
+                m.ref_colour(),
+                m.line(1.2),
+            )?;
             let label = if k == 1 {
                 "Ω".to_string()
             } else {

@@ -72,14 +72,14 @@ pub fn draw(
     let mut labels = Vec::new();
     for (r, label) in refs.iter().map(|r| (r.value, r.label.as_str())) {
         if r > lo && r < hi {
-            chart
-                .draw_series(DashedLineSeries::new(
-                    [(x0, r), (x1, r)],
-                    m.px(6.0),
-                    m.px(5.0),
-                    m.ref_colour().stroke_width(m.line(1.5)),
-                ))
-                .map_err(err)?;
+            super::dashed(
+                canvas,
+                &chart,
+                &[(x0, r), (x1, r)],
+                (m.px(6.0), m.px(5.0)),
+                m.ref_colour(),
+                m.line(1.5),
+            )?;
             // The label goes into a clear spot next to the line: left or right end, above or
             // below, whichever the signal does not cross; on a white patch in any case.
             let (tw, th) =
@@ -116,7 +116,7 @@ pub fn draw(
             labels.push((label.to_string(), (a, c), (b, d)));
         }
     }
-    let step = super::stride(tau.len(), 4 * m.width as usize);
+    let step = super::stride(tau.len(), 2 * m.width as usize);
     chart
         .draw_series(LineSeries::new(
             tau.iter().zip(u).step_by(step).map(|(t, v)| (*t, *v)),
