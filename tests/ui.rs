@@ -433,8 +433,11 @@ fn exported_csv_files_carry_one_stiffness_line() {
 
 /// A fake answer for a chunk (the state machine only checks values and directions; rest
 /// in and out, so every chunk is accepted).
-fn fake(panel: &SweepPanel, s: &Send) -> ChunkAnswer {
-    fake_answer(&panel.run().unwrap().plans()[s.index])
+fn fake(_panel: &SweepPanel, s: &Send) -> ChunkAnswer {
+    let Request::SweepChunk { chunk, .. } = &s.request else {
+        panic!("not a chunk: {:?}", s.request)
+    };
+    fake_answer(chunk)
 }
 
 /// Deal to one worker and answer each chunk with [`fake`] (held by none) at `now` until none
@@ -906,4 +909,63 @@ fn a_running_sweep_redraws_at_most_four_times_a_second() {
         0.0,
         "finished: at once"
     );
+}
+
+/// A true-start request carries the frontier chunk and up to `CHAIN_CHUNKS − 1` following
+/// ones nobody is solving (the worker does not wait for the page between them); a direction's
+/// first chunk rides alone. A worker lost with a chained request has every chunk of it dealt
+/// again, and the run still ends with every column.
+#[test]
+fn true_start_requests_carry_the_next_chunks_and_a_lost_one_deals_them_all_again() {
+    use hcrg::analysis::sweep::{CHUNK_LEN, FIRST_CHUNK_LEN};
+    use hcrg::ui::sweep::CHAIN_CHUNKS;
+    let mut panel = SweepPanel::default();
+    let points = FIRST_CHUNK_LEN + 10 * CHUNK_LEN;
+    panel.update(run_msg(spec(points, vec![Direction::Up]), base()), 0.0);
+    let values = |s: &Send| match &s.request {
+        Request::SweepChunk { chunk, .. } => chunk.values.len(),
+        r => panic!("not a chunk: {r:?}"),
+    };
+    // One worker: the first chunk alone, then the next chunks in chains of CHAIN_CHUNKS.
+    let first = panel.deal(&[0]).pop().unwrap();
+    assert_eq!(values(&first), FIRST_CHUNK_LEN);
+    let fake_first = fake(&panel, &first);
+    panel.update(
+        Msg::Chunk {
+            id: first.id,
+            held: Some(first.index),
+            answer: fake_first,
+        },
+        1.0,
+    );
+    let chained = panel.deal(&[0]).pop().unwrap();
+    assert_eq!(values(&chained), CHAIN_CHUNKS * CHUNK_LEN);
+    // Its worker dies: the chunks are dealt again, the first of them first.
+    panel.update(
+        Msg::Crashed {
+            requeue: Some(chained.index),
+            message: "lost".into(),
+        },
+        2.0,
+    );
+    let again = panel.deal(&[1]).pop().unwrap();
+    assert_eq!(again.index, chained.index);
+    assert_eq!(values(&again), CHAIN_CHUNKS * CHUNK_LEN);
+    let fake_again = fake(&panel, &again);
+    panel.update(
+        Msg::Chunk {
+            id: again.id,
+            held: Some(again.index),
+            answer: fake_again,
+        },
+        3.0,
+    );
+    assert_eq!(
+        panel.run().unwrap().columns_done,
+        FIRST_CHUNK_LEN + CHAIN_CHUNKS * CHUNK_LEN
+    );
+    // The rest completes the run.
+    answer_all_with_fakes(&mut panel, 4.0);
+    assert_eq!(panel.phase(), Phase::Done);
+    assert_eq!(panel.run().unwrap().columns_done, points);
 }

@@ -64,6 +64,7 @@ fn drive(spec: SweepSpec, workers: usize, seed: u64) -> (SweepPanel, usize, usiz
     );
     let mut rng = Lcg(seed);
     let mut out: Vec<Send> = Vec::new();
+    // columns answered (a true-start request carries several chunks) and events requests
     let (mut chunks, mut event_requests) = (0, 0);
     loop {
         let idle: Vec<usize> = (0..workers)
@@ -76,7 +77,7 @@ fn drive(spec: SweepSpec, workers: usize, seed: u64) -> (SweepPanel, usize, usiz
         let s = out.swap_remove(rng.below(out.len()));
         let r = serve(&mut solver, &s.request);
         match &r {
-            Response::SweepChunk { .. } => chunks += 1,
+            Response::SweepChunk { answer, .. } => chunks += answer.columns.len(),
             Response::SweepEvents { .. } => event_requests += 1,
             other => panic!("{other:?}"),
         }
@@ -155,7 +156,9 @@ fn the_panels_sweep_is_the_continuation_with_its_events_for_any_worker_count_and
         let text = to_csv(&events);
         let rows: Vec<&str> = text.lines().skip(1).collect();
         assert_eq!(lines, rows);
-        assert!(chunks >= run.plans().len());
+        // every column was solved at least once (chunks ride on true-start requests, so
+        // there are fewer requests than chunks)
+        assert!(chunks >= run.total_columns, "{chunks} columns answered");
         resolved += run.resolved_chunks;
     }
     assert!(
@@ -173,10 +176,10 @@ fn reset_sweeps_accept_every_chunk_and_equal_the_sequential_run() {
     let params = GearPairParams::paper();
     let f = paper_family(&params, spec.param);
     let seq = run_sequential(&f, &spec.plan(), &window()).unwrap();
-    let (panel, chunks, _) = drive(spec.clone(), 3, 99);
+    let (panel, columns, _) = drive(spec.clone(), 3, 99);
     let run = panel.run().unwrap();
     assert_eq!(run.resolved_chunks, 0);
-    assert_eq!(chunks, run.plans().len(), "no chunk solved twice");
+    assert_eq!(columns, run.total_columns, "no chunk solved twice");
     let seq_points: Vec<_> = seq
         .iter()
         .flat_map(|b| b.points.iter().map(|p| p.point.clone()))

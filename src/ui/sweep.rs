@@ -82,6 +82,13 @@ pub fn dispatch_order(plans: &[ChunkPlan]) -> Vec<usize> {
 /// requests to share a 1400-value branch over a pool (35), few enough that each carries little.
 pub const EVENT_PAIRS: usize = 40;
 
+/// Chunks one true-start request carries at most (the frontier chunk and the next ones of its
+/// direction that nobody is solving). Solved one after the other from a true start they are
+/// exactly the separate requests' results, but their worker does not wait for the page to
+/// walk and deal between them: on 2 workers walking 2 directions that wait was 12 % of each
+/// worker's time in the Fig. 4 continuation (BENCHMARKS.md, fifth session).
+pub const CHAIN_CHUNKS: usize = 4;
+
 /// Bit of a request id marking a chunk sent with its true predecessor's exit (not
 /// speculatively); the task index is below it.
 pub const TRUE_START_BIT: u64 = 1 << 23;
@@ -104,7 +111,9 @@ struct EventTask {
 /// chunks are then taken in order (the boundary walk): a chunk is final when its entry is its
 /// predecessor's exit bit for bit (`continuation::accepts`), otherwise it is sent again from that
 /// exit. A chunk's result is a function of its entry, so the final columns are the sequential
-/// continuation's, `sweep::run_continuation`'s, whatever the worker count and finish order.
+/// continuation's, `sweep::run_continuation`'s, whatever the worker count and finish order. A
+/// request from a true start carries the next chunks nobody is solving ([`CHAIN_CHUNKS`]);
+/// its answer is split back into theirs, each entered from the exit before it.
 /// When a direction is final its events are found on the workers, [`EVENT_PAIRS`] pairs a
 /// request.
 #[derive(Debug, Clone)]
@@ -134,6 +143,8 @@ pub struct SweepRun {
     coexistence: Option<Vec<[f64; 2]>>,
     /// Next pair of each direction without an events request.
     events_next: Vec<usize>,
+    /// The chunks after plan chunk `i` that ride on its true-start request ([`CHAIN_CHUNKS`]).
+    chained: Vec<Vec<usize>>,
     /// Chunks solved again from their true predecessor (their speculative entry differed).
     pub resolved_chunks: usize,
     /// Columns final so far.
@@ -166,6 +177,7 @@ impl SweepRun {
             dirs,
             out_spec: vec![false; n],
             out_true: vec![false; n],
+            chained: vec![Vec::new(); n],
             waiting: vec![None; n],
             results: vec![None; n],
             events: Vec::new(),
@@ -202,8 +214,16 @@ impl SweepRun {
 
     fn chunk_request(&mut self, id: u64, i: usize, start: Option<Option<Carry>>) -> (u64, Request) {
         let certain = start.is_some();
+        let mut chunk = self.plans[i].clone();
         if certain {
             self.out_true[i] = true;
+            let chain = self.chain_after(i);
+            for &j in &chain {
+                self.out_true[j] = true;
+                self.pending.retain(|&k| k != j);
+                chunk.values.extend_from_slice(&self.plans[j].values);
+            }
+            self.chained[i] = chain;
         } else {
             self.out_spec[i] = true;
         }
@@ -212,12 +232,68 @@ impl SweepRun {
             id,
             Request::SweepChunk {
                 id,
-                chunk: self.plans[i].clone(),
+                chunk,
                 base: self.base,
                 window: self.window,
                 start: start.flatten(),
             },
         )
+    }
+
+    /// The chunks that ride on plan chunk `i`'s true-start request: the next ones of its
+    /// direction, up to [`CHAIN_CHUNKS`] in all, while nobody is solving them and no answer
+    /// of theirs is in. None for a direction's first chunk (its first columns come quickly)
+    /// and with `reset` (every chunk is independent, so they stay spread over the pool).
+    fn chain_after(&self, i: usize) -> Vec<usize> {
+        let Some(d) = self.dirs.iter().find(|d| d.contains(&i)) else {
+            return Vec::new();
+        };
+        let pos = d.iter().position(|&j| j == i).unwrap_or(0);
+        if pos == 0 || self.spec.reset {
+            return Vec::new();
+        }
+        d[pos + 1..]
+            .iter()
+            .copied()
+            .take_while(|&j| {
+                !self.out_spec[j]
+                    && !self.out_true[j]
+                    && self.waiting[j].is_none()
+                    && self.results[j].is_none()
+            })
+            .take(CHAIN_CHUNKS - 1)
+            .collect()
+    }
+
+    /// Split the answer to plan chunk `i`'s true-start request into the answers of `i` and of
+    /// the chunks that rode on it, each entered from the exit before it (an answer without
+    /// branch data, a test's stand-in, hands its own exit across).
+    fn split_chain(&self, i: usize, answer: ChunkAnswer) -> Vec<(usize, ChunkAnswer)> {
+        let mut out = Vec::new();
+        let mut entry = answer.entry.clone();
+        let mut cols = answer.columns.into_iter();
+        let mut points = answer.points.into_iter();
+        let indices: Vec<usize> = std::iter::once(i)
+            .chain(self.chained[i].iter().copied())
+            .collect();
+        for &j in &indices {
+            let n = self.plans[j].values.len();
+            let columns: Vec<Column> = cols.by_ref().take(n).collect();
+            let pts: Vec<BranchPoint> = points.by_ref().take(n).collect();
+            let exit = pts
+                .last()
+                .map_or_else(|| answer.exit.clone(), |p| p.exit.clone());
+            out.push((
+                j,
+                ChunkAnswer {
+                    columns,
+                    entry: std::mem::replace(&mut entry, exit.clone()),
+                    exit,
+                    points: pts,
+                },
+            ));
+        }
+        out
     }
 
     /// The next request to deal with request-id high bits `id` (the generation): its task index
@@ -286,6 +362,12 @@ impl SweepRun {
     /// Deal task `index` again first (its worker died before answering).
     pub fn requeue(&mut self, index: usize) {
         if index < self.plans.len() {
+            for j in std::mem::take(&mut self.chained[index]).into_iter().rev() {
+                if self.results[j].is_none() {
+                    self.out_true[j] = false;
+                    self.pending.push_front(j);
+                }
+            }
             if self.results[index].is_none() {
                 self.out_spec[index] = false;
                 self.out_true[index] = false;
@@ -302,6 +384,30 @@ impl SweepRun {
     /// Take a chunk's answer to request `id` for plan chunk `index`, then walk. Refused (false)
     /// if the index is unknown or final, or the answer does not match the chunk's values.
     pub fn accept(&mut self, index: usize, id: u64, answer: ChunkAnswer) -> bool {
+        if index >= self.plans.len() {
+            return false;
+        }
+        if id & TRUE_START_BIT != 0 && !self.chained[index].is_empty() {
+            let expected: usize = std::iter::once(index)
+                .chain(self.chained[index].iter().copied())
+                .map(|j| self.plans[j].values.len())
+                .sum();
+            if answer.columns.len() != expected {
+                return false;
+            }
+            let parts = self.split_chain(index, answer);
+            self.chained[index].clear();
+            let mut all = true;
+            for (j, part) in parts {
+                all &= self.accept_one(j, id, part);
+            }
+            return all;
+        }
+        self.accept_one(index, id, answer)
+    }
+
+    /// [`Self::accept`] of one plan chunk's answer.
+    fn accept_one(&mut self, index: usize, id: u64, answer: ChunkAnswer) -> bool {
         let Some(plan) = self.plans.get(index) else {
             return false;
         };

@@ -336,7 +336,9 @@ mod test_hook {
         }
         let what = match request {
             Request::Live { id, .. } => format!("send live {id}"),
-            Request::SweepChunk { id, .. } => format!("send chunk {id}"),
+            Request::SweepChunk { id, chunk, .. } => {
+                format!("send chunk {id} {}", chunk.values.len())
+            }
             _ => "send other".to_string(),
         };
         WORKERS.with(|w| {

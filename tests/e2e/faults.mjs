@@ -87,8 +87,22 @@ try {
   await page.waitForFunction(() => document.querySelector('#sweep-status')?.dataset.state === 'done', null, { timeout: 120000 });
   const clean = await download('#export-bifurcation-csv');
   const cleanSum = await download('#export-lle-csv');
-  const cleanChunks = new Set((await log()).filter((r) => /^send chunk/.test(r[2])).map((r) => Number(r[2].split(' ')[2]) & 0x7fffff)).size;
-  check('undisturbed sweep done', clean.split('\n').length > 90 && cleanChunks > 2, `${cleanChunks} chunks`);
+  // The plan's chunks (5 values, then 20 each, as analysis::sweep::plan_chunks), and the
+  // chunks a log's sends cover: a true-start request ("send chunk <id> <values>") carries its
+  // chunk and the next ones of the direction.
+  const lens = [5];
+  for (let left = 90 - 5; left > 0; left -= 20) lens.push(Math.min(20, left));
+  const covered = (rows) => {
+    const s = new Set();
+    for (const r of rows.filter((x) => /^send chunk/.test(x[2]))) {
+      const [, , id, n] = r[2].split(' ');
+      let j = Number(id) & 0x7fffff;
+      for (let left = Number(n); left > 0 && j < lens.length; j++) { s.add(j); left -= lens[j]; }
+    }
+    return s.size;
+  };
+  const cleanChunks = covered(await log());
+  check('undisturbed sweep done, every chunk sent', clean.split('\n').length > 90 && cleanChunks === lens.length, `${cleanChunks} of ${lens.length} chunks`);
 
   await page.goto('about:blank');
   await page.goto(`${server.url}?test${SWEEP}`);
@@ -109,7 +123,6 @@ try {
   const endState = await state();
   const rows = await log();
   const sends = rows.filter((r) => /^send chunk/.test(r[2]));
-  const distinct = new Set(sends.map((r) => Number(r[2].split(' ')[2]) & 0x7fffff));
   const respawned = rows.filter((r) => r[0] > k0.t && r[2] === 'spawn').map((r) => r[1]);
   check('the killed sweep worker is noticed and replaced', rows.some((r) => r[0] > k0.t && r[1] === 'sweep-0' && r[2] === 'lost') && respawned.join() === 'sweep-0', `replaced: ${respawned.join()}`);
   // The walk may also re-send a chunk from its predecessor's exit (a speculative start that
@@ -123,7 +136,7 @@ try {
   const afterKill = same.filter((r) => r[0] > k0.t);
   const trueOut = same.some((r) => r[0] <= k0.t && (Number(r[2].split(' ')[2]) & TRUE_START) && r[1] !== 'sweep-0');
   check('its chunk is dealt again after the loss (or its true-start copy was already out)', (afterKill.length >= 1 && afterKill.length <= 2) || trueOut, `${k0.held}: ${same.length} sends of chunk ${index([0, 0, k0.held])}, ${afterKill.length} after the kill, true copy out elsewhere: ${trueOut}`);
-  check('every chunk is solved (the same chunks as undisturbed)', distinct.size === cleanChunks, `${sends.length} sends of ${distinct.size} chunks (killed at ${k0.cols} columns)`);
+  check('every chunk is solved (the same chunks as undisturbed)', covered(rows) === cleanChunks, `${sends.length} sends covering ${covered(rows)} chunks (killed at ${k0.cols} columns)`);
   check('the sweep completes', endState === 'done' && Number(await page.getAttribute('#sweep-status', 'data-columns')) === 90, endState);
   const hurt = await download('#export-bifurcation-csv');
   const hurtSum = await download('#export-lle-csv');
