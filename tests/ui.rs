@@ -969,3 +969,54 @@ fn true_start_requests_carry_the_next_chunks_and_a_lost_one_deals_them_all_again
     assert_eq!(panel.phase(), Phase::Done);
     assert_eq!(panel.run().unwrap().columns_done, points);
 }
+
+/// An answer that does not cover a chained request's values is refused and every chunk of
+/// the request is dealt again.
+#[test]
+fn a_chained_request_answered_short_is_dealt_again() {
+    use hcrg::analysis::sweep::{CHUNK_LEN, FIRST_CHUNK_LEN};
+    use hcrg::ui::sweep::CHAIN_CHUNKS;
+    let mut panel = SweepPanel::default();
+    let points = FIRST_CHUNK_LEN + 6 * CHUNK_LEN;
+    panel.update(run_msg(spec(points, vec![Direction::Up]), base()), 0.0);
+    let first = panel.deal(&[0]).pop().unwrap();
+    let answer = fake(&panel, &first);
+    panel.update(
+        Msg::Chunk {
+            id: first.id,
+            held: Some(first.index),
+            answer,
+        },
+        1.0,
+    );
+    let chained = panel.deal(&[0]).pop().unwrap();
+    // One chunk's worth of columns for a request of CHAIN_CHUNKS chunks.
+    let short = fake_answer(&panel.run().unwrap().plans()[chained.index]);
+    panel.update(
+        Msg::Chunk {
+            id: chained.id,
+            held: Some(chained.index),
+            answer: short,
+        },
+        2.0,
+    );
+    assert_eq!(panel.run().unwrap().columns_done, FIRST_CHUNK_LEN);
+    let again = panel.deal(&[0]).pop().unwrap();
+    assert_eq!(again.index, chained.index);
+    let Request::SweepChunk { chunk, .. } = &again.request else {
+        panic!("not a chunk")
+    };
+    assert_eq!(chunk.values.len(), CHAIN_CHUNKS * CHUNK_LEN);
+    let answer = fake(&panel, &again);
+    panel.update(
+        Msg::Chunk {
+            id: again.id,
+            held: Some(again.index),
+            answer,
+        },
+        3.0,
+    );
+    answer_all_with_fakes(&mut panel, 4.0);
+    assert_eq!(panel.phase(), Phase::Done);
+    assert_eq!(panel.run().unwrap().columns_done, points);
+}

@@ -393,6 +393,8 @@ impl SweepRun {
                 .map(|j| self.plans[j].values.len())
                 .sum();
             if answer.columns.len() != expected {
+                // Not the request's values: every chunk of it is dealt again.
+                self.requeue(index);
                 return false;
             }
             let parts = self.split_chain(index, answer);
