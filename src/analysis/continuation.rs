@@ -7,8 +7,9 @@
 //! orbit, its stability read from the Floquet multipliers: a stable orbit needs no transient.
 //! Where Newton fails (the branch ended: a fold) or the orbit is unstable (period doubling,
 //! Neimark-Sacker), the attractor is found by time integration ([`analyse`](super::point::analyse)) from the last
-//! state. A value hands on a [`Carry`]: the state to start from and, for a confirmed orbit, the
-//! orbit itself.
+//! state, discarding the window's whole transient after such a jump and a third of it from the
+//! previous value's quasi-periodic or chaotic motion ([`transient_periods`]). A value hands on a
+//! [`Carry`]: the state to start from and, for a confirmed orbit, the orbit itself.
 //!
 //! **Dynamic factor.** Each value carries K_v = max F_d / F_m ([`MeshForcePeaks`]): over one
 //! period of its confirmed orbit (integrated once with the observer, the same periods
