@@ -19,7 +19,7 @@ use crate::protocol::{ErrorField, LiveResult, Request, Response};
 
 use super::charts::spectrum::SpectrumOptions;
 use super::charts::{self, phase, poincare, spectrum, waveform};
-use super::dom::{self, by_id, el, input, show_banner};
+use super::dom::{self, after_ms, by_id, el, input, next_frame, show_banner};
 use super::readout;
 use super::worker_client::{WorkerClient, WorkerEvent, WORKER_URL};
 use crate::model::Control;
@@ -125,7 +125,7 @@ const SLICE_BUDGET_MS: f64 = 24.0;
 
 /// Trailing delay of URL-hash writes during a drag: Chromium throttles (and warns about)
 /// more than a few hundred history updates in ten seconds.
-const HASH_DELAY_MS: i32 = 200;
+const HASH_DELAY_MS: f64 = 200.0;
 
 thread_local! {
     static APP: RefCell<Option<App>> = const { RefCell::new(None) };
@@ -152,10 +152,7 @@ fn with_app(f: impl FnOnce(&mut App) + 'static) {
 
 /// Run `f` on the next macrotask.
 fn later(f: impl FnOnce() + 'static) {
-    let cb = Closure::once_into_js(f);
-    if let Some(w) = web_sys::window() {
-        let _ = w.set_timeout_with_callback_and_timeout_and_arguments_0(cb.unchecked_ref(), 0);
-    }
+    after_ms(0.0, f);
 }
 
 fn listen(target: &web_sys::EventTarget, kind: &str, f: impl FnMut(Event) + 'static) {
@@ -339,17 +336,6 @@ fn build_oppoint_row(list: &web_sys::Element) {
         |app, text| app.on_rpm_keystroke(text),
         |app, blur| app.on_rpm_done(blur),
     );
-}
-
-/// Call `f` after `ms` milliseconds.
-fn after_ms(ms: f64, f: impl FnOnce() + 'static) {
-    let cb = Closure::once_into_js(f);
-    if let Some(w) = web_sys::window() {
-        let _ = w.set_timeout_with_callback_and_timeout_and_arguments_0(
-            cb.unchecked_ref(),
-            ms.ceil() as i32,
-        );
-    }
 }
 
 /// Draw a live chart of `v` (a result in the page's units, `ui::units::live_view`) on
@@ -936,18 +922,12 @@ impl App {
             return;
         }
         self.hash_pending = true;
-        let cb = Closure::once_into_js(|| {
+        after_ms(HASH_DELAY_MS, || {
             with_app(|app| {
                 app.hash_pending = false;
                 app.write_hash();
             })
         });
-        if let Some(w) = web_sys::window() {
-            let _ = w.set_timeout_with_callback_and_timeout_and_arguments_0(
-                cb.unchecked_ref(),
-                HASH_DELAY_MS,
-            );
-        }
     }
 
     fn apply(&mut self, key: Control, v: f64, number_too: bool) {
@@ -971,7 +951,7 @@ impl App {
         self.post(false, false);
         self.ld.solving = true;
         self.ld.posted_in_frame = true;
-        let cb = Closure::once_into_js(|| {
+        next_frame(|| {
             with_app(|app| {
                 app.ld.posted_in_frame = false;
                 app.flush_inputs();
@@ -980,9 +960,6 @@ impl App {
                 }
             })
         });
-        if let Some(w) = web_sys::window() {
-            let _ = w.request_animation_frame(cb.unchecked_ref());
-        }
     }
 
     /// The status line, written only when its text changes (reading text costs no layout).
@@ -1351,7 +1328,7 @@ impl App {
         self.ld.slice_scheduled = true;
         // One slice per frame, drawn in a task of its own just after the frame: the chart's JS
         // and the frame's style, layout, paint and commit are then two tasks, not one long one.
-        let cb = Closure::once_into_js(|| {
+        next_frame(|| {
             later(|| {
                 with_app(|app| {
                     app.ld.slice_scheduled = false;
@@ -1359,9 +1336,6 @@ impl App {
                 })
             })
         });
-        if let Some(w) = web_sys::window() {
-            let _ = w.request_animation_frame(cb.unchecked_ref());
-        }
     }
 
     /// The read-out, jump line, design read-out, status and mesh of a result whose charts are
@@ -1478,7 +1452,7 @@ impl App {
             return;
         }
         self.redraw_pending = true;
-        let cb = Closure::once_into_js(|| {
+        next_frame(|| {
             with_app(|app| {
                 app.redraw_pending = false;
                 if let Some(r) = app.last.take() {
@@ -1489,8 +1463,5 @@ impl App {
                 }
             })
         });
-        if let Some(w) = web_sys::window() {
-            let _ = w.request_animation_frame(cb.unchecked_ref());
-        }
     }
 }

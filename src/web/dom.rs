@@ -69,6 +69,25 @@ pub fn el(tag: &str, class: &str, text: Option<&str>) -> Element {
     e
 }
 
+/// Run `f` once after `ms` milliseconds (0: on the next macrotask).
+pub fn after_ms(ms: f64, f: impl FnOnce() + 'static) {
+    let cb = wasm_bindgen::closure::Closure::once_into_js(f);
+    if let Some(w) = web_sys::window() {
+        let _ = w.set_timeout_with_callback_and_timeout_and_arguments_0(
+            cb.unchecked_ref(),
+            ms.ceil() as i32,
+        );
+    }
+}
+
+/// Run `f` once at the next animation frame (`requestAnimationFrame`).
+pub fn next_frame(f: impl FnOnce() + 'static) {
+    let cb = wasm_bindgen::closure::Closure::once_into_js(f);
+    if let Some(w) = web_sys::window() {
+        let _ = w.request_animation_frame(cb.unchecked_ref());
+    }
+}
+
 /// `performance.now()` in milliseconds (0 without a window).
 pub fn now_ms() -> f64 {
     web_sys::window()

@@ -33,12 +33,9 @@ fn download_blob(blob: &Blob, name: &str) -> Result<(), String> {
     click_download(&url, name)?;
     // Revoke once the download has started.
     let u = url.clone();
-    let cb = Closure::once_into_js(move || {
+    dom::after_ms(10_000.0, move || {
         let _ = Url::revoke_object_url(&u);
     });
-    if let Some(w) = web_sys::window() {
-        let _ = w.set_timeout_with_callback_and_timeout_and_arguments_0(cb.unchecked_ref(), 10_000);
-    }
     Ok(())
 }
 

@@ -371,13 +371,7 @@ pub fn hold() {
             .is_some()
     });
     if held {
-        let cb = Closure::once_into_js(kick);
-        if let Some(w) = web_sys::window() {
-            let _ = w.set_timeout_with_callback_and_timeout_and_arguments_0(
-                cb.unchecked_ref(),
-                QUIET_MS as i32 + 1,
-            );
-        }
+        dom::after_ms(QUIET_MS + 1.0, kick);
     }
 }
 
@@ -394,10 +388,7 @@ fn kick() {
         }
     });
     if start {
-        let cb = Closure::once_into_js(frame);
-        if let Some(w) = web_sys::window() {
-            let _ = w.request_animation_frame(cb.unchecked_ref());
-        }
+        dom::next_frame(frame);
     }
 }
 

@@ -576,7 +576,7 @@ impl App {
         if delay > 0.0 {
             if !self.sw.redraw_timer && !self.sw.redraw_pending {
                 self.sw.redraw_timer = true;
-                super::after_ms(delay, || {
+                dom::after_ms(delay, || {
                     with_app(|app| {
                         app.sw.redraw_timer = false;
                         app.schedule_sweep_redraw();
@@ -589,15 +589,12 @@ impl App {
             return;
         }
         self.sw.redraw_pending = true;
-        let cb = wasm_bindgen::closure::Closure::once_into_js(|| {
+        dom::next_frame(|| {
             with_app(|app| {
                 app.sw.redraw_pending = false;
                 app.draw_sweep();
             })
         });
-        if let Some(w) = web_sys::window() {
-            let _ = w.request_animation_frame(cb.unchecked_ref());
-        }
     }
 
     fn view(&self) -> Option<View> {
