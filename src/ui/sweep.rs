@@ -199,11 +199,21 @@ impl SweepRun {
         &self.plans
     }
 
+    /// Plan chunk `i`'s direction (its plan indices in sweep order) and its position there.
+    fn place(&self, i: usize) -> Option<(&[usize], usize)> {
+        let d = self.dirs.iter().find(|d| d.contains(&i))?;
+        Some((d, d.iter().position(|&j| j == i)?))
+    }
+
+    /// Plan chunk `i` and the chunks riding on its true-start request, in sweep order.
+    fn request_chunks(&self, i: usize) -> impl Iterator<Item = usize> + '_ {
+        std::iter::once(i).chain(self.chained[i].iter().copied())
+    }
+
     /// The final exit before plan chunk `i` (`Some(None)`: `i` starts its direction; `None`: its
     /// predecessor is not final yet).
     fn true_start(&self, i: usize) -> Option<Option<Carry>> {
-        let d = self.dirs.iter().find(|d| d.contains(&i))?;
-        let pos = d.iter().position(|&j| j == i)?;
+        let (d, pos) = self.place(i)?;
         if pos == 0 {
             return Some(None);
         }
@@ -245,10 +255,9 @@ impl SweepRun {
     /// of theirs is in. None for a direction's first chunk (its first columns come quickly)
     /// and with `reset` (every chunk is independent, so they stay spread over the pool).
     fn chain_after(&self, i: usize) -> Vec<usize> {
-        let Some(d) = self.dirs.iter().find(|d| d.contains(&i)) else {
+        let Some((d, pos)) = self.place(i) else {
             return Vec::new();
         };
-        let pos = d.iter().position(|&j| j == i).unwrap_or(0);
         if pos == 0 || self.spec.reset {
             return Vec::new();
         }
@@ -273,10 +282,7 @@ impl SweepRun {
         let mut entry = answer.entry.clone();
         let mut cols = answer.columns.into_iter();
         let mut points = answer.points.into_iter();
-        let indices: Vec<usize> = std::iter::once(i)
-            .chain(self.chained[i].iter().copied())
-            .collect();
-        for &j in &indices {
+        for j in self.request_chunks(i) {
             let n = self.plans[j].values.len();
             let columns: Vec<Column> = cols.by_ref().take(n).collect();
             let pts: Vec<BranchPoint> = points.by_ref().take(n).collect();
@@ -388,8 +394,8 @@ impl SweepRun {
             return false;
         }
         if id & TRUE_START_BIT != 0 && !self.chained[index].is_empty() {
-            let expected: usize = std::iter::once(index)
-                .chain(self.chained[index].iter().copied())
+            let expected: usize = self
+                .request_chunks(index)
                 .map(|j| self.plans[j].values.len())
                 .sum();
             if answer.columns.len() != expected {
