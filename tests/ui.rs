@@ -1020,3 +1020,82 @@ fn a_chained_request_answered_short_is_dealt_again() {
     assert_eq!(panel.phase(), Phase::Done);
     assert_eq!(panel.run().unwrap().columns_done, points);
 }
+
+mod paint_queue {
+    use hcrg::ui::paint::{PaintJob, PaintQueue};
+    use proptest::prelude::*;
+
+    #[test]
+    fn one_order_is_drawn_at_a_time_and_only_the_newest_result_waits() {
+        let mut q = PaintQueue::default();
+        let first = q.offer(PaintJob::Result(1)).expect("idle: sent at once");
+        assert_eq!(q.in_flight(), Some((first, &PaintJob::Result(1))));
+        assert_eq!(q.offer(PaintJob::Result(2)), None);
+        assert_eq!(
+            q.offer(PaintJob::Redraw),
+            None,
+            "a redraw never displaces a result"
+        );
+        assert_eq!(q.offer(PaintJob::Result(3)), None);
+        assert_eq!(q.skipped, 1, "result 2 was replaced before it was drawn");
+        let (done, next) = q.drawn(first);
+        assert_eq!(done, Some(PaintJob::Result(1)));
+        let next = next.expect("the waiting result goes next");
+        assert_eq!(q.in_flight(), Some((next, &PaintJob::Result(3))));
+        assert_eq!(
+            q.drawn(first),
+            (None, None),
+            "a stale answer changes nothing"
+        );
+        assert_eq!(q.drawn(next), (Some(PaintJob::Result(3)), None));
+        assert!(q.is_idle());
+    }
+
+    #[test]
+    fn a_redraw_waits_behind_a_result_and_a_result_replaces_it() {
+        let mut q = PaintQueue::default();
+        let o = q.offer(PaintJob::Result(1)).unwrap();
+        assert_eq!(q.offer(PaintJob::Redraw), None);
+        assert_eq!(q.offer(PaintJob::Result(2)), None);
+        let (_, next) = q.drawn(o);
+        assert_eq!(q.in_flight(), Some((next.unwrap(), &PaintJob::Result(2))));
+        assert_eq!(q.skipped, 0, "a redraw replaced is not a skipped result");
+    }
+
+    #[test]
+    fn a_lost_worker_gives_back_what_was_not_drawn_in_flight_first() {
+        let mut q = PaintQueue::default();
+        q.offer(PaintJob::Result(1));
+        q.offer(PaintJob::Result(2));
+        assert_eq!(q.drain(), vec![PaintJob::Result(1), PaintJob::Result(2)]);
+        assert!(q.is_idle());
+        assert!(
+            q.offer(PaintJob::Redraw).is_some(),
+            "idle again: the next job is sent"
+        );
+    }
+
+    proptest! {
+        /// Any sequence of offers and answers: at most one order in flight, every result either
+        /// drawn, skipped or still queued, and the results drawn in increasing order.
+        #[test]
+        fn results_are_drawn_in_order_and_none_is_lost(ops in proptest::collection::vec(0u8..3, 1..60)) {
+            let mut q = PaintQueue::default();
+            let (mut offered, mut drawn) = (0u64, Vec::new());
+            for op in ops {
+                match op {
+                    0 => { offered += 1; q.offer(PaintJob::Result(offered)); }
+                    1 => { q.offer(PaintJob::Redraw); }
+                    _ => {
+                        if let Some((o, _)) = q.in_flight() {
+                            if let (Some(PaintJob::Result(r)), _) = q.drawn(o) { drawn.push(r); }
+                        }
+                    }
+                }
+            }
+            let left = q.drain().into_iter().filter(|j| matches!(j, PaintJob::Result(_))).count() as u64;
+            prop_assert!(drawn.windows(2).all(|w| w[0] < w[1]));
+            prop_assert_eq!(drawn.len() as u64 + q.skipped + left, offered);
+        }
+    }
+}

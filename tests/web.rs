@@ -927,3 +927,156 @@ fn handler_rejects_a_bad_geometry_and_names_z1() {
         r => panic!("{r:?}"),
     }
 }
+
+// ---- the live-chart worker's surfaces (issue 12 item 6) ----
+
+mod offscreen {
+    use super::*;
+    use hcrg::ui::export::Chart;
+    use hcrg::ui::units::{live_view, scales_of, LiveView, WaveQuantity};
+    use hcrg::web::charts::{backend, live, PixelSize, Surface};
+    use hcrg::web::painter::{DrawOrder, FromPainter, ToPainter, KIND};
+    use hcrg::web::wire;
+    use web_sys::OffscreenCanvas;
+
+    fn view() -> LiveView {
+        let r = sample_result();
+        let scales = scales_of(&r, &GearPairParams::paper());
+        live_view(
+            &r,
+            &r.controls,
+            &scales,
+            hcrg::model::units::Units::Dimensionless,
+            WaveQuantity::Deflection,
+        )
+    }
+
+    fn pixels(ctx: &CanvasRenderingContext2d, w: u32, h: u32) -> Vec<u8> {
+        ctx.get_image_data(0.0, 0.0, w as f64, h as f64)
+            .unwrap()
+            .data()
+            .0
+    }
+
+    /// Each live chart drawn on an OffscreenCanvas (the worker's surface) is the image the
+    /// page's own canvas gets from the same view: the worker changes where, not what.
+    #[wasm_bindgen_test]
+    fn an_offscreen_chart_is_the_page_chart_pixel_for_pixel() {
+        let v = view();
+        let opts = SpectrumOptions {
+            log: false,
+            mesh_marks: true,
+        };
+        for chart in Chart::LIVE {
+            let page = canvas(600, 300);
+            let on_page = live::draw(chart, &(&page).into(), &v, opts).unwrap();
+            let page_px = pixels(&hcrg::web::charts::ctx2d(&page).unwrap(), 600, 300);
+            let off = OffscreenCanvas::new(10, 10).unwrap();
+            let size = PixelSize {
+                width: 600,
+                height: 300,
+                scale: 1.0,
+            };
+            let surface = Surface::Offscreen(off.clone(), size);
+            let off_titles = live::draw(chart, &surface, &v, opts).unwrap();
+            assert_eq!((off.width(), off.height()), (600, 300), "sized as ordered");
+            assert_eq!(on_page, off_titles);
+            assert_eq!(Some(on_page), live::titles(chart, &v, opts));
+            let off_px = pixels(&surface.ctx2d().unwrap(), 600, 300);
+            let differ = page_px
+                .chunks_exact(4)
+                .zip(off_px.chunks_exact(4))
+                .filter(|(a, b)| a != b)
+                .count();
+            let inked = off_px.chunks_exact(4).filter(|p| p[0] < 235).count();
+            assert!(
+                inked > 1000,
+                "{}: the offscreen chart is drawn ({inked} px)",
+                chart.name()
+            );
+            assert!(
+                differ * 1000 <= 600 * 300,
+                "{}: {differ} of 180000 pixels differ",
+                chart.name()
+            );
+            page.remove();
+        }
+    }
+
+    #[wasm_bindgen_test]
+    fn a_live_view_crosses_to_the_worker_whole_with_its_arrays_transferred() {
+        let v = view();
+        let (message, transfer) = wire::encode_live_view(v.clone()).unwrap();
+        assert_eq!(transfer.length(), 10, "one buffer per bulk field");
+        let back = wire::decode_live_view(&message).unwrap();
+        assert_eq!(back, v);
+        assert!(!back.u.is_empty() && !back.freq.is_empty());
+    }
+
+    #[wasm_bindgen_test]
+    fn painter_messages_round_trip_as_enums() {
+        let order = DrawOrder {
+            order: 7,
+            charts: vec![(
+                Chart::Phase,
+                PixelSize {
+                    width: 640,
+                    height: 320,
+                    scale: 1.25,
+                },
+            )],
+            spectrum: SpectrumOptions {
+                log: true,
+                mesh_marks: false,
+            },
+            view: url_state::View::Projector,
+            hold: Some(3),
+        };
+        for m in [
+            ToPainter::Draw(order.clone()),
+            ToPainter::Canvases(Chart::LIVE.to_vec()),
+        ] {
+            let js = wire::tagged(KIND, &m, &[]).unwrap();
+            assert_eq!(wire::kind_of(&js).as_deref(), Some(KIND));
+            assert_eq!(wire::body_of::<ToPainter>(&js).unwrap(), m);
+        }
+        let drawn = FromPainter::Drawn {
+            order: 7,
+            ms: 3.5,
+            error: Some("phase: drawing failed".into()),
+        };
+        let js = wire::tagged(KIND, &drawn, &[]).unwrap();
+        assert_eq!(wire::body_of::<FromPainter>(&js).unwrap(), drawn);
+    }
+
+    /// Text is measured by the context itself (no page layout): wider for longer text, one
+    /// line box high for the font's size, the same on a page canvas and an OffscreenCanvas.
+    #[wasm_bindgen_test]
+    fn text_is_measured_by_the_canvas_context_the_same_on_both_surfaces() {
+        let font = "normal 15px system-ui, 'Segoe UI', 'DejaVu Sans', sans-serif";
+        let page = hcrg::web::charts::ctx2d(&canvas(50, 50)).unwrap();
+        let off = Surface::Offscreen(
+            OffscreenCanvas::new(50, 50).unwrap(),
+            PixelSize {
+                width: 50,
+                height: 50,
+                scale: 1.0,
+            },
+        )
+        .ctx2d()
+        .unwrap();
+        let (w1, h1) = backend::measure(&page, font, "0.5");
+        let (w2, h2) = backend::measure(&page, font, "−0.015 25");
+        assert!(w2 > w1 && w1 > 5, "{w1} < {w2}");
+        assert!(
+            (15..=24).contains(&h1) && h1 == h2,
+            "line box {h1}, {h2} for 15 px"
+        );
+        // A text the cache has not seen, measured on the offscreen context first.
+        let fresh = "Ω = 1.2345 (offscreen)";
+        let off_size = backend::measure(&off, font, fresh);
+        page.set_font(font);
+        let page_w = page.measure_text(fresh).unwrap().width().round() as u32;
+        assert_eq!(off_size.0, page_w);
+    }
+}

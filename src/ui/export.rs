@@ -13,7 +13,7 @@ use super::units::WaveQuantity;
 use super::stiffness::with_header_line;
 
 /// The charts with export buttons (`#export-{name}-{png|csv}`), in page order.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
 pub enum Chart {
     /// u(τ) over the last periods.
     Waveform,
@@ -41,6 +41,14 @@ impl Chart {
         Chart::Bifurcation,
         Chart::Lle,
         Chart::Kv,
+    ];
+
+    /// The live panel's four charts, in drawing order.
+    pub const LIVE: [Chart; 4] = [
+        Chart::Waveform,
+        Chart::Phase,
+        Chart::Poincare,
+        Chart::Spectrum,
     ];
 
     /// The canvas id (and the name in export file names and button ids).

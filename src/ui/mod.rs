@@ -7,6 +7,7 @@
 //! - [`controls`]: the panel's control rows (presentation of the model's controls: slider
 //!   step, page id) and typed-value checks;
 //! - [`queue`]: the worker's request queue (newest live request wins);
+//! - [`paint`]: the live-chart worker's order queue (one order drawn, the newest waiting);
 //! - [`sweep`]: a sweep's chunks dealt in order and its columns re-assembled;
 //! - [`sweep_panel`]: the sweep panel as a state machine, messages in, effects out;
 //! - [`sweep_keys`]: the sweep chart by keyboard (column cursor, pick, zoom, back);
@@ -27,6 +28,7 @@ pub mod map_link;
 pub mod map_panel;
 pub mod mesh;
 pub mod oppoint;
+pub mod paint;
 pub mod pool;
 pub mod queue;
 pub mod stiffness;

@@ -17,7 +17,9 @@ use crate::model::Controls;
 use super::controls::{plain, tick_label, u_label};
 
 /// What the waveform chart shows.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Hash)]
+#[derive(
+    Debug, Clone, Copy, PartialEq, Eq, Default, Hash, serde::Serialize, serde::Deserialize,
+)]
 pub enum WaveQuantity {
     /// The mesh deflection u(τ) (δ(t) in µm in physical units).
     #[default]
@@ -29,6 +31,14 @@ pub enum WaveQuantity {
 impl WaveQuantity {
     /// Both, in the select's order.
     pub const ALL: [WaveQuantity; 2] = [WaveQuantity::Deflection, WaveQuantity::Force];
+
+    /// The key the waveform's y range is held under ("hold axes": u and F_d apart).
+    pub fn hold_key(self) -> &'static str {
+        match self {
+            WaveQuantity::Deflection => "waveform.u",
+            WaveQuantity::Force => "waveform.force",
+        }
+    }
 
     /// The select's value and the link's word (`waveform=force`).
     pub fn key(self) -> &'static str {
@@ -75,7 +85,7 @@ pub fn captions(units: Units) -> [(&'static str, &'static str); 5] {
 }
 
 /// A labelled horizontal line on the waveform (u = ±b, or F_m and F_d = 0).
-#[derive(Debug, Clone, PartialEq)]
+#[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct RefLine {
     /// Its value in the chart's y units.
     pub value: f64,
@@ -86,8 +96,9 @@ pub struct RefLine {
     pub keep_in_view: bool,
 }
 
-/// A live result as the four live charts draw it in the chosen units.
-#[derive(Debug, Clone, PartialEq)]
+/// A live result as the four live charts draw it in the chosen units (it crosses to the
+/// live-chart worker: `web::wire::encode_live_view`, its bulk fields as [`LiveView::bulk_mut`]).
+#[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct LiveView {
     /// The units of every number below.
     pub units: Units,
@@ -107,8 +118,6 @@ pub struct LiveView {
     pub wave_min_span: f64,
     /// The waveform's labelled lines.
     pub wave_refs: Vec<RefLine>,
-    /// The key the waveform's y range is held under ("hold axes": u and F_d apart).
-    pub wave_hold_key: &'static str,
     /// Phase portrait x (u or δ) at the waveform samples.
     pub u: Vec<f64>,
     /// Phase portrait y (u′ or δ̇).
@@ -145,6 +154,24 @@ pub struct LiveView {
     pub amp_title: String,
     /// The spectrum's y title on a log scale.
     pub amp_log_title: String,
+}
+
+impl LiveView {
+    /// The bulk fields by name (the wire sends them as typed arrays, the rest through serde).
+    pub fn bulk_mut(&mut self) -> [(&'static str, &mut Vec<f64>); 10] {
+        [
+            ("wave_t", &mut self.wave_t),
+            ("wave_y", &mut self.wave_y),
+            ("u", &mut self.u),
+            ("du", &mut self.du),
+            ("poincare_u", &mut self.poincare_u),
+            ("poincare_du", &mut self.poincare_du),
+            ("orbit_u", &mut self.orbit_u),
+            ("orbit_du", &mut self.orbit_du),
+            ("freq", &mut self.freq),
+            ("amp", &mut self.amp),
+        ]
+    }
 }
 
 /// The waveform's and phase portrait's smallest span of u (dimensionless).
@@ -254,10 +281,6 @@ pub fn live_view(
         period: one(Quantity::Time, period_tau),
         wave_min_span,
         wave_refs,
-        wave_hold_key: match wave {
-            WaveQuantity::Deflection => "waveform.u",
-            WaveQuantity::Force => "waveform.force",
-        },
         u: to(d, &r.waveform_u),
         du: to(v, &r.waveform_du),
         poincare_u: to(d, &r.poincare_u),

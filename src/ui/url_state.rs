@@ -57,7 +57,7 @@ pub fn paper_power_kw() -> f64 {
 /// How the page is drawn: for a screen at arm's length, or for a projector (high contrast,
 /// large text, thick lines and dots). In the link as `view=projector`; the standard view is
 /// not written, so links without it read the same as before.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, serde::Serialize, serde::Deserialize)]
 pub enum View {
     /// The standard view.
     #[default]

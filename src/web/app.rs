@@ -17,9 +17,10 @@ use crate::analysis::Window;
 use crate::model::GearPairParams;
 use crate::protocol::{ErrorField, LiveResult, Request, Response};
 
+use super::charts;
 use super::charts::spectrum::SpectrumOptions;
-use super::charts::{self, phase, poincare, spectrum, waveform};
 use super::dom::{self, after_ms, by_id, el, input, next_frame, show_banner};
+use super::painter_client::PainterClient;
 use super::readout;
 use super::worker_client::{WorkerClient, WorkerEvent, WORKER_URL};
 use crate::model::Control;
@@ -28,10 +29,12 @@ use crate::ui::controls::{self, plain, ControlSpec, SPECS};
 use crate::ui::export::Chart;
 use crate::ui::inputs::{Tick, TypedDraft, TYPING_PAUSE_MS};
 use crate::ui::oppoint;
+use crate::ui::paint::{PaintJob, PaintQueue};
 use crate::ui::url_state::{self, Link, PageState, View};
 
 mod load_ui;
 mod map_ui;
+mod paint_ui;
 mod pool_panel;
 mod stiffness_ui;
 mod stories_ui;
@@ -84,6 +87,17 @@ pub struct App {
     stories: stories_ui::StoriesUi,
     /// Live charts drawn in slices (issue 12 item 6): see [`LiveDraw`].
     ld: LiveDraw,
+    /// The live-chart worker, where the browser can run it ([`paint_ui`]).
+    painter: Option<PainterClient>,
+    /// Its drawing orders.
+    paint: PaintQueue<LiveResult>,
+    /// "Hold axes" as the worker's orders carry it ([`DrawOrder::hold`]).
+    hold: Option<u64>,
+    hold_epoch: u64,
+    /// Id of the last result shown in the read-out.
+    finished_id: u64,
+    /// The charts of the order in flight.
+    painting: Vec<Chart>,
 }
 
 /// The live panel's drawing and posting schedule (issue 12 item 6, slow laptops): the newest
@@ -112,12 +126,7 @@ struct LiveDraw {
 }
 
 /// The live charts in drawing order.
-const LIVE_CHARTS: [Chart; 4] = [
-    Chart::Waveform,
-    Chart::Phase,
-    Chart::Poincare,
-    Chart::Spectrum,
-];
+const LIVE_CHARTS: [Chart; 4] = Chart::LIVE;
 
 /// Main-thread time one slice of live drawing may take before yielding to the next frame:
 /// with the frame's own style, layout and paint it stays under RAIL's 50 ms long task.
@@ -346,71 +355,10 @@ fn draw_live(
     v: &crate::ui::units::LiveView,
     spectrum_options: SpectrumOptions,
 ) -> Result<(), String> {
-    let (x, y) = match chart {
-        Chart::Waveform => {
-            let axes = waveform::Axes {
-                x: &v.wave_x_title,
-                y: &v.wave_y_title,
-                period: v.period,
-                min_span: v.wave_min_span,
-                hold_key: v.wave_hold_key,
-            };
-            waveform::draw(canvas, &v.wave_t, &v.wave_y, &v.wave_refs, &axes)?;
-            units_ui::mark_waveform(canvas, v);
-            (&v.wave_x_title, &v.wave_y_title)
-        }
-        Chart::Phase => {
-            phase::draw(
-                canvas,
-                &v.u,
-                &v.du,
-                &v.poincare_u,
-                &v.poincare_du,
-                (&v.orbit_u, &v.orbit_du),
-                v.backlash,
-                (&v.u_title, &v.du_title),
-                v.phase_min_span,
-            )?;
-            (&v.u_title, &v.du_title)
-        }
-        Chart::Poincare => {
-            let (u0, u1) = charts::extent(&v.u, 0.0);
-            let (v0, v1) = charts::extent(&v.du, 0.0);
-            poincare::draw(
-                canvas,
-                &v.poincare_u,
-                &v.poincare_du,
-                (&v.orbit_u, &v.orbit_du),
-                (0.05 * (u1 - u0), 0.05 * (v1 - v0)),
-                (&v.section_u_title, &v.section_du_title),
-            )?;
-            (&v.section_u_title, &v.section_du_title)
-        }
-        Chart::Spectrum => {
-            let titles = spectrum::Titles {
-                x: &v.freq_title,
-                y: &v.amp_title,
-                y_log: &v.amp_log_title,
-            };
-            spectrum::draw(
-                canvas,
-                &v.freq,
-                &v.amp,
-                v.mesh_freq,
-                spectrum_options,
-                &titles,
-            )?;
-            let y = if spectrum_options.log {
-                &v.amp_log_title
-            } else {
-                &v.amp_title
-            };
-            (&v.freq_title, y)
-        }
-        Chart::Bifurcation | Chart::Lle | Chart::Kv => {
-            return Err(format!("{} is not a live chart", chart.name()))
-        }
-    };
+    let (x, y) = charts::live::draw(chart, &canvas.into(), v, spectrum_options)?;
+    if chart == Chart::Waveform {
+        units_ui::mark_waveform(canvas, v);
+    }
     units_ui::mark_titles(canvas, x, y, v.units);
     Ok(())
 }
@@ -425,7 +373,7 @@ fn describe_live(chart: Chart, r: &LiveResult) -> String {
             &r.waveform_u,
             c.omega,
             c.b,
-            waveform::PERIODS_SHOWN,
+            charts::waveform::PERIODS_SHOWN,
         ),
         Chart::Phase => summary::phase(
             &r.summary,
@@ -480,6 +428,12 @@ pub fn start() {
         mp: map_ui::MapUi::default(),
         stories: stories_ui::StoriesUi::default(),
         ld: LiveDraw::default(),
+        painter: None,
+        paint: PaintQueue::default(),
+        hold: None,
+        hold_epoch: 0,
+        finished_id: 0,
+        painting: Vec::new(),
     };
     if let Some(list) = by_id("controls-list") {
         for s in &SPECS {
@@ -504,6 +458,7 @@ pub fn start() {
             Ok(c) => app.client = Some(c),
             Err(e) => show_banner(&e, true),
         }
+        app.start_painter();
         app.start_stiffness(stiffness);
         app.start_pool();
         // The link's power (the live worker and the sweep workers now exist), before the first
@@ -620,8 +575,10 @@ fn wire_page_events() {
                 .and_then(|t| t.dyn_into::<HtmlInputElement>().ok())
             {
                 let on = t.checked();
-                charts::set_hold(on);
-                with_app(|app| app.schedule_redraw());
+                with_app(move |app| {
+                    app.hold_axes(on);
+                    app.schedule_redraw();
+                });
             }
         });
     }
@@ -1247,6 +1204,15 @@ impl App {
             self.finish_result(result, 0.0);
             return;
         }
+        if self.painter.is_some() {
+            self.offer_paint(PaintJob::Result(result));
+        } else {
+            self.on_result_on_page(result);
+        }
+    }
+
+    /// A result drawn on the page: at once on a fast machine, in slices on a slow one.
+    fn on_result_on_page(&mut self, result: LiveResult) {
         self.ld.pending = Some(result);
         // A fast machine draws at once (no added latency). A slow one draws on the next
         // animation frame: a message handler that draws after the input handlers' DOM writes
@@ -1341,6 +1307,7 @@ impl App {
     /// The read-out, jump line, design read-out, status and mesh of a result whose charts are
     /// drawn (`draw_ms` their JS time), or of a diverged one.
     fn finish_result(&mut self, result: LiveResult, draw_ms: f64) {
+        self.finished_id = self.finished_id.max(result.id);
         let diverged = result.summary.motion == crate::analysis::Motion::Diverged;
         self.updates += 1;
         let t_readout = dom::now_ms();
@@ -1438,7 +1405,10 @@ impl App {
         }
     }
 
-    fn draw_spectrum(&self) {
+    fn draw_spectrum(&mut self) {
+        if self.painter.is_some() {
+            return self.offer_paint(PaintJob::Redraw);
+        }
         if let Some(r) = self.last.as_ref() {
             if let Err(e) = self.draw_spectrum_of(r) {
                 show_banner(&e, true);
@@ -1455,6 +1425,9 @@ impl App {
         next_frame(|| {
             with_app(|app| {
                 app.redraw_pending = false;
+                if app.painter.is_some() {
+                    return app.offer_paint(PaintJob::Redraw);
+                }
                 if let Some(r) = app.last.take() {
                     if let Err(e) = app.draw_all(&r) {
                         show_banner(&e, true);

@@ -4,7 +4,10 @@
 //! ([`crate::ui::url_state`]) and posts a [`crate::protocol::Request`] through [`worker_client`] → the
 //! worker ([`worker`]) coalesces queued requests, solves the newest and posts a
 //! [`crate::protocol::Response`] (bulk data as transferred `Float64Array`s, [`wire`]) → the page
-//! draws the four [`charts`] and the [`readout`]. The UI thread never integrates.
+//! draws the four [`charts`] and the [`readout`]. The UI thread never integrates. Where the
+//! browser can, the live charts are drawn by a worker of their own on `OffscreenCanvas`es
+//! ([`painter`], [`painter_client`]): the page's main thread then neither rasterises nor
+//! commits them.
 
 pub mod app;
 pub mod charts;
@@ -12,6 +15,8 @@ pub mod design;
 pub mod dom;
 pub mod export;
 pub mod mesh;
+pub mod painter;
+pub mod painter_client;
 pub mod panic;
 pub mod pool;
 pub mod readout;

@@ -9,6 +9,7 @@ use serde::Serialize;
 use wasm_bindgen::{JsCast, JsValue};
 
 use crate::protocol::{LiveResult, Request, Response};
+use crate::ui::units::LiveView;
 
 /// The bulk fields of a [`LiveResult`], in wire order.
 pub const BULK_FIELDS: [&str; 10] = [
@@ -138,4 +139,60 @@ pub fn decode_response(message: &JsValue) -> Result<Response, String> {
                 .map_err(|e| format!("bad response scales: {e}"))?,
         },
     }))
+}
+
+/// A live view ([`crate::ui::units::LiveView`]) as a JS value plus the buffers to transfer:
+/// its bulk fields as `Float64Array`s ([`crate::ui::units::LiveView::bulk_mut`]), the rest
+/// through serde.
+pub fn encode_live_view(mut view: LiveView) -> Result<(JsValue, Array), String> {
+    let transfer = Array::new();
+    let obj = Object::new();
+    for (name, data) in view.bulk_mut() {
+        let array = f64_array(data);
+        transfer.push(&array.buffer());
+        set(&obj, name, &array);
+        *data = Vec::new();
+    }
+    set(&obj, "small", &to_js(&view)?);
+    Ok((obj.into(), transfer))
+}
+
+/// A live view from a JS value (as made by [`encode_live_view`]).
+pub fn decode_live_view(message: &JsValue) -> Result<LiveView, String> {
+    let mut view: LiveView = serde_wasm_bindgen::from_value(get(message, "small"))
+        .map_err(|e| format!("bad live view: {e}"))?;
+    for (name, data) in view.bulk_mut() {
+        *data = bulk(message, name)?;
+    }
+    Ok(view)
+}
+
+/// A message of `kind` carrying `value` (serde) under "body" and `extra` fields as they are.
+pub fn tagged<T: Serialize>(
+    kind: &str,
+    value: &T,
+    extra: &[(&str, &JsValue)],
+) -> Result<JsValue, String> {
+    let obj = Object::new();
+    set(&obj, "kind", &JsValue::from_str(kind));
+    set(&obj, "body", &to_js(value)?);
+    for (k, v) in extra {
+        set(&obj, k, v);
+    }
+    Ok(obj.into())
+}
+
+/// The `kind` of a [`tagged`] message.
+pub fn kind_of(message: &JsValue) -> Option<String> {
+    get(message, "kind").as_string()
+}
+
+/// The serde body of a [`tagged`] message.
+pub fn body_of<T: serde::de::DeserializeOwned>(message: &JsValue) -> Result<T, String> {
+    serde_wasm_bindgen::from_value(get(message, "body")).map_err(|e| format!("bad message: {e}"))
+}
+
+/// Field `key` of a message as it is.
+pub fn field(message: &JsValue, key: &str) -> JsValue {
+    get(message, key)
 }

@@ -201,10 +201,15 @@ fn now_ms() -> f64 {
         .map_or(0.0, |p| p.now())
 }
 
-/// The worker's entry: install the panic hook, set the message handler, post `Ready`.
+/// The worker's entry: install the panic hook, set the message handler, post `Ready`. A
+/// worker named [`super::painter::PAINTER_NAME`] is the live-chart worker instead.
 pub fn run() {
     super::panic::install_worker_hook();
     let scope: DedicatedWorkerGlobalScope = js_sys::global().unchecked_into();
+    if scope.name() == super::painter::PAINTER_NAME {
+        super::painter::run(scope);
+        return;
+    }
     let worker = Rc::new(RefCell::new(Worker {
         scope: scope.clone(),
         queue: RequestQueue::default(),

@@ -33,9 +33,9 @@ const urange = async () => {
 const span = (r) => r[1] - r[0];
 const near = (a, b) => Math.abs(a[0] - b[0]) < 0.05 * span(b) && Math.abs(a[1] - b[1]) < 0.05 * span(b);
 /** Open the page at Ω = 1.05 (from rest: the large-amplitude branch) and record every Ω drawn. */
-async function at105() {
+async function at105(query = '') {
   await page.goto('about:blank');
-  await page.goto(`${server.url}#omega=1.05`);
+  await page.goto(`${server.url}${query}#omega=1.05`);
   await waitUpdate(page, 0);
   await waitOmega(page, 1.05);
   await page.evaluate(() => {
@@ -194,14 +194,17 @@ try {
       line: Math.max(...ids.flatMap((i) => ink[i]?.lines || [0])),
     };
   };
+  // The pages below whose canvas calls are recorded (`__ink`) draw their live charts on the
+  // page (`?paint=page`): the live-chart worker's calls are not the page's. The palette and
+  // hold checks further down read the worker's pixels.
   await page.goto('about:blank');
-  await page.goto(`${server.url}#omega=1.05`);
+  await page.goto(`${server.url}?paint=page#omega=1.05`);
   await waitUpdate(page, 0);
   await waitOmega(page, 1.05);
   const std = liveInk(await inkOf());
   const stdSmall = await smallText();
   await page.goto('about:blank');
-  await page.goto(`${server.url}#omega=1.05&view=projector`);
+  await page.goto(`${server.url}?paint=page#omega=1.05&view=projector`);
   await waitUpdate(page, 0);
   await waitOmega(page, 1.05);
   await page.waitForTimeout(300);
@@ -253,7 +256,7 @@ try {
     await page.setViewportSize({ width: w, height: h });
     await cdp.send('Emulation.setDeviceMetricsOverride', { width: w, height: h, deviceScaleFactor: dsf, mobile: false });
     await page.goto('about:blank');
-    await page.goto(`${server.url}#omega=1.05&view=projector`);
+    await page.goto(`${server.url}?paint=page#omega=1.05&view=projector`);
     await waitUpdate(page, 0);
     await waitOmega(page, 1.05);
     await page.waitForTimeout(300);
@@ -271,6 +274,12 @@ try {
   }
   await cdp.send('Emulation.clearDeviceMetricsOverride');
   await page.setViewportSize({ width: 1280, height: 720 });
+  // The live-chart worker draws the palette checked below.
+  await page.goto('about:blank');
+  await page.goto(`${server.url}#omega=1.05&view=projector`);
+  await waitUpdate(page, 0);
+  await waitOmega(page, 1.05);
+  check('the live charts are drawn by the live-chart worker', await page.evaluate(() => ['waveform', 'phase', 'poincare', 'spectrum'].every((id) => document.getElementById(id).dataset.painter === 'worker')));
 
   // The projector palette, from the canvas pixels: the most frequent colour of each line chart
   // other than the background and the grid is the palette's series colour, >= 4.5:1 on white
@@ -279,7 +288,7 @@ try {
     const out = {};
     for (const id of ['waveform', 'phase', 'spectrum', 'poincare']) {
       const c = document.getElementById(id);
-      const d = c.getContext('2d').getImageData(0, 0, c.width, c.height).data;
+      const d = __pixels(c).data;
       const n = new Map();
       for (let i = 0; i < d.length; i += 4) {
         const [r, g, b] = [d[i], d[i + 1], d[i + 2]];
@@ -344,7 +353,7 @@ try {
 
   // ---- 3 (part). Hold axes: the phase portrait's ranges stay through the jump near Ω ≈ 0.9
   // (its tick labels drawn after the jump are those drawn before); without it they rescale.
-  await at105();
+  await at105('?paint=page');
   await page.check('#hold');
   await page.waitForTimeout(300);
   await inkOf();
@@ -368,6 +377,35 @@ try {
   await page.waitForTimeout(300);
   const freed = phaseLabels(await inkOf());
   check('… and rescales when released (the test can tell)', freed !== heldBefore && freed.length > 10, freed.slice(0, 80));
+
+  // The same through the live-chart worker, from its pixels: the phase portrait's tick-label
+  // strips (left of and under the plot) are the same image before and after the jump while
+  // held, and change when released.
+  await at105();
+  await page.check('#hold');
+  await page.waitForTimeout(300);
+  const labelStrips = () => page.evaluate(() => {
+    const c = document.getElementById('phase');
+    const s = devicePixelRatio;
+    const strip = (x, y, w, h) => Array.from(__pixels(c, x, y, w, h).data).join(',');
+    return strip(0, 0, Math.round(50 * s), c.height) + '|' + strip(0, c.height - Math.round(40 * s), c.width, Math.round(40 * s));
+  });
+  await page.focus('#omega');
+  await page.keyboard.press('ArrowDown');
+  await waitOmega(page, 1.04);
+  await page.waitForTimeout(200);
+  const stripsBefore = await labelStrips();
+  for (let k = 1; k < 18; k++) {
+    await page.keyboard.press('ArrowDown');
+    await waitOmega(page, Math.round((1.04 - 0.01 * k) * 100) / 100);
+  }
+  await page.waitForTimeout(200);
+  const stripsAfter = await labelStrips();
+  const jumpedToo = (await page.getAttribute('#jump', 'data-jumps')) === '1';
+  await page.uncheck('#hold');
+  await page.waitForTimeout(400);
+  const stripsFreed = await labelStrips();
+  check('hold axes in the live-chart worker: the phase portrait\'s tick labels stay through the jump and change when released', jumpedToo && stripsBefore === stripsAfter && stripsFreed !== stripsBefore, `jumped ${jumpedToo}, same while held ${stripsBefore === stripsAfter}, changed when released ${stripsFreed !== stripsBefore}`);
 
   // ---- 2. Banners: in the flow (cover nothing), dismissed by Escape or the close button,
   // a notice leaves after the next user action, an error stays until dismissed.

@@ -69,7 +69,9 @@ try {
   // rounding residue such as "3e−17".
   await page.goto('about:blank');
   await clearTexts().catch(() => {});
-  await page.goto(`${server.url}#sp=omega&sf=0.2&st=3&sn=140&sd=up&tr=60&pe=20`);
+  // (`?paint=page`: the live charts' text is recorded from the page's own canvas calls; the
+  // live-chart worker draws the same labels with the same code.)
+  await page.goto(`${server.url}?paint=page#sp=omega&sf=0.2&st=3&sn=140&sd=up&tr=60&pe=20`);
   await page.waitForFunction(() => document.querySelector('#sweep-status')?.dataset.state === 'done', null, { timeout: 120000 });
   await page.waitForTimeout(300);
   await clearTexts();

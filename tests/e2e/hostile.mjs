@@ -132,16 +132,25 @@ try {
     const c = cases[i];
     const e0 = errors.length;
     const fresh = i % 25 === 24;
+    let drawnBefore = {};
     try {
       const u0 = fresh ? 0 : await updates(page);
       if (fresh) {
         await page.goto('about:blank');
         await page.goto(`${server.url}#${c.hash}`);
       } else {
-        await page.evaluate(([ids, h]) => {
-          for (const id of ids) { const cv = document.querySelector(id); cv.getContext('2d').clearRect(0, 0, cv.width, cv.height); }
+        // A canvas the page draws is cleared, so a blank one after the hash is seen; one the
+        // live-chart worker draws cannot be: its `data-drawn` order must advance instead.
+        drawnBefore = await page.evaluate(([ids, h]) => {
+          const orders = {};
+          for (const id of ids) {
+            const cv = document.querySelector(id);
+            if (cv.dataset.painter === 'worker') orders[id] = Number(cv.dataset.drawn || 0);
+            else cv.getContext('2d').clearRect(0, 0, cv.width, cv.height);
+          }
           document.querySelector('#banner').textContent = '';
           location.hash = h;
+          return orders;
         }, [LIVE_CHARTS, c.hash]);
       }
       await waitUpdate(page, u0, 20000);
@@ -152,6 +161,8 @@ try {
     }
     const ink = [];
     for (const id of LIVE_CHARTS) ink.push(await drawnFraction(page, id));
+    const stale = await page.evaluate((before) => Object.keys(before).filter((id) => !(Number(document.querySelector(id).dataset.drawn || 0) > before[id])), drawnBefore);
+    if (stale.length) failures.drawn.push(`${short(c.hash)}: not redrawn by the live-chart worker: ${stale.join(' ')}`);
     if (!ink.every((f) => f > 0.02)) failures.drawn.push(`${short(c.hash)} → ${(await page.textContent('#motion')).trim()} [${ink.map((f) => f.toFixed(3)).join(' ')}]`);
     const banner = (await page.textContent('#banner')).trim();
     const shown = banner.length > 0 && (await page.isVisible('#banner'));

@@ -58,7 +58,24 @@ export async function launch() {
       '--disable-background-networking', '--disable-component-update', '--disable-sync',
     ],
   });
+  await context.addInitScript(PIXELS);
   return { context, close: async () => { await context.close(); fs.rmSync(userDataDir, { recursive: true, force: true }); } };
+}
+
+/** Defines `__pixels(canvas, x, y, w, h)` in every page: a canvas's ImageData (the whole
+ * canvas by default). A live chart drawn by the live-chart worker (`data-painter="worker"`)
+ * cannot be read through its own context; its placeholder's current frame is copied onto a
+ * scratch canvas with `drawImage` and read there: the pixels the page shows. */
+function PIXELS() {
+  globalThis.__pixels = (c, x = 0, y = 0, w = c.width, h = c.height) => {
+    if (c.dataset.painter !== 'worker') return c.getContext('2d').getImageData(x, y, w, h);
+    const s = document.createElement('canvas');
+    s.width = c.width;
+    s.height = c.height;
+    const g = s.getContext('2d');
+    g.drawImage(c, 0, 0);
+    return g.getImageData(x, y, w, h);
+  };
 }
 
 /** Wait until #motion's data-updates exceeds `after`; returns the new count. */
@@ -142,8 +159,7 @@ export async function waitOmega(page, omega, timeout = 20000) {
 export async function inkFraction(page, sel) {
   return page.evaluate((s) => {
     const c = document.querySelector(s);
-    const ctx = c.getContext('2d');
-    const { data } = ctx.getImageData(0, 0, c.width, c.height);
+    const { data } = __pixels(c);
     let ink = 0;
     for (let i = 0; i < data.length; i += 4) {
       if (data[i] < 235 || data[i + 1] < 235 || data[i + 2] < 235) ink += 1;
@@ -300,7 +316,7 @@ export async function drawnFraction(page, sel) {
   return page.evaluate((s) => {
     const c = document.querySelector(s);
     if (!c || !c.width || !c.height) return 0;
-    const { data } = c.getContext('2d').getImageData(0, 0, c.width, c.height);
+    const { data } = __pixels(c);
     let ink = 0;
     for (let i = 0; i < data.length; i += 4) {
       if (data[i + 3] > 0 && (data[i] < 235 || data[i + 1] < 235 || data[i + 2] < 235)) ink += 1;

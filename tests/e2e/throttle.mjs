@@ -115,7 +115,7 @@ try {
   check(`unthrottled live update median ≤ ${LIVE_MEDIAN_MAX_MS} ms`, median(live) <= LIVE_MEDIAN_MAX_MS,
     `median ${f1(median(live))} ms, p90 ${f1(pct(live, 0.9))} ms`);
 
-  if (process.env.MESH_PAUSED === '1' && (await page.getAttribute('#mesh', 'data-playing')) === 'true') await page.click('#mesh-play');
+  if (process.env.MESH_PAUSED === '1' && (await page.getAttribute('#mesh', 'data-playing')) === 'true') await page.evaluate(() => document.querySelector('#mesh-play').click());
   const cdp = await page.context().newCDPSession(page);
   await cdp.send('Emulation.setCPUThrottlingRate', { rate: RATE });
   await page.evaluate(() => {

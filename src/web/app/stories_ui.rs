@@ -17,7 +17,6 @@ use crate::analysis::Window;
 use crate::ui::stories::{already_shown, Effect, Msg, Point, StoryPanel, Target, View, STORIES};
 use crate::ui::url_state::{Extras, SweepLink};
 
-use super::super::charts;
 use super::super::dom::{self, by_id, el, html, set_attr, set_disabled, set_text, show_banner};
 use super::{
     after_ms, checkbox, listen, listen_capture, select_chart_tab, with_app, App, CHART_TABS,
@@ -191,7 +190,7 @@ impl App {
                         c.set_checked(on);
                     }
                     // The held ranges are taken from the next result drawn (the step's).
-                    charts::set_hold(on);
+                    self.hold_axes(on);
                 }
                 Effect::SetLive {
                     controls,

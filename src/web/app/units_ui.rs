@@ -14,7 +14,6 @@ use crate::model::units::Units;
 use crate::protocol::LiveResult;
 use crate::ui::units::{live_view, scales_of, waveform_caption, LiveView, WaveQuantity};
 
-use super::super::charts;
 use super::super::dom::{by_id, set_attr, set_text};
 use super::{listen, with_app, App};
 
@@ -143,7 +142,7 @@ impl App {
     /// Held axis ranges belong to the old units: forget them; redraw everything.
     fn units_changed(&mut self) {
         if let Some(c) = super::checkbox("hold") {
-            charts::set_hold(c.checked());
+            self.hold_axes(c.checked());
         }
         self.sync_units();
         self.write_hash();

@@ -222,7 +222,7 @@ pub fn draw(
     view: &View,
     marks: &Marks,
 ) -> Result<(Geom, Vec<LabelBox>), String> {
-    let (root, m) = area(canvas)?;
+    let (root, m) = area(&canvas.into())?;
     let (y0, y1) = view.y.unwrap_or_else(|| u_extent(columns));
     // Room above the data for the event labels.
     let y1 = if marks.events.is_empty() {
@@ -448,7 +448,7 @@ pub fn draw_lle(
     view: &View,
 ) -> Result<Geom, String> {
     let (sx, sl) = (axes.x_scale, axes.lle_scale);
-    let (root, m) = area(canvas)?;
+    let (root, m) = area(&canvas.into())?;
     let in_view: Vec<&&Column> = columns
         .iter()
         .filter(|c| c.value >= view.x.0 && c.value <= view.x.1 && c.lle.is_finite())

@@ -20,7 +20,7 @@ pub fn draw(
     model: &[Vec<(f64, f64)>; 2],
     iso: &[(f64, f64)],
 ) -> Result<Metrics, String> {
-    let (root, m) = area(canvas)?;
+    let (root, m) = area(&canvas.into())?;
     if !(x.0.is_finite() && x.1.is_finite() && x.1 > x.0) {
         empty(&root, &m, "no dynamic factor yet")?;
         return Ok(m);

@@ -1,11 +1,14 @@
-//! The four live charts, drawn with plotters on a canvas (plotters-canvas).
+//! The page's charts, drawn with plotters on a 2D canvas context ([`backend`]).
 //!
 //! Each chart is a function of plain slices, so the browser tests can draw synthetic data.
-//! Canvases are sized to their CSS box times the device pixel ratio (sharp on a projector);
-//! fonts and line widths scale with it.
+//! A chart draws on a [`Surface`]: a page canvas, sized to its CSS box times the device pixel
+//! ratio (sharp on a projector), or an `OffscreenCanvas` in the live-chart worker, sized as
+//! the page measured it ([`live`], issue 12 item 6); fonts and line widths scale with it.
 
+pub mod backend;
 pub mod bifurcation;
 pub mod kv;
+pub mod live;
 pub mod map;
 pub mod phase;
 pub mod poincare;
@@ -16,9 +19,10 @@ pub mod waveform;
 use plotters::coord::types::RangedCoordf64;
 use plotters::coord::Shift;
 use plotters::prelude::*;
-use plotters_canvas::CanvasBackend;
 use wasm_bindgen::JsCast as _;
 use web_sys::HtmlCanvasElement;
+
+use backend::Canvas2d;
 
 use crate::ui::classroom::Palette;
 
@@ -116,63 +120,11 @@ pub fn held(key: &'static str, computed: (f64, f64)) -> (f64, f64) {
     })
 }
 
-thread_local! {
-    /// Text sizes measured so far, by (text, font size bits): axis names and tick labels repeat
-    /// from one redraw to the next.
-    static TEXT_SIZES: std::cell::RefCell<std::collections::HashMap<(String, u64), (u32, u32)>> =
-        std::cell::RefCell::new(std::collections::HashMap::new());
-    /// The line height of each font size (plotters' own measure, once per size: it adds a span
-    /// to the page and reads its size, a forced layout of the whole page).
-    static LINE_HEIGHTS: std::cell::RefCell<std::collections::HashMap<u64, u32>> =
-        std::cell::RefCell::new(std::collections::HashMap::new());
-    /// A detached canvas whose `measureText` gives a text's advance width without any layout
-    /// (during a drag each new tick label used to force one, 20-30 ms at 4x CPU throttle).
-    static MEASURE: Option<web_sys::CanvasRenderingContext2d> = web_sys::window()
-        .and_then(|w| w.document())
-        .and_then(|d| d.create_element("canvas").ok())
-        .and_then(|c| c.dyn_into::<HtmlCanvasElement>().ok())
-        .and_then(|c| c.get_context("2d").ok().flatten())
-        .and_then(|c| c.dyn_into::<web_sys::CanvasRenderingContext2d>().ok());
-}
-
-/// Entries kept in the text-size cache before it starts over.
-const TEXT_SIZE_CACHE: usize = 2048;
-
-/// The size of `text` in the charts' font at `size` canvas px: its advance width from the
-/// canvas's `measureText` (rounded, as the page's own measure rounds it) and the font's line
-/// height; plotters' measure where the canvas cannot.
+/// The size of `text` in the charts' font at `size` canvas px (the canvas's own
+/// `measureText`, cached: [`backend::measure`]).
 pub fn text_size(root: &Area, text: &str, size: f64) -> Option<(u32, u32)> {
-    let key = (text.to_string(), size.to_bits());
-    if let Some(s) = TEXT_SIZES.with(|c| c.borrow().get(&key).copied()) {
-        return Some(s);
-    }
-    let style = TextStyle::from((FONT, size).into_font());
-    let height = match LINE_HEIGHTS.with(|h| h.borrow().get(&size.to_bits()).copied()) {
-        Some(h) => h,
-        None => {
-            let (_, h) = root.estimate_text_size("0", &style).ok()?;
-            LINE_HEIGHTS.with(|m| m.borrow_mut().insert(size.to_bits(), h));
-            h
-        }
-    };
-    let width = MEASURE.with(|m| {
-        m.as_ref().and_then(|ctx| {
-            ctx.set_font(&format!("{size}px {FONT}"));
-            ctx.measure_text(text).ok().map(|t| t.width())
-        })
-    });
-    let s = match width {
-        Some(w) if w.is_finite() && w >= 0.0 => (w.round() as u32, height),
-        _ => root.estimate_text_size(text, &style).ok()?,
-    };
-    TEXT_SIZES.with(|c| {
-        let mut c = c.borrow_mut();
-        if c.len() >= TEXT_SIZE_CACHE {
-            c.clear();
-        }
-        c.insert(key, s);
-    });
-    Some(s)
+    root.estimate_text_size(text, &TextStyle::from((FONT, size).into_font()))
+        .ok()
 }
 
 /// Sizes of one drawing, in canvas pixels.
@@ -240,30 +192,61 @@ impl Metrics {
     }
 }
 
-/// Size the canvas's backing store to its CSS box × devicePixelRatio (only when it
-/// changed: setting the size clears the canvas, which is redrawn anyway).
-pub fn fit(canvas: &HtmlCanvasElement) -> Metrics {
-    let scale = web_sys::window()
+/// A canvas's backing-store size: canvas pixels, and device pixels per CSS pixel.
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
+pub struct PixelSize {
+    /// Width, canvas pixels.
+    pub width: u32,
+    /// Height, canvas pixels.
+    pub height: u32,
+    /// Canvas pixels per CSS pixel.
+    pub scale: f64,
+}
+
+impl PixelSize {
+    /// The metrics of a drawing of this size in the current [`Style`].
+    fn metrics(self) -> Metrics {
+        Metrics {
+            width: self.width,
+            height: self.height,
+            scale: self.scale,
+            style: STYLE.with(|c| c.get()),
+        }
+    }
+}
+
+/// The page's device pixels per CSS pixel (at most 3).
+fn device_pixel_ratio() -> f64 {
+    web_sys::window()
         .map(|w| w.device_pixel_ratio())
         .filter(|r| r.is_finite() && *r > 0.0)
         .unwrap_or(1.0)
-        .min(3.0);
+        .min(3.0)
+}
+
+/// The backing-store size a page canvas is drawn at: its CSS box × devicePixelRatio, or
+/// `None` while it has no box (hidden, or an off-screen export canvas).
+pub fn screen_size(canvas: &HtmlCanvasElement) -> Option<PixelSize> {
+    let scale = device_pixel_ratio();
     let (cw, ch) = css_size(canvas);
-    if cw > 0 && ch > 0 {
-        let w = (cw as f64 * scale).round() as u32;
-        let h = (ch as f64 * scale).round() as u32;
-        if canvas.width() != w {
-            canvas.set_width(w);
+    (cw > 0 && ch > 0).then(|| PixelSize {
+        width: (cw as f64 * scale).round() as u32,
+        height: (ch as f64 * scale).round() as u32,
+        scale,
+    })
+}
+
+/// Size the canvas's backing store to its CSS box × devicePixelRatio (only when it
+/// changed: setting the size clears the canvas, which is redrawn anyway).
+pub fn fit(canvas: &HtmlCanvasElement) -> Metrics {
+    if let Some(size) = screen_size(canvas) {
+        if canvas.width() != size.width {
+            canvas.set_width(size.width);
         }
-        if canvas.height() != h {
-            canvas.set_height(h);
+        if canvas.height() != size.height {
+            canvas.set_height(size.height);
         }
-        Metrics {
-            width: w,
-            height: h,
-            scale,
-            style: STYLE.with(|c| c.get()),
-        }
+        size.metrics()
     } else {
         // Off-screen (print export): the backing store is sized already; `data-scale` says
         // how many pixels make one CSS pixel, so fonts and lines scale with it.
@@ -336,27 +319,67 @@ pub fn watch_sizes(ids: &[&str], on_change: impl Fn() + 'static) {
     }
 }
 
-/// A drawing area over a whole canvas.
-pub type Area = DrawingArea<CanvasBackend, Shift>;
+/// What a chart draws on.
+#[derive(Debug, Clone)]
+pub enum Surface {
+    /// A canvas on the page, sized to its CSS box at each draw ([`fit`]).
+    Page(HtmlCanvasElement),
+    /// An `OffscreenCanvas` in the live-chart worker, drawn at the size the page measured.
+    Offscreen(web_sys::OffscreenCanvas, PixelSize),
+}
 
-/// A white drawing area over the whole canvas.
-pub fn area(canvas: &HtmlCanvasElement) -> Result<(Area, Metrics), String> {
-    let m = fit(canvas);
-    let backend = CanvasBackend::with_canvas_object(canvas.clone())
-        .ok_or_else(|| "canvas has no 2d context".to_string())?;
-    let root = backend.into_drawing_area();
+impl From<&HtmlCanvasElement> for Surface {
+    fn from(canvas: &HtmlCanvasElement) -> Self {
+        Surface::Page(canvas.clone())
+    }
+}
+
+impl Surface {
+    /// Size the backing store for this draw and give the drawing's metrics.
+    fn fit(&self) -> Metrics {
+        match self {
+            Surface::Page(canvas) => fit(canvas),
+            Surface::Offscreen(canvas, size) => {
+                if canvas.width() != size.width {
+                    canvas.set_width(size.width);
+                }
+                if canvas.height() != size.height {
+                    canvas.set_height(size.height);
+                }
+                size.metrics()
+            }
+        }
+    }
+
+    /// The 2D context plotters draws on. An `OffscreenCanvasRenderingContext2D` has the same
+    /// drawing methods as a page canvas's, and wasm-bindgen calls them by name.
+    pub fn ctx2d(&self) -> Result<web_sys::CanvasRenderingContext2d, String> {
+        let context = match self {
+            Surface::Page(canvas) => canvas.get_context("2d"),
+            Surface::Offscreen(canvas, _) => canvas.get_context("2d"),
+        };
+        context
+            .ok()
+            .flatten()
+            .map(|c| c.unchecked_into())
+            .ok_or_else(|| "canvas has no 2d context".to_string())
+    }
+}
+
+/// A drawing area over a whole canvas.
+pub type Area = DrawingArea<Canvas2d, Shift>;
+
+/// A background-filled drawing area over the whole surface.
+pub fn area(surface: &Surface) -> Result<(Area, Metrics), String> {
+    let m = surface.fit();
+    let root = Canvas2d::new(surface.ctx2d()?, (m.width, m.height)).into_drawing_area();
     root.fill(&rgb(m.style.palette.background)).map_err(err)?;
     Ok((root, m))
 }
 
-/// The canvas's 2D context (the one plotters draws on).
+/// A page canvas's 2D context (the one plotters draws on).
 pub fn ctx2d(canvas: &HtmlCanvasElement) -> Result<web_sys::CanvasRenderingContext2d, String> {
-    canvas
-        .get_context("2d")
-        .ok()
-        .flatten()
-        .and_then(|c| c.dyn_into().ok())
-        .ok_or_else(|| "canvas has no 2d context".to_string())
+    Surface::from(canvas).ctx2d()
 }
 
 /// A dashed polyline through `points` (data coordinates of `chart`) as one stroke with the
@@ -365,14 +388,14 @@ pub fn ctx2d(canvas: &HtmlCanvasElement) -> Result<web_sys::CanvasRenderingConte
 /// fifty strokes per chart-wide line, and on a slow laptop those strokes were a large part
 /// of a live chart's raster time (issue 12, BENCHMARKS.md "Slow laptop").
 pub fn dashed(
-    canvas: &HtmlCanvasElement,
+    surface: &Surface,
     chart: &Chart,
     points: &[(f64, f64)],
     dash: (u32, u32),
     colour: RGBColor,
     width: u32,
 ) -> Result<(), String> {
-    let ctx = ctx2d(canvas)?;
+    let ctx = surface.ctx2d()?;
     ctx.save();
     let pattern = js_sys::Array::of2(&f64::from(dash.0).into(), &f64::from(dash.1).into());
     let _ = ctx.set_line_dash(&pattern);
@@ -468,7 +491,7 @@ pub fn empty(root: &Area, m: &Metrics, message: &str) -> Result<(), String> {
 }
 
 /// The chart context `frame` returns.
-pub type Chart<'a> = ChartContext<'a, CanvasBackend, Cartesian2d<RangedCoordf64, RangedCoordf64>>;
+pub type Chart<'a> = ChartContext<'a, Canvas2d, Cartesian2d<RangedCoordf64, RangedCoordf64>>;
 
 /// Cartesian chart with labelled axes and a light grid, over `x` × `y`. The y label area is
 /// `y_area` canvas pixels wide (charts stacked on one x axis keep the same plot left edge),

@@ -2,7 +2,6 @@
 //! periodic orbit its own n section points prominently and the sampled approach faded.
 
 use plotters::prelude::*;
-use web_sys::HtmlCanvasElement;
 
 use super::{area, empty, err, extent, frame, tick, Metrics};
 
@@ -11,7 +10,7 @@ use super::{area, empty, err, extent, frame, tick, Metrics};
 /// `min_span` (x, y) are in the units of the data (`ui::units::live_view`).
 #[allow(clippy::too_many_arguments)]
 pub fn draw(
-    canvas: &HtmlCanvasElement,
+    target: impl Into<super::Surface>,
     u: &[f64],
     du: &[f64],
     pu: &[f64],
@@ -22,7 +21,8 @@ pub fn draw(
     min_span: (f64, f64),
 ) -> Result<Metrics, String> {
     let k = orbit.0.len().min(orbit.1.len());
-    let (root, m) = area(canvas)?;
+    let surface = target.into();
+    let (root, m) = area(&surface)?;
     let (fade, line_fade) = if k > 0 {
         (m.palette().approach_alpha, m.palette().line_fade)
     } else {
@@ -40,7 +40,7 @@ pub fn draw(
     for r in [backlash, -backlash] {
         if r > x.0 && r < x.1 {
             super::dashed(
-                canvas,
+                &surface,
                 &chart,
                 &[(r, y.0), (r, y.1)],
                 (m.px(6.0), m.px(5.0)),

@@ -3,7 +3,6 @@
 //! (still spiralling in when |μ| is close to 1) faded, so what is drawn agrees with the label.
 
 use plotters::prelude::*;
-use web_sys::HtmlCanvasElement;
 
 use super::{area, empty, err, extent, frame, tick, Metrics};
 
@@ -15,14 +14,15 @@ pub const APPROACH_ALPHA: f64 = crate::ui::classroom::Palette::STANDARD.approach
 /// points over them. `min_span` keeps a period-1 point from being zoomed into noise (pass a
 /// fraction of the phase portrait's range). `titles` (x, y) name the data's units.
 pub fn draw(
-    canvas: &HtmlCanvasElement,
+    target: impl Into<super::Surface>,
     pu: &[f64],
     pdu: &[f64],
     orbit: (&[f64], &[f64]),
     min_span: (f64, f64),
     titles: (&str, &str),
 ) -> Result<Metrics, String> {
-    let (root, m) = area(canvas)?;
+    let surface = target.into();
+    let (root, m) = area(&surface)?;
     let n = pu.len().min(pdu.len());
     if n == 0 {
         empty(&root, &m, "no section points")?;

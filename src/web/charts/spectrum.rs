@@ -3,12 +3,11 @@
 
 use plotters::prelude::*;
 use plotters::style::text_anchor::{HPos, Pos, VPos};
-use web_sys::HtmlCanvasElement;
 
 use super::{area, empty, err, frame, tick, Metrics};
 
 /// Options of the spectrum chart.
-#[derive(Debug, Clone, Copy, PartialEq)]
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct SpectrumOptions {
     /// Amplitude on a log scale ([`LOG_DECADES`] below the highest peak) instead of linear.
     pub log: bool,
@@ -45,14 +44,15 @@ pub struct Titles<'a> {
 /// Draw the single-sided amplitude `amp` at frequencies `freq` (ω/ω_n or Hz); `omega` is the
 /// mesh frequency in the same units (the marks k Ω).
 pub fn draw(
-    canvas: &HtmlCanvasElement,
+    target: impl Into<super::Surface>,
     freq: &[f64],
     amp: &[f64],
     omega: f64,
     options: SpectrumOptions,
     titles: &Titles,
 ) -> Result<Metrics, String> {
-    let (root, m) = area(canvas)?;
+    let surface = target.into();
+    let (root, m) = area(&surface)?;
     let n = freq.len().min(amp.len());
     if n < 2 {
         empty(&root, &m, "no spectrum")?;
@@ -112,7 +112,7 @@ pub fn draw(
         while k as f64 * omega <= x.1 && k <= 12 {
             let f = k as f64 * omega;
             super::dashed(
-                canvas,
+                &surface,
                 &chart,
                 &[(f, y.0), (f, y.1)],
                 (m.px(5.0), m.px(5.0)),

@@ -18,7 +18,7 @@ pub fn draw(
     fourier_n_per_m: &[f64],
     pairs: &[f64],
 ) -> Result<Metrics, String> {
-    let (root, m) = area(canvas)?;
+    let (root, m) = area(&canvas.into())?;
     let n = angle_deg.len().min(total_n_per_m.len());
     let finite = |v: &f64| v.is_finite();
     if n < 2 || !angle_deg[..n].iter().all(finite) || angle_deg[n - 1] <= angle_deg[0] {

@@ -4,7 +4,6 @@
 
 use plotters::prelude::*;
 use plotters::style::text_anchor::{HPos, Pos, VPos};
-use web_sys::HtmlCanvasElement;
 
 use super::{area, empty, err, extent, frame, tick, Metrics};
 
@@ -28,13 +27,14 @@ pub struct Axes<'a> {
 
 /// Draw `u` (any y quantity) against `tau` (any time axis) with the labelled lines `refs`.
 pub fn draw(
-    canvas: &HtmlCanvasElement,
+    target: impl Into<super::Surface>,
     tau: &[f64],
     u: &[f64],
     refs: &[crate::ui::units::RefLine],
     axes: &Axes,
 ) -> Result<Metrics, String> {
-    let (root, m) = area(canvas)?;
+    let surface = target.into();
+    let (root, m) = area(&surface)?;
     let n = tau.len().min(u.len());
     if n < 2 {
         empty(&root, &m, "no waveform")?;
@@ -73,7 +73,7 @@ pub fn draw(
     for (r, label) in refs.iter().map(|r| (r.value, r.label.as_str())) {
         if r > lo && r < hi {
             super::dashed(
-                canvas,
+                &surface,
                 &chart,
                 &[(x0, r), (x1, r)],
                 (m.px(6.0), m.px(5.0)),

@@ -1,0 +1,147 @@
+//! The live charts drawn by the live-chart worker (issue 12 item 6): results and redraws go
+//! through the [`PaintQueue`] (one order drawn, the newest waiting); a drawn result then
+//! fills the read-out as a result drawn on the page does ([`App::finish_result`]).
+//!
+//! Test contract: a canvas the worker drew carries `data-drawn`, the number of the last
+//! order that drew it.
+//!
+//! Where the worker cannot run (no `OffscreenCanvas`, `?paint=page`) or stops, the page
+//! draws the charts itself in slices ([`super::LiveDraw`]).
+
+use crate::protocol::LiveResult;
+use crate::ui::export::Chart;
+use crate::ui::paint::PaintJob;
+
+use super::super::charts::{self, live};
+use super::super::dom::{self, show_banner};
+use super::super::painter::DrawOrder;
+use super::super::painter_client::{PainterClient, PainterEvent};
+use super::{units_ui, with_app, App, LIVE_CHARTS};
+
+impl App {
+    /// Start the live-chart worker, if this browser can draw in one.
+    pub(super) fn start_painter(&mut self) {
+        self.painter =
+            PainterClient::start(&LIVE_CHARTS, |ev| with_app(move |app| app.on_painter(ev)));
+    }
+
+    /// "Hold axes" on or off: held ranges are taken afresh from the next drawing, on the page
+    /// and in the live-chart worker.
+    pub(super) fn hold_axes(&mut self, on: bool) {
+        charts::set_hold(on);
+        self.hold_epoch += 1;
+        self.hold = on.then_some(self.hold_epoch);
+    }
+
+    /// A job for the live-chart worker (while there is one). While results are being drawn
+    /// the mesh picture waits (until `QUIET_MS` after the last): its animation frames, on the
+    /// main thread, are what would otherwise make a slow laptop's drag frames long.
+    pub(super) fn offer_paint(&mut self, job: PaintJob<LiveResult>) {
+        if self.painter.is_some() {
+            if matches!(job, PaintJob::Result(_)) {
+                super::super::mesh::set_busy(true);
+            }
+            if let Some(order) = self.paint.offer(job) {
+                self.send_order(order);
+            }
+        }
+    }
+
+    /// Post order `order` (the queue's job in flight) with the page's current state.
+    fn send_order(&mut self, order: u64) {
+        let result = match self.paint.in_flight() {
+            Some((_, PaintJob::Result(r))) => r,
+            Some((_, PaintJob::Redraw)) => match self.last.as_ref() {
+                Some(r) => r,
+                None => return self.on_drawn(order, 0.0, None),
+            },
+            None => return,
+        };
+        let view = self.live_view(result);
+        let spectrum = self.spectrum_options();
+        let mut charts_now = Vec::new();
+        for chart in LIVE_CHARTS {
+            let Some(canvas) = dom::canvas(chart.name()) else {
+                continue;
+            };
+            // A chart not on screen (a phone's other tabs) is drawn when its tab is shown.
+            let Some(size) = charts::screen_size(&canvas) else {
+                continue;
+            };
+            if chart == Chart::Waveform {
+                units_ui::mark_waveform(&canvas, &view);
+            }
+            if let Some((x, y)) = live::titles(chart, &view, spectrum) {
+                units_ui::mark_titles(&canvas, x, y, view.units);
+            }
+            charts_now.push((chart, size));
+        }
+        self.painting = charts_now.iter().map(|(c, _)| *c).collect();
+        let order = DrawOrder {
+            order,
+            charts: charts_now,
+            spectrum,
+            view: self.state.view,
+            hold: self.hold,
+        };
+        let sent = self.painter.as_ref().map(|p| p.draw(&order, view));
+        if let Some(Err(e)) = sent {
+            self.painter_lost(&e);
+        }
+    }
+
+    /// The live-chart worker's answer.
+    fn on_painter(&mut self, event: PainterEvent) {
+        match event {
+            PainterEvent::Drawn { order, ms, error } => self.on_drawn(order, ms, error),
+            PainterEvent::Lost(why) => self.painter_lost(&why),
+        }
+    }
+
+    fn on_drawn(&mut self, order: u64, ms: f64, error: Option<String>) {
+        if let Some(e) = error {
+            show_banner(&e, true);
+        }
+        let (done, next) = self.paint.drawn(order);
+        if done.is_some() {
+            // Test contract: each canvas's `data-drawn` is the last order that drew it.
+            for chart in std::mem::take(&mut self.painting) {
+                dom::set_attr(chart.name(), "data-drawn", &order.to_string());
+            }
+        }
+        if let Some(PaintJob::Result(r)) = done {
+            // Not after a reset, nor after a newer result shown meanwhile (a diverged one).
+            if r.id >= self.drop_below && r.id > self.finished_id {
+                self.finish_result(r, ms);
+            }
+        }
+        if let Some(next) = next {
+            self.send_order(next);
+        } else {
+            super::super::mesh::set_busy(false);
+        }
+    }
+
+    /// The worker stopped: the page takes the canvases back and draws what was not drawn.
+    fn painter_lost(&mut self, why: &str) {
+        let Some(painter) = self.painter.take() else {
+            return;
+        };
+        painter.give_back();
+        web_sys::console::warn_1(
+            &format!("live charts drawn on the page from now on: {why}").into(),
+        );
+        let names: Vec<&str> = LIVE_CHARTS.iter().map(|c| c.name()).collect();
+        charts::watch_sizes(&names, || with_app(|app| app.schedule_redraw()));
+        let mut redraw = true;
+        for job in self.paint.drain() {
+            if let PaintJob::Result(r) = job {
+                self.on_result_on_page(r);
+                redraw = false;
+            }
+        }
+        if redraw {
+            self.schedule_redraw();
+        }
+    }
+}
