@@ -17,7 +17,7 @@ use web_sys::{ErrorEvent, HtmlCanvasElement, MessageEvent, Worker, WorkerOptions
 use super::dom;
 use super::painter::{DrawOrder, FromPainter, ToPainter, KIND, PAINTER_NAME};
 use super::wire;
-use super::worker_client::WORKER_URL;
+use super::worker_client::{register_for_tests, WORKER_URL};
 use crate::ui::export::Chart;
 use crate::ui::units::LiveView;
 
@@ -36,6 +36,13 @@ pub enum PainterEvent {
     /// The worker failed; the page draws the charts itself from now on.
     Lost(String),
 }
+
+/// The test hook's label of the live-chart worker.
+pub const PAINTER_LABEL: &str = "charts";
+
+/// An order not answered within this time means the worker is gone (a terminated worker
+/// fires no event), ms.
+pub const ANSWER_TIMEOUT_MS: f64 = 4000.0;
 
 /// The attribute that marks a canvas drawn by the live-chart worker.
 pub const PAINTER_ATTR: &str = "data-painter";
@@ -91,6 +98,7 @@ impl PainterClient {
         let options = WorkerOptions::new();
         options.set_name(PAINTER_NAME);
         let worker = Worker::new_with_options(WORKER_URL, &options).ok()?;
+        register_for_tests(PAINTER_LABEL, &worker);
         let inner = Rc::new(RefCell::new(Inner::default()));
         let sink = Rc::new(sink);
         let (w, i, s) = (worker.clone(), inner.clone(), sink.clone());
@@ -158,6 +166,11 @@ impl PainterClient {
         } else {
             inner.early.push((message, transfer));
         }
+    }
+
+    /// The worker has loaded (orders posted before wait for it).
+    pub fn is_ready(&self) -> bool {
+        self.inner.borrow().ready
     }
 
     /// Post a drawing order of `view`.

@@ -12,7 +12,7 @@
 //! Test hook: with `?test` in the page's URL, `window.__hcrgTest` can kill a worker silently
 //! (`kill(label)`), make its next solve panic (`panicNext(label)`), and report what happened
 //! (`log()`: `[ms, label, event]` rows; `outstanding(label)`: requests without an answer).
-//! Labels: `live`, `sweep-0`, `sweep-1`, ….
+//! Labels: `live`, `sweep-0`, `sweep-1`, …, and `charts` (the live-chart worker).
 
 use std::cell::{Cell, RefCell};
 use std::rc::Rc;
@@ -284,6 +284,12 @@ impl Drop for WorkerClient {
 }
 
 /// `window.__hcrgTest` (only with `?test` in the URL): the fault tests' handle on the workers.
+/// Register a worker the page started by other means (the live-chart worker) with the test
+/// hook under `label`, so a test can kill it as a browser might.
+pub fn register_for_tests(label: &str, worker: &Worker) {
+    test_hook::spawned(label, worker);
+}
+
 mod test_hook {
     use super::*;
 

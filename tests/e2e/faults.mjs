@@ -10,7 +10,7 @@ import fs from 'node:fs';
 import os from 'node:os';
 import path from 'node:path';
 import { fileURLToPath } from 'node:url';
-import { waitUpdate, setSlider, waitOmega, tally, openPage } from './lib.mjs';
+import { waitUpdate, setSlider, waitOmega, tally, openPage, drawnFraction } from './lib.mjs';
 
 const here = path.dirname(fileURLToPath(import.meta.url));
 const dist = process.argv[2] || path.join(here, '..', '..', 'dist');
@@ -79,6 +79,29 @@ try {
   check('the next slider move gives a result', /^period-1\b/.test(t2), t2);
   await shot('faults-1-live-lost');
   check('no console errors from a lost live worker', errors.length === 0, errors.join(' | '));
+
+  // 1b. The live-chart worker is killed (it fires no event): the first drawing order it leaves
+  // unanswered gives it up after painter_client::ANSWER_TIMEOUT_MS (4 s); the page puts fresh
+  // canvases in place of the handed-over ones and draws the charts itself, the newest result
+  // included.
+  await page.goto('about:blank');
+  await page.goto(`${server.url}?test`);
+  await waitUpdate(page, 0);
+  await waitOmega(page, 1.0);
+  const painted = () => page.evaluate(() => ['waveform', 'phase', 'poincare', 'spectrum'].map((id) => document.getElementById(id).dataset.painter || 'page'));
+  check('the live charts start in the live-chart worker', (await painted()).every((p) => p === 'worker') && (await page.evaluate(() => window.__hcrgTest.labels().includes('charts'))));
+  const killedCharts = await page.evaluate(() => window.__hcrgTest.kill('charts'));
+  const tk = Date.now();
+  await setSlider(page, '#omega', 1.6);
+  const textK = await waitOmega(page, 1.6, 15000);
+  const tookK = Date.now() - tk;
+  const inkK = [];
+  for (const id of ['#waveform', '#phase', '#poincare', '#spectrum']) inkK.push(await drawnFraction(page, id));
+  check('a killed live-chart worker: the page draws the charts itself, the newest result shown', killedCharts && /^period-2\b/.test(textK) && (await painted()).every((p) => p === 'page') && inkK.every((f) => f > 0.02), `${tookK} ms; ${textK}; ink ${inkK.map((f) => f.toFixed(3)).join(' ')}`);
+  await setSlider(page, '#omega', 0.5);
+  const textK2 = await waitOmega(page, 0.5);
+  check('… and keeps drawing them (next slider move)', /^period-1\b/.test(textK2) && (await drawnFraction(page, '#waveform')) > 0.02, textK2);
+  check('no console errors from a lost live-chart worker', errors.length === 0, errors.join(' | '));
 
   // 2. A sweep worker is killed mid-chunk. First the undisturbed run, then the same sweep with
   // sweep-0 killed while it holds a chunk.

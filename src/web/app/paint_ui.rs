@@ -15,7 +15,7 @@ use crate::ui::paint::PaintJob;
 use super::super::charts::{self, live};
 use super::super::dom::{self, show_banner};
 use super::super::painter::DrawOrder;
-use super::super::painter_client::{PainterClient, PainterEvent};
+use super::super::painter_client::{PainterClient, PainterEvent, ANSWER_TIMEOUT_MS};
 use super::{units_ui, with_app, App, LIVE_CHARTS};
 
 impl App {
@@ -86,8 +86,26 @@ impl App {
         };
         let sent = self.painter.as_ref().map(|p| p.draw(&order, view));
         if let Some(Err(e)) = sent {
-            self.painter_lost(&e);
+            return self.painter_lost(&e);
         }
+        Self::watch_order(order.order);
+    }
+
+    /// Take the worker for lost if order `number` is still unanswered [`ANSWER_TIMEOUT_MS`]
+    /// after it was posted to a ready worker (one still loading is given the time again).
+    fn watch_order(number: u64) {
+        dom::after_ms(ANSWER_TIMEOUT_MS, move || {
+            with_app(move |app| {
+                if app.paint.in_flight().is_none_or(|(o, _)| o != number) {
+                    return;
+                }
+                match app.painter.as_ref().map(|p| p.is_ready()) {
+                    Some(true) => app.painter_lost("it did not answer a drawing order"),
+                    Some(false) => Self::watch_order(number),
+                    None => {}
+                }
+            })
+        });
     }
 
     /// The live-chart worker's answer.
