@@ -78,6 +78,19 @@ function breakdown(profile) {
   }
   return totals;
 }
+/** Self time by function (name and script), ms, biggest first (PROFILE=1). */
+function selfTimes(profile) {
+  const byId = new Map(profile.nodes.map((n) => [n.id, n]));
+  const sums = new Map();
+  const dts = profile.timeDeltas;
+  for (let i = 0; i < profile.samples.length; i++) {
+    const f = byId.get(profile.samples[i]).callFrame;
+    if (['(idle)', '(program)', '(garbage collector)'].includes(f.functionName)) continue;
+    const k = `${f.functionName || '(anonymous)'} ${f.url.split('/').pop()}`;
+    sums.set(k, (sums.get(k) || 0) + (dts[i + 1] ?? 0) / 1000);
+  }
+  return [...sums].sort((a, b) => b[1] - a[1]);
+}
 /** Main-thread time by trace event name over the drag (inclusive ms; TRACE=1). */
 function traceTotals(events) {
   const main = events.find((e) => e.name === 'thread_name' && e.args?.name === 'CrRendererMain');
@@ -227,6 +240,8 @@ try {
     console.log(`| **busy (not idle)** | ${f1(busy)} | ${(busy / moves).toFixed(2)} |`);
     const upd = await page.getAttribute('#motion', 'data-updates');
     console.log(`results drawn (data-updates) at the end: ${upd}`);
+    console.log('Script functions by self time (ms over the drag):');
+    for (const [k, v] of selfTimes(profile).slice(0, 15)) console.log(`- ${k}: ${f1(v)}`);
   }
   check('no console errors', errors.length === 0, errors.slice(0, 3).join(' | '));
 } catch (e) {
