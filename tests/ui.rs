@@ -1099,3 +1099,50 @@ mod paint_queue {
         }
     }
 }
+
+mod refresh {
+    use hcrg::ui::paint::{Refresh, RefreshNow, REFRESH_MS};
+    use proptest::prelude::*;
+
+    #[test]
+    fn the_first_change_shows_at_once_and_a_burst_waits_for_one_trailing_refresh() {
+        let mut r = Refresh::default();
+        assert_eq!(r.offer(1000.0), RefreshNow::Now);
+        assert_eq!(r.offer(1040.0), RefreshNow::After(REFRESH_MS - 40.0));
+        assert_eq!(r.offer(1080.0), RefreshNow::Scheduled);
+        r.fire(1000.0 + REFRESH_MS);
+        assert_eq!(
+            r.offer(1000.0 + REFRESH_MS + 10.0),
+            RefreshNow::After(REFRESH_MS - 10.0)
+        );
+        r.fire(1000.0 + 2.0 * REFRESH_MS);
+        assert_eq!(
+            r.offer(5000.0),
+            RefreshNow::Now,
+            "after a pause: at once again"
+        );
+    }
+
+    proptest! {
+        /// Changes at any times, the scheduled refreshes run when due: refreshes are never
+        /// closer than REFRESH_MS, and the last change is shown within REFRESH_MS of it.
+        #[test]
+        fn refreshes_are_spaced_and_the_last_change_is_shown(gaps in proptest::collection::vec(0.0f64..400.0, 1..80)) {
+            let mut r = Refresh::default();
+            let (mut t, mut shown, mut due): (f64, Vec<f64>, Option<f64>) = (0.0, Vec::new(), None);
+            for g in gaps {
+                let next = t + g;
+                if let Some(d) = due.filter(|d| *d <= next) { r.fire(d); shown.push(d); due = None; }
+                t = next;
+                match r.offer(t) {
+                    RefreshNow::Now => shown.push(t),
+                    RefreshNow::After(ms) => due = Some(t + ms),
+                    RefreshNow::Scheduled => prop_assert!(due.is_some()),
+                }
+            }
+            if let Some(d) = due { r.fire(d); shown.push(d); }
+            prop_assert!(shown.windows(2).all(|w| w[1] - w[0] >= REFRESH_MS - 1e-9), "{shown:?}");
+            prop_assert!(*shown.last().unwrap() >= t && *shown.last().unwrap() <= t + REFRESH_MS);
+        }
+    }
+}

@@ -89,3 +89,55 @@ impl<R> PaintQueue<R> {
         self.in_flight.is_none() && self.waiting.is_none()
     }
 }
+
+/// The longest the text that follows the live state waits while it changes fast, ms: the
+/// read-out beside a dragged slider, and the slider's number box and physical value.
+///
+/// At 4× CPU throttle each rewrite of that text cost a page layout and paint, and those made
+/// a drag's frames pass 50 ms (issue 12 item 6, BENCHMARKS.md "Slow laptop"); the charts stay
+/// live, and six read-outs a second are more than a person reads.
+pub const REFRESH_MS: f64 = 150.0;
+
+/// What to do with a new value of throttled text ([`Refresh::offer`]).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum RefreshNow {
+    /// Show it now.
+    Now,
+    /// Schedule a refresh in this many ms, which shows the newest value then.
+    After(f64),
+    /// A refresh is scheduled already; it will show the newest value.
+    Scheduled,
+}
+
+/// A leading-and-trailing throttle: the first change shows at once, changes within
+/// [`REFRESH_MS`] of the last refresh wait for one trailing refresh, which shows the newest.
+#[derive(Debug, Default, Clone)]
+pub struct Refresh {
+    last_ms: Option<f64>,
+    scheduled: bool,
+}
+
+impl Refresh {
+    /// A new value at `now_ms`.
+    pub fn offer(&mut self, now_ms: f64) -> RefreshNow {
+        if self.scheduled {
+            return RefreshNow::Scheduled;
+        }
+        match self.last_ms {
+            Some(t) if now_ms - t < REFRESH_MS && now_ms >= t => {
+                self.scheduled = true;
+                RefreshNow::After(t + REFRESH_MS - now_ms)
+            }
+            _ => {
+                self.last_ms = Some(now_ms);
+                RefreshNow::Now
+            }
+        }
+    }
+
+    /// The scheduled refresh runs at `now_ms`.
+    pub fn fire(&mut self, now_ms: f64) {
+        self.scheduled = false;
+        self.last_ms = Some(now_ms);
+    }
+}

@@ -29,7 +29,7 @@ use crate::ui::controls::{self, plain, ControlSpec, SPECS};
 use crate::ui::export::Chart;
 use crate::ui::inputs::{Tick, TypedDraft, TYPING_PAUSE_MS};
 use crate::ui::oppoint;
-use crate::ui::paint::{PaintJob, PaintQueue};
+use crate::ui::paint::{PaintJob, PaintQueue, Refresh, RefreshNow};
 use crate::ui::url_state::{self, Link, PageState, View};
 
 mod load_ui;
@@ -98,6 +98,21 @@ pub struct App {
     finished_id: u64,
     /// The charts of the order in flight.
     painting: Vec<Chart>,
+    /// What the next read-out refresh shows, and the throttle of those refreshes.
+    to_show: Option<Shown>,
+    readout_refresh: Refresh,
+    /// Results whose charts were drawn (`#motion[data-charts]`).
+    charts_drawn: u64,
+    /// The throttle of a dragged slider's number box, physical value and status line.
+    input_refresh: Refresh,
+}
+
+/// What the next read-out refresh shows.
+enum Shown {
+    /// The result on screen ([`App::last`]), its charts drawn in this many ms.
+    Last(f64),
+    /// A diverged result (the charts keep the last good one).
+    Diverged(Box<LiveResult>),
 }
 
 /// The live panel's drawing and posting schedule (issue 12 item 6, slow laptops): the newest
@@ -434,6 +449,10 @@ pub fn start() {
         hold_epoch: 0,
         finished_id: 0,
         painting: Vec::new(),
+        to_show: None,
+        readout_refresh: Refresh::default(),
+        charts_drawn: 0,
+        input_refresh: Refresh::default(),
     };
     if let Some(list) = by_id("controls-list") {
         for s in &SPECS {
@@ -951,8 +970,22 @@ impl App {
         }
     }
 
-    /// The inputs of slider moves since the last frame, and the status line.
+    /// The inputs of slider moves since the last frame, and the status line: now, or while a
+    /// slider is dragged at the next refresh ([`Refresh`]).
     fn flush_inputs(&mut self) {
+        match self.input_refresh.offer(dom::now_ms()) {
+            RefreshNow::Now => self.write_inputs(),
+            RefreshNow::After(ms) => after_ms(ms, || {
+                with_app(|app| {
+                    app.input_refresh.fire(dom::now_ms());
+                    app.write_inputs();
+                })
+            }),
+            RefreshNow::Scheduled => {}
+        }
+    }
+
+    fn write_inputs(&mut self) {
         let mut dirty = std::mem::take(&mut self.ld.dirty);
         dirty.sort();
         dirty.dedup();
@@ -1304,10 +1337,49 @@ impl App {
         });
     }
 
-    /// The read-out, jump line, design read-out, status and mesh of a result whose charts are
-    /// drawn (`draw_ms` their JS time), or of a diverged one.
+    /// A result whose charts are drawn (`draw_ms` their JS time), or a diverged one: the
+    /// newest kept as the result on screen, its read-out shown now or, while results stream,
+    /// at the next refresh ([`Refresh`]).
     fn finish_result(&mut self, result: LiveResult, draw_ms: f64) {
         self.finished_id = self.finished_id.max(result.id);
+        self.charts_drawn += 1;
+        readout::charts_drawn(self.charts_drawn, draw_ms);
+        self.to_show = Some(
+            if result.summary.motion == crate::analysis::Motion::Diverged {
+                Shown::Diverged(Box::new(result))
+            } else {
+                self.last = Some(result);
+                Shown::Last(draw_ms)
+            },
+        );
+        match self.readout_refresh.offer(dom::now_ms()) {
+            RefreshNow::Now => self.show_pending(),
+            RefreshNow::After(ms) => after_ms(ms, || {
+                with_app(|app| {
+                    app.readout_refresh.fire(dom::now_ms());
+                    app.show_pending();
+                })
+            }),
+            RefreshNow::Scheduled => {}
+        }
+    }
+
+    /// Show the read-out of the newest result finished ([`App::finish_result`]).
+    fn show_pending(&mut self) {
+        match self.to_show.take() {
+            Some(Shown::Last(draw_ms)) => {
+                if let Some(r) = self.last.take() {
+                    self.show_result(&r, draw_ms);
+                    self.last = Some(r);
+                }
+            }
+            Some(Shown::Diverged(r)) => self.show_result(&r, 0.0),
+            None => {}
+        }
+    }
+
+    /// The read-out, jump line, summaries, design read-out, status and mesh of `result`.
+    fn show_result(&mut self, result: &LiveResult, draw_ms: f64) {
         let diverged = result.summary.motion == crate::analysis::Motion::Diverged;
         self.updates += 1;
         let t_readout = dom::now_ms();
@@ -1315,16 +1387,16 @@ impl App {
             &result.summary,
             self.updates,
             result.controls.omega,
-            &self.readout_texts(&result),
+            &self.readout_texts(result),
         );
         if !diverged {
-            self.name_jump(&result);
+            self.name_jump(result);
             // The summaries after the pass's drawing: a text change between two charts would
             // make the next chart's size read force a layout of the page.
             for chart in LIVE_CHARTS {
                 dom::set_text(
                     &format!("{}-desc", chart.name()),
-                    &describe_live(chart, &result),
+                    &describe_live(chart, result),
                 );
             }
         }
@@ -1348,8 +1420,7 @@ impl App {
         };
         self.set_status(&text);
         if !diverged {
-            super::mesh::show(&result, &self.st.applied);
-            self.last = Some(result);
+            super::mesh::show(result, &self.st.applied);
         }
     }
 

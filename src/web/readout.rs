@@ -1,8 +1,9 @@
 //! The read-out: motion type, LLE, u range, contact regime, mean mesh force.
 //!
 //! `#motion`'s text starts with the motion type; it carries `data-lle` (per unit τ),
-//! `data-omega` (the Ω of the result shown), `data-updates` (bumped at every redraw) and
-//! `data-drawn-at` (performance.now() when the redraw finished; the benchmark reads it).
+//! `data-omega` (the Ω of the result shown) and `data-updates` (bumped at every read-out);
+//! [`charts_drawn`] adds `data-charts`, `data-drawn-at` and `data-draw-ms` (the benchmark
+//! reads them).
 
 use crate::protocol::{Motion, Summary};
 
@@ -63,8 +64,17 @@ pub fn show(s: &Summary, updates: u64, omega: f64, texts: &crate::ui::units::Rea
         "force",
         &format!("{} N", crate::ui::controls::group(s.mean_mesh_force_n)),
     );
+}
+
+/// Record on `#motion` that the charts of a result are drawn (the test and benchmark
+/// contract): `data-charts` counts results finished (drawn, or diverged with the charts kept), `data-drawn-at` is `performance.now()` then
+/// and `data-draw-ms` the drawing's time. The read-out's own `data-updates` may follow later
+/// (while results stream it is refreshed at most every `ui::paint::REFRESH_MS`).
+pub fn charts_drawn(count: u64, draw_ms: f64) {
     if let Some(e) = by_id("motion") {
+        let _ = e.set_attribute("data-charts", &count.to_string());
         let _ = e.set_attribute("data-drawn-at", &format!("{:.3}", super::dom::now_ms()));
+        let _ = e.set_attribute("data-draw-ms", &format!("{draw_ms:.3}"));
     }
 }
 

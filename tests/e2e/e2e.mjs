@@ -52,9 +52,13 @@ try {
   await waitOmega(page, 1.98);
   check('arrow keys move Ω and redraw', (await updates(page)) > before);
 
-  // 4. A drag (a value every 8 ms, faster than the solver): the charts follow, the newest
-  // value wins, and the UI thread never freezes (the longest gap between frames is small).
-  const dragStart = await updates(page);
+  // 4. A drag (a value every 8 ms, faster than the solver): the charts follow (results drawn,
+  // #motion data-charts), the newest value wins, the read-out follows at most every
+  // ui::paint::REFRESH_MS (150 ms), and the UI thread never freezes (the longest gap between
+  // frames is small).
+  const charts = async () => Number(await page.getAttribute('#motion', 'data-charts'));
+  const dragStart = await charts();
+  const readoutStart = await updates(page);
   const drag = await page.evaluate(async () => {
     const el = document.querySelector('#omega');
     let last = performance.now();
@@ -74,11 +78,13 @@ try {
     return { maxGap, sent };
   });
   await waitOmega(page, 1.8);
-  const dragRedraws = (await updates(page)) - dragStart;
+  const dragRedraws = (await charts()) - dragStart;
+  const readouts = (await updates(page)) - readoutStart;
   check('a fast drag ends on the newest value', Math.abs(Number(await page.inputValue('#omega')) - 1.8) < 1e-9);
   check('the charts follow during a drag (several redraws)', dragRedraws >= 5 && dragRedraws <= 61, `${dragRedraws}`);
+  check('the read-out follows the drag, at most every 150 ms after its first', readouts >= 2 && readouts <= 2 + (drag.sent + 400) / 150, `${readouts} read-outs in ${(drag.sent + 400).toFixed(0)} ms`);
   check('the UI thread never freezes during a drag (longest frame gap < 250 ms)', drag.maxGap < 250, `${drag.maxGap.toFixed(1)} ms`);
-  console.log(`     drag: 61 values in ${drag.sent.toFixed(0)} ms → ${dragRedraws} redraws, longest frame gap ${drag.maxGap.toFixed(1)} ms`);
+  console.log(`     drag: 61 values in ${drag.sent.toFixed(0)} ms → ${dragRedraws} redraws, ${readouts} read-outs, longest frame gap ${drag.maxGap.toFixed(1)} ms`);
 
   // 5. Bad values typed in a number box: message beside the control, last good result stays.
   const motionBefore = await page.textContent('#motion');

@@ -116,15 +116,15 @@ export async function setSlider(page, sel, value) {
 }
 
 /** Move the Ω slider to `value` with one input event and time it in the page: `drawn` ms to
- * the new result's #motion data-drawn-at, `framed` ms to the animation frame after it, `draw`
- * the status line's "draw N ms" (NaN without one). */
+ * the new result's charts drawn (#motion data-drawn-at, with data-charts bumped), `framed` ms
+ * to the animation frame after it, `draw` the drawing's own ms (data-draw-ms). */
 export async function timedOmegaInput(page, value) {
   return page.evaluate(async (v) => {
     const m = document.querySelector('#motion');
-    const n0 = m.dataset.updates;
+    const n0 = m.dataset.charts;
     const done = new Promise((resolve) => {
       const ob = new MutationObserver(() => {
-        if (m.dataset.updates !== n0) { ob.disconnect(); resolve(); }
+        if (m.dataset.charts !== n0) { ob.disconnect(); resolve(); }
       });
       ob.observe(m, { attributes: true });
     });
@@ -136,9 +136,7 @@ export async function timedOmegaInput(page, value) {
     const drawn = Number(m.dataset.drawnAt) - t0;
     await new Promise((r) => requestAnimationFrame(() => r()));
     const framed = performance.now() - t0;
-    const s = document.querySelector('#status').textContent;
-    const d = /draw (\d+(?:\.\d+)?) ms/.exec(s);
-    return { drawn, framed, draw: d ? Number(d[1]) : NaN };
+    return { drawn, framed, draw: Number(m.dataset.drawMs) };
   }, value);
 }
 
