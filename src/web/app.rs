@@ -973,16 +973,7 @@ impl App {
     /// The inputs of slider moves since the last frame, and the status line: now, or while a
     /// slider is dragged at the next refresh ([`Refresh`]).
     fn flush_inputs(&mut self) {
-        match self.input_refresh.offer(dom::now_ms()) {
-            RefreshNow::Now => self.write_inputs(),
-            RefreshNow::After(ms) => after_ms(ms, || {
-                with_app(|app| {
-                    app.input_refresh.fire(dom::now_ms());
-                    app.write_inputs();
-                })
-            }),
-            RefreshNow::Scheduled => {}
-        }
+        self.throttled(|app| &mut app.input_refresh, App::write_inputs);
     }
 
     fn write_inputs(&mut self) {
@@ -1352,12 +1343,17 @@ impl App {
                 Shown::Last(draw_ms)
             },
         );
-        match self.readout_refresh.offer(dom::now_ms()) {
-            RefreshNow::Now => self.show_pending(),
-            RefreshNow::After(ms) => after_ms(ms, || {
-                with_app(|app| {
-                    app.readout_refresh.fire(dom::now_ms());
-                    app.show_pending();
+        self.throttled(|app| &mut app.readout_refresh, App::show_pending);
+    }
+
+    /// Run `show` now, or at the refresh the throttle `refresh` schedules ([`Refresh`]).
+    fn throttled(&mut self, refresh: fn(&mut App) -> &mut Refresh, show: fn(&mut App)) {
+        match refresh(self).offer(dom::now_ms()) {
+            RefreshNow::Now => show(self),
+            RefreshNow::After(ms) => after_ms(ms, move || {
+                with_app(move |app| {
+                    refresh(app).fire(dom::now_ms());
+                    show(app);
                 })
             }),
             RefreshNow::Scheduled => {}

@@ -45,6 +45,19 @@ impl Canvas2d {
         Self { ctx, size }
     }
 
+    /// A new path through `points`.
+    fn trace(&self, points: impl IntoIterator<Item = BackendCoord>) {
+        self.ctx.begin_path();
+        for (i, p) in points.into_iter().enumerate() {
+            let (x, y) = (f64::from(p.0), f64::from(p.1));
+            if i == 0 {
+                self.ctx.move_to(x, y);
+            } else {
+                self.ctx.line_to(x, y);
+            }
+        }
+    }
+
     fn set_line_style(&self, style: &impl BackendStyle) {
         self.ctx.set_stroke_style_str(&css_colour(style.color()));
         self.ctx.set_line_width(style.stroke_width() as f64);
@@ -216,15 +229,8 @@ impl DrawingBackend for Canvas2d {
         if style.color().alpha == 0.0 {
             return Ok(());
         }
-        let mut path = path.into_iter();
-        self.ctx.begin_path();
-        if let Some(start) = path.next() {
-            self.set_line_style(style);
-            self.ctx.move_to(f64::from(start.0), f64::from(start.1));
-            for p in path {
-                self.ctx.line_to(f64::from(p.0), f64::from(p.1));
-            }
-        }
+        self.set_line_style(style);
+        self.trace(path);
         self.ctx.stroke();
         Ok(())
     }
@@ -237,16 +243,9 @@ impl DrawingBackend for Canvas2d {
         if style.color().alpha == 0.0 {
             return Ok(());
         }
-        let mut path = path.into_iter();
-        self.ctx.begin_path();
-        if let Some(start) = path.next() {
-            self.ctx.set_fill_style_str(&css_colour(style.color()));
-            self.ctx.move_to(f64::from(start.0), f64::from(start.1));
-            for p in path {
-                self.ctx.line_to(f64::from(p.0), f64::from(p.1));
-            }
-            self.ctx.close_path();
-        }
+        self.ctx.set_fill_style_str(&css_colour(style.color()));
+        self.trace(path);
+        self.ctx.close_path();
         self.ctx.fill();
         Ok(())
     }
