@@ -50,6 +50,9 @@ pub enum ToPainter {
     Canvases(Vec<Chart>),
     /// Draw the view in the message's `view` field.
     Draw(DrawOrder),
+    /// Test only: answer the next order with a drawing error, as a browser whose workers have
+    /// no 2D canvas context would (`__hcrgTest.failCharts()`, `?test`).
+    FailNext,
 }
 
 /// What the live-chart worker tells the page.
@@ -72,6 +75,7 @@ pub enum FromPainter {
 struct Painter {
     canvases: Vec<(Chart, OffscreenCanvas)>,
     hold: Option<u64>,
+    fail_next: bool,
 }
 
 thread_local! {
@@ -136,9 +140,14 @@ fn on_message(scope: &DedicatedWorkerGlobalScope, message: JsValue) {
                     .filter_map(|(c, v)| v.dyn_into::<OffscreenCanvas>().ok().map(|v| (c, v)))
                     .collect();
             }
+            ToPainter::FailNext => p.fail_next = true,
             ToPainter::Draw(order) => {
                 let start = now_ms(scope);
-                let error = draw(&mut p, &order, &message);
+                let error = if std::mem::take(&mut p.fail_next) {
+                    Some("canvas has no 2d context (test)".to_string())
+                } else {
+                    draw(&mut p, &order, &message)
+                };
                 let ms = now_ms(scope) - start;
                 post(
                     scope,

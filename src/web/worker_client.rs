@@ -10,7 +10,7 @@
 //! (a page served over plain http from another host) only the error event is watched.
 //!
 //! Test hook: with `?test` in the page's URL, `window.__hcrgTest` can kill a worker silently
-//! (`kill(label)`), make its next solve panic (`panicNext(label)`), and report what happened
+//! (`kill(label)`), make the live-chart worker's next drawing fail (`failCharts()`), make its next solve panic (`panicNext(label)`), and report what happened
 //! (`log()`: `[ms, label, event]` rows; `outstanding(label)`: requests without an answer).
 //! Labels: `live`, `sweep-0`, `sweep-1`, …, and `charts` (the live-chart worker).
 
@@ -421,6 +421,16 @@ mod test_hook {
             })
         });
         set(&hook, "panicNext", panic_next.into_js_value());
+        let fail_charts = Closure::<dyn Fn() -> bool>::new(|| {
+            use super::super::painter::{ToPainter, KIND};
+            let Ok(msg) = wire::tagged(KIND, &ToPainter::FailNext, &[]) else {
+                return false;
+            };
+            with_worker(super::super::painter_client::PAINTER_LABEL, |w| {
+                let _ = w.post_message(&msg);
+            })
+        });
+        set(&hook, "failCharts", fail_charts.into_js_value());
         let log = Closure::<dyn Fn() -> Array>::new(|| {
             LOG.with(|l| {
                 l.borrow()

@@ -103,6 +103,24 @@ try {
   check('… and keeps drawing them (next slider move)', /^period-1\b/.test(textK2) && (await drawnFraction(page, '#waveform')) > 0.02, textK2);
   check('no console errors from a lost live-chart worker', errors.length === 0, errors.join(' | '));
 
+  // 1c. The live-chart worker cannot draw (as in a browser whose workers have no 2D canvas
+  // context): its error hands the charts back to the page at once, which draws them itself.
+  await page.goto('about:blank');
+  await page.goto(`${server.url}?test`);
+  await waitUpdate(page, 0);
+  await waitOmega(page, 1.0);
+  const failed = await page.evaluate(() => window.__hcrgTest.failCharts());
+  const tf = Date.now();
+  await setSlider(page, '#omega', 1.6);
+  const textF = await waitOmega(page, 1.6, 15000);
+  await page.waitForFunction(() => document.getElementById('waveform').dataset.painter === undefined, null, { timeout: 5000 }).catch(() => {});
+  await page.waitForTimeout(300);
+  const inkF = [];
+  for (const id of ['#waveform', '#phase', '#poincare', '#spectrum']) inkF.push(await drawnFraction(page, id));
+  check('a live-chart worker that cannot draw: the page takes the charts back at once and draws them', failed && /^period-2\b/.test(textF) && (await painted()).every((p) => p === 'page') && inkF.every((f) => f > 0.02) && Date.now() - tf < 3000, `${Date.now() - tf} ms; ${textF}; ink ${inkF.map((f) => f.toFixed(3)).join(' ')}`);
+  check('… with no error banner (the page drew them)', !(await page.isVisible('#banner')) || !/could not draw|2d context/.test(await page.textContent('#banner')), (await page.textContent('#banner')).trim());
+  check('no console errors from a failing live-chart worker', errors.length === 0, errors.join(' | '));
+
   // 2. A sweep worker is killed mid-chunk. First the undisturbed run, then the same sweep with
   // sweep-0 killed while it holds a chunk.
   await page.goto('about:blank');

@@ -13,7 +13,7 @@ use crate::ui::export::Chart;
 use crate::ui::paint::PaintJob;
 
 use super::super::charts::{self, live};
-use super::super::dom::{self, show_banner};
+use super::super::dom;
 use super::super::painter::DrawOrder;
 use super::super::painter_client::{PainterClient, PainterEvent, ANSWER_TIMEOUT_MS};
 use super::{units_ui, with_app, App, LIVE_CHARTS};
@@ -117,9 +117,6 @@ impl App {
     }
 
     fn on_drawn(&mut self, order: u64, ms: f64, error: Option<String>) {
-        if let Some(e) = error {
-            show_banner(&e, true);
-        }
         let (done, next) = self.paint.drawn(order);
         if done.is_some() {
             // Test contract: each canvas's `data-drawn` is the last order that drew it.
@@ -132,6 +129,12 @@ impl App {
             if r.id >= self.drop_below && r.id > self.finished_id {
                 self.finish_result(r, ms);
             }
+        }
+        if let Some(e) = error {
+            // A worker that cannot draw (a browser whose workers have no 2D canvas context)
+            // hands the charts back: the page redraws them, and shows the error if it too
+            // fails.
+            return self.painter_lost(&format!("it could not draw: {e}"));
         }
         if let Some(next) = next {
             self.send_order(next);
