@@ -123,7 +123,7 @@ enum Shown {
 #[derive(Default)]
 struct LiveDraw {
     pending: Option<LiveResult>,
-    /// The answer being drawn and the next chart of [`LIVE_CHARTS`] to draw.
+    /// The answer being drawn and the next chart of [`Chart::LIVE`] to draw.
     pass: Option<(LiveResult, usize)>,
     /// JS time of the pass's charts so far, ms.
     pass_ms: f64,
@@ -139,9 +139,6 @@ struct LiveDraw {
     /// "solving…" is due in the status line at the next frame.
     solving: bool,
 }
-
-/// The live charts in drawing order.
-const LIVE_CHARTS: [Chart; 4] = Chart::LIVE;
 
 /// Main-thread time one slice of live drawing may take before yielding to the next frame:
 /// with the frame's own style, layout and paint it stays under RAIL's 50 ms long task.
@@ -490,7 +487,7 @@ pub fn start() {
         app.write_hash();
     });
     wire_page_events();
-    let mut watched: Vec<&str> = LIVE_CHARTS.iter().map(|c| c.name()).collect();
+    let mut watched: Vec<&str> = Chart::LIVE.iter().map(|c| c.name()).collect();
     watched.extend(["mesh", "bifurcation", "lle", "sweep-kv", "tvms", "map"]);
     charts::watch_sizes(&watched, || {
         super::mesh::refit();
@@ -1291,7 +1288,7 @@ impl App {
                 return;
             }
             let t = dom::now_ms();
-            let chart = LIVE_CHARTS[i];
+            let chart = Chart::LIVE[i];
             if let Some(cv) = dom::canvas(chart.name()) {
                 let v = self.live_view(&r);
                 if let Err(e) = draw_live(chart, &cv, &v, self.spectrum_options()) {
@@ -1302,7 +1299,7 @@ impl App {
             self.ld.chart_ms[i] = cost;
             self.ld.pass_ms += cost;
             drawn += 1;
-            if i + 1 < LIVE_CHARTS.len() {
+            if i + 1 < Chart::LIVE.len() {
                 self.ld.pass = Some((r, i + 1));
             } else {
                 let ms = self.ld.pass_ms;
@@ -1389,7 +1386,7 @@ impl App {
             self.name_jump(result);
             // The summaries after the pass's drawing: a text change between two charts would
             // make the next chart's size read force a layout of the page.
-            for chart in LIVE_CHARTS {
+            for chart in Chart::LIVE {
                 dom::set_text(
                     &format!("{}-desc", chart.name()),
                     &describe_live(chart, result),
@@ -1446,7 +1443,7 @@ impl App {
 
     fn draw_all(&self, r: &LiveResult) -> Result<(), String> {
         let v = self.live_view(r);
-        for chart in Chart::ALL.into_iter().filter(|c| !c.is_sweep()) {
+        for chart in Chart::LIVE {
             // A chart not on screen (a phone's other tabs) is drawn when its tab is shown.
             if let Some(cv) = dom::canvas(chart.name()).filter(|c| c.client_width() > 0) {
                 draw_live(chart, &cv, &v, self.spectrum_options())?;
@@ -1454,7 +1451,7 @@ impl App {
         }
         // The summaries after every drawing: a text change between two charts would make the
         // next chart's size read force a layout of the page.
-        for chart in Chart::ALL.into_iter().filter(|c| !c.is_sweep()) {
+        for chart in Chart::LIVE {
             dom::set_text(&format!("{}-desc", chart.name()), &describe_live(chart, r));
         }
         Ok(())

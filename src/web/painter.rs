@@ -82,10 +82,6 @@ thread_local! {
     static PAINTER: RefCell<Painter> = RefCell::new(Painter::default());
 }
 
-fn now_ms(scope: &DedicatedWorkerGlobalScope) -> f64 {
-    scope.performance().map_or(0.0, |p| p.now())
-}
-
 fn post(scope: &DedicatedWorkerGlobalScope, answer: &FromPainter) {
     match wire::tagged(KIND, answer, &[]) {
         Ok(m) => {
@@ -142,13 +138,13 @@ fn on_message(scope: &DedicatedWorkerGlobalScope, message: JsValue) {
             }
             ToPainter::FailNext => p.fail_next = true,
             ToPainter::Draw(order) => {
-                let start = now_ms(scope);
+                let start = super::worker::now_ms();
                 let error = if std::mem::take(&mut p.fail_next) {
                     Some("canvas has no 2d context (test)".to_string())
                 } else {
                     draw(&mut p, &order, &message)
                 };
-                let ms = now_ms(scope) - start;
+                let ms = super::worker::now_ms() - start;
                 post(
                     scope,
                     &FromPainter::Drawn {

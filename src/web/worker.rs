@@ -194,7 +194,8 @@ fn bench_lanes() -> String {
     format!("{{{}}}", fields.join(","))
 }
 
-fn now_ms() -> f64 {
+/// `performance.now()` of this worker.
+pub(super) fn now_ms() -> f64 {
     js_sys::global()
         .unchecked_into::<DedicatedWorkerGlobalScope>()
         .performance()

@@ -16,13 +16,13 @@ use super::super::charts::{self, live};
 use super::super::dom;
 use super::super::painter::DrawOrder;
 use super::super::painter_client::{PainterClient, PainterEvent, ANSWER_TIMEOUT_MS};
-use super::{units_ui, with_app, App, LIVE_CHARTS};
+use super::{units_ui, with_app, App};
 
 impl App {
     /// Start the live-chart worker, if this browser can draw in one.
     pub(super) fn start_painter(&mut self) {
         self.painter =
-            PainterClient::start(&LIVE_CHARTS, |ev| with_app(move |app| app.on_painter(ev)));
+            PainterClient::start(&Chart::LIVE, |ev| with_app(move |app| app.on_painter(ev)));
     }
 
     /// "Hold axes" on or off: held ranges are taken afresh from the next drawing, on the page
@@ -60,7 +60,7 @@ impl App {
         let view = self.live_view(result);
         let spectrum = self.spectrum_options();
         let mut charts_now = Vec::new();
-        for chart in LIVE_CHARTS {
+        for chart in Chart::LIVE {
             let Some(canvas) = dom::canvas(chart.name()) else {
                 continue;
             };
@@ -152,7 +152,7 @@ impl App {
         web_sys::console::warn_1(
             &format!("live charts drawn on the page from now on: {why}").into(),
         );
-        let names: Vec<&str> = LIVE_CHARTS.iter().map(|c| c.name()).collect();
+        let names: Vec<&str> = Chart::LIVE.iter().map(|c| c.name()).collect();
         charts::watch_sizes(&names, || with_app(|app| app.schedule_redraw()));
         let mut redraw = true;
         for job in self.paint.drain() {

@@ -58,6 +58,15 @@ impl Canvas2d {
         }
     }
 
+    /// The fill colour (`fill`) or the stroke colour and width of `style`.
+    fn set_style(&self, style: &impl BackendStyle, fill: bool) {
+        if fill {
+            self.ctx.set_fill_style_str(&css_colour(style.color()));
+        } else {
+            self.set_line_style(style);
+        }
+    }
+
     fn set_line_style(&self, style: &impl BackendStyle) {
         self.ctx.set_stroke_style_str(&css_colour(style.color()));
         self.ctx.set_line_width(style.stroke_width() as f64);
@@ -211,11 +220,10 @@ impl DrawingBackend for Canvas2d {
         let (x, y) = (f64::from(upper_left.0), f64::from(upper_left.1));
         let w = f64::from(bottom_right.0 - upper_left.0);
         let h = f64::from(bottom_right.1 - upper_left.1);
+        self.set_style(style, fill);
         if fill {
-            self.ctx.set_fill_style_str(&css_colour(style.color()));
             self.ctx.fill_rect(x, y, w, h);
         } else {
-            self.set_line_style(style);
             self.ctx.stroke_rect(x, y, w, h);
         }
         Ok(())
@@ -243,7 +251,7 @@ impl DrawingBackend for Canvas2d {
         if style.color().alpha == 0.0 {
             return Ok(());
         }
-        self.ctx.set_fill_style_str(&css_colour(style.color()));
+        self.set_style(style, true);
         self.trace(path);
         self.ctx.close_path();
         self.ctx.fill();
@@ -260,11 +268,7 @@ impl DrawingBackend for Canvas2d {
         if style.color().alpha == 0.0 {
             return Ok(());
         }
-        if fill {
-            self.ctx.set_fill_style_str(&css_colour(style.color()));
-        } else {
-            self.set_line_style(style);
-        }
+        self.set_style(style, fill);
         self.ctx.begin_path();
         self.ctx
             .arc(
