@@ -17,7 +17,7 @@ use web_sys::{ErrorEvent, HtmlCanvasElement, MessageEvent, Worker, WorkerOptions
 use super::dom;
 use super::painter::{DrawOrder, FromPainter, ToPainter, KIND, PAINTER_NAME};
 use super::wire;
-use super::worker_client::{register_for_tests, WORKER_URL};
+use super::worker_client::{register_for_tests, stop, WORKER_URL};
 use crate::ui::export::Chart;
 use crate::ui::units::LiveView;
 
@@ -184,7 +184,7 @@ impl PainterClient {
     /// Stop the worker and put fresh canvases (same id, class and attributes) where the
     /// worker's were, for the page to draw on.
     pub fn give_back(&self) {
-        self.worker.terminate();
+        stop(&self.worker);
         for chart in &self.charts {
             let Some(old) = dom::canvas(chart.name()) else {
                 continue;

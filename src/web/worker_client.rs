@@ -254,7 +254,7 @@ impl WorkerClient {
     /// Terminate the worker and start a fresh one (it will post `Ready` again).
     pub fn restart(&mut self) -> Result<(), String> {
         self.current.set(0);
-        self.worker.terminate();
+        stop(&self.worker);
         let serial = next_serial();
         let (worker, on_message, on_error) = spawn(&self.url, &self.label, serial, &self.sink)?;
         test_hook::spawned(&self.label, &worker);
@@ -276,10 +276,19 @@ fn next_serial() -> u64 {
     })
 }
 
+/// Terminate `worker` and detach its handlers first: an event it queued before it was
+/// terminated (the error of a trap after its panic message) must not reach a handler whose
+/// closure is about to be dropped ("closure invoked after being dropped").
+pub fn stop(worker: &Worker) {
+    worker.set_onmessage(None);
+    worker.set_onerror(None);
+    worker.terminate();
+}
+
 impl Drop for WorkerClient {
     fn drop(&mut self) {
         self.current.set(0);
-        self.worker.terminate();
+        stop(&self.worker);
     }
 }
 
