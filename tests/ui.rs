@@ -1146,3 +1146,67 @@ mod refresh {
         }
     }
 }
+
+mod hash_settle {
+    use hcrg::ui::url_state::{HashSettle, Settled, HASH_SETTLE_MS};
+    use proptest::prelude::*;
+
+    #[test]
+    fn a_drag_writes_no_hash_until_it_pauses_then_writes_once() {
+        let mut h = HashSettle::default();
+        assert_eq!(h.change(0.0), Some(HASH_SETTLE_MS));
+        // A move every 16 ms for a second: no further timer, and the one armed waits.
+        for i in 1..=62 {
+            assert_eq!(h.change(f64::from(i) * 16.0), None);
+        }
+        let last = 62.0 * 16.0;
+        assert_eq!(h.fire(HASH_SETTLE_MS), Settled::Wait(last));
+        assert_eq!(h.fire(last + HASH_SETTLE_MS), Settled::Write);
+        assert_eq!(
+            h.change(5000.0),
+            Some(HASH_SETTLE_MS),
+            "a new change arms a new timer"
+        );
+    }
+
+    proptest! {
+        /// Changes at any times, the timer run when asked: the hash is written only when the
+        /// state has been still for HASH_SETTLE_MS, and once after the last change, on time.
+        #[test]
+        fn writes_come_only_after_the_state_settles_and_the_last_change_is_written(
+            gaps in proptest::collection::vec(0.0f64..500.0, 1..80),
+        ) {
+            let mut h = HashSettle::default();
+            let (mut t, mut last_change, mut writes, mut due) = (0.0, 0.0, Vec::new(), None::<f64>);
+            let mut changes = vec![];
+            for g in gaps {
+                let next = t + g;
+                while let Some(d) = due.filter(|d| *d <= next) {
+                    due = match h.fire(d) {
+                        Settled::Write => { writes.push(d); None }
+                        Settled::Wait(ms) => { prop_assert!(ms > 0.0); Some(d + ms) }
+                    };
+                }
+                t = next;
+                last_change = t;
+                changes.push(t);
+                match h.change(t) {
+                    Some(ms) => { prop_assert!(due.is_none()); due = Some(t + ms); }
+                    None => prop_assert!(due.is_some()),
+                }
+            }
+            while let Some(d) = due {
+                due = match h.fire(d) {
+                    Settled::Write => { writes.push(d); None }
+                    Settled::Wait(ms) => Some(d + ms),
+                };
+            }
+            let last_write = *writes.last().unwrap();
+            prop_assert!((last_write - (last_change + HASH_SETTLE_MS)).abs() <= 1.0, "{writes:?}");
+            for w in &writes {
+                let before = changes.iter().copied().filter(|c| c <= w).fold(f64::MIN, f64::max);
+                prop_assert!(w - before >= HASH_SETTLE_MS - 1.0, "written {w} only {} ms after a change", w - before);
+            }
+        }
+    }
+}

@@ -582,3 +582,50 @@ pub fn story_from_hash(hash: &str) -> (Option<StoryLink>, Vec<String>) {
         value_of(h, "step").as_deref(),
     )
 }
+
+/// How long the page state must stay still before a stream of changes (a slider drag) is
+/// written to the URL hash. `history.replaceState` cost 5–45 ms of the main thread per call in
+/// a 4×-throttled drag (issue 12 item 6), so a drag writes nothing until it pauses.
+pub const HASH_SETTLE_MS: f64 = 200.0;
+
+/// The URL hash's trailing debounce ([`HASH_SETTLE_MS`]): one timer at a time, re-armed while
+/// the state keeps changing; the hash is written once, when it has been still long enough.
+#[derive(Debug, Default, Clone, Copy)]
+pub struct HashSettle {
+    last_change_ms: Option<f64>,
+    armed: bool,
+}
+
+/// What the page does when the hash's timer fires ([`HashSettle::fire`]).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum Settled {
+    /// The state has been still: write the hash now.
+    Write,
+    /// It changed since: arm the timer again for this many ms.
+    Wait(f64),
+}
+
+impl HashSettle {
+    /// The state changed at `now_ms`: the delay to arm a timer with, or `None` if one is armed.
+    pub fn change(&mut self, now_ms: f64) -> Option<f64> {
+        self.last_change_ms = Some(now_ms);
+        if self.armed {
+            return None;
+        }
+        self.armed = true;
+        Some(HASH_SETTLE_MS)
+    }
+
+    /// The timer fired at `now_ms`.
+    pub fn fire(&mut self, now_ms: f64) -> Settled {
+        let due = self.last_change_ms.map_or(now_ms, |t| t + HASH_SETTLE_MS);
+        // A timer may run a fraction of a millisecond before the page clock's due time.
+        if due - now_ms > 1.0 {
+            Settled::Wait(due - now_ms)
+        } else {
+            self.armed = false;
+            self.last_change_ms = None;
+            Settled::Write
+        }
+    }
+}

@@ -30,7 +30,7 @@ use crate::ui::export::Chart;
 use crate::ui::inputs::{Tick, TypedDraft, TYPING_PAUSE_MS};
 use crate::ui::oppoint;
 use crate::ui::paint::{PaintJob, PaintQueue, Refresh, RefreshNow};
-use crate::ui::url_state::{self, Link, PageState, View};
+use crate::ui::url_state::{self, HashSettle, Link, PageState, Settled, View};
 
 mod load_ui;
 mod map_ui;
@@ -65,8 +65,8 @@ pub struct App {
     /// A restart is scheduled: further crash reports of the dying worker are ignored.
     restarting: bool,
     redraw_pending: bool,
-    /// A hash write is scheduled (slider drags write it at most every [`HASH_DELAY_MS`]).
-    hash_pending: bool,
+    /// The hash of a stream of changes, written once they settle ([`HashSettle`]).
+    hash_settle: HashSettle,
     /// The sweep panel (bifurcation + LLE on the worker pool).
     sw: sweep_ui::SweepUi,
     /// The mesh-stiffness panel (Table 2 or a gear geometry's TVMS).
@@ -143,10 +143,6 @@ struct LiveDraw {
 /// Main-thread time one slice of live drawing may take before yielding to the next frame:
 /// with the frame's own style, layout and paint it stays under RAIL's 50 ms long task.
 const SLICE_BUDGET_MS: f64 = 24.0;
-
-/// Trailing delay of URL-hash writes during a drag: Chromium throttles (and warns about)
-/// more than a few hundred history updates in ten seconds.
-const HASH_DELAY_MS: f64 = 200.0;
 
 thread_local! {
     static APP: RefCell<Option<App>> = const { RefCell::new(None) };
@@ -429,7 +425,7 @@ pub fn start() {
         crashes: Vec::new(),
         restarting: false,
         redraw_pending: false,
-        hash_pending: false,
+        hash_settle: HashSettle::default(),
         sw: sweep_ui::SweepUi::default(),
         st: stiffness_ui::StiffUi::default(),
         drafts: BTreeMap::new(),
@@ -889,16 +885,18 @@ impl App {
         }
     }
 
-    /// Write the hash after [`HASH_DELAY_MS`], with the state as it is then.
+    /// Write the hash once the state has been still for [`url_state::HASH_SETTLE_MS`].
     fn write_hash_soon(&mut self) {
-        if self.hash_pending {
-            return;
+        if let Some(ms) = self.hash_settle.change(dom::now_ms()) {
+            Self::arm_hash_timer(ms);
         }
-        self.hash_pending = true;
-        after_ms(HASH_DELAY_MS, || {
-            with_app(|app| {
-                app.hash_pending = false;
-                app.write_hash();
+    }
+
+    fn arm_hash_timer(ms: f64) {
+        after_ms(ms, || {
+            with_app(|app| match app.hash_settle.fire(dom::now_ms()) {
+                Settled::Write => app.write_hash(),
+                Settled::Wait(ms) => Self::arm_hash_timer(ms),
             })
         });
     }

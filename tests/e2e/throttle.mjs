@@ -8,14 +8,20 @@
 //
 // PROFILE=1 also records a CDP CPU profile and a trace of the drag and prints where the
 // main-thread time goes per pointer move (the table in BENCHMARKS.md, "Slow laptop").
-// Usage: node throttle.mjs [dist-dir]   (PROFILE=1 node throttle.mjs dist)
+// HOG=1 keeps one core busy during the drag (a child process spinning), the reproducible
+// stand-in for a shared or busy host: the measurement of BENCHMARKS.md's "busy host" rows.
+// Usage: node throttle.mjs [dist-dir]   (PROFILE=1 node throttle.mjs dist, HOG=1 …)
 import path from "node:path";
+import { spawn } from "node:child_process";
 import { timedOmegaInput, waitUpdate, waitOmega, setSlider, tally, openPage, testPaths } from './lib.mjs';
 
 const { dist, shots } = testPaths();
 const PROFILE = process.env.PROFILE === '1';
 const TRACE = process.env.TRACE === '1';
 const RATE = Number(process.env.THROTTLE || 4);
+const HOG = process.env.HOG === '1';
+/** The busy-core child process of HOG=1, while the drag runs. */
+let hog = null;
 const DRAG_MS = 5000;
 const MOVE_MS = 16;
 /** The longest main-thread task allowed during the drag (RAIL's 50 ms). */
@@ -160,6 +166,8 @@ try {
   const x0 = xOf(0.8);
   await page.mouse.move(x0, y);
   await page.mouse.down();
+  hog = HOG ? spawn(process.execPath, ['-e', 'for (;;) {}'], { stdio: 'ignore' }) : null;
+  if (hog) await new Promise((r) => setTimeout(r, 200));
   if (PROFILE) {
     await cdp.send('Profiler.enable');
     await cdp.send('Profiler.setSamplingInterval', { interval: 200 });
@@ -190,6 +198,7 @@ try {
   await Promise.all(sent);
   await page.mouse.move(last, y);
   await page.mouse.up();
+  hog?.kill();
   const tEnd = await page.evaluate(() => { window.__stopTrack = true; return performance.now(); });
   let profile = null;
   if (PROFILE) ({ profile } = await cdp.send('Profiler.stop'));
@@ -210,7 +219,7 @@ try {
   const track = await page.evaluate(() => window.__track);
   const lag = await page.evaluate(() => window.__lag);
   const maxLong = long.reduce((m, e) => Math.max(m, e.dur), 0);
-  console.log(`drag: ${moves} pointer moves in ${DRAG_MS} ms at ${RATE}× throttle; long tasks ${long.length}, max ${f1(maxLong)} ms, total ${f1(long.reduce((s, e) => s + e.dur, 0))} ms`);
+  console.log(`drag: ${moves} pointer moves in ${DRAG_MS} ms at ${RATE}× throttle${HOG ? ', one core kept busy' : ''}; long tasks ${long.length}, max ${f1(maxLong)} ms, total ${f1(long.reduce((s, e) => s + e.dur, 0))} ms`);
   check(`no main-thread task over ${LONG_TASK_MAX_MS} ms during the drag (${RATE}× throttle)`, maxLong <= LONG_TASK_MAX_MS,
     `${long.length} long tasks, max ${f1(maxLong)} ms`);
   check('the pointer moved every ~16 ms', moves >= DRAG_MS / 20, `${moves} moves`);
@@ -247,6 +256,7 @@ try {
 } catch (e) {
   check('throttle test ran', false, String(e?.stack || e));
 } finally {
+  hog?.kill();
   await browser.close();
   await server.close();
 }
