@@ -1210,3 +1210,121 @@ mod hash_settle {
         }
     }
 }
+
+mod live_gate {
+    use hcrg::ui::live_gate::LiveGate;
+    use proptest::prelude::*;
+
+    #[test]
+    fn a_single_change_posts_at_once_and_a_drag_waits_for_the_answer_then_an_idle_moment() {
+        let mut g = LiveGate::default();
+        assert!(g.change(), "nothing in flight: post now");
+        g.posted(1);
+        assert!(!g.change(), "a move while 1 is solved waits");
+        assert!(!g.change());
+        assert!(g.answered(1), "the answer asks for an idle moment");
+        assert!(!g.change(), "a move before the idle moment still waits");
+        assert!(g.idle(), "at the idle moment the newest controls go");
+        g.posted(2);
+        assert!(!g.answered(1), "a stale answer changes nothing");
+        assert!(g.busy());
+        assert!(!g.answered(2), "nothing waits behind 2");
+        assert!(!g.busy());
+        assert!(g.change());
+    }
+
+    #[test]
+    fn a_request_posted_outside_the_stream_is_waited_for_and_stands_for_the_waiting_change() {
+        let mut g = LiveGate::default();
+        g.posted(1);
+        assert!(!g.change());
+        g.posted(2); // a typed value or a reset, with the newest controls
+        assert!(!g.answered(1), "1 answered: 2 is still in flight");
+        assert!(
+            !g.answered(2),
+            "the change was posted with 2: nothing more to post"
+        );
+        let mut g = LiveGate::default();
+        g.posted(1);
+        assert!(!g.change());
+        assert!(g.answered(1));
+        g.posted(2); // posted before the idle moment came
+        assert!(!g.idle(), "2 is in flight: the idle moment posts nothing");
+        g.reset();
+        assert!(
+            !g.busy() && g.change(),
+            "after a worker restart nothing is in flight"
+        );
+    }
+
+    #[derive(Debug, Clone)]
+    enum Ev {
+        Change,
+        Answer,
+        Idle,
+        Explicit,
+    }
+
+    fn ev() -> impl Strategy<Value = Ev> {
+        prop_oneof![
+            4 => Just(Ev::Change),
+            2 => Just(Ev::Answer),
+            2 => Just(Ev::Idle),
+            1 => Just(Ev::Explicit),
+        ]
+    }
+
+    proptest! {
+        /// Any order of changes, answers (the worker answers the newest request it holds),
+        /// idle moments and requests posted outside the stream: at most one stream request
+        /// is posted while another is unanswered, and once everything is answered and idle
+        /// the newest change has been posted.
+        #[test]
+        fn one_in_flight_and_the_newest_change_always_reaches_the_solver(evs in proptest::collection::vec(ev(), 1..120)) {
+            let mut g = LiveGate::default();
+            let (mut next_id, mut unanswered, mut idle_asked) = (0u64, None::<u64>, false);
+            // The change number the newest posted request carries, and the newest change.
+            let (mut change_no, mut posted_change) = (0u64, 0u64);
+            let mut post = |g: &mut LiveGate, unanswered: &mut Option<u64>, posted_change: &mut u64, change_no: u64| {
+                next_id += 1;
+                g.posted(next_id);
+                *unanswered = Some(next_id);
+                *posted_change = change_no;
+            };
+            for e in evs {
+                match e {
+                    Ev::Change => {
+                        change_no += 1;
+                        if g.change() {
+                            prop_assert!(unanswered.is_none(), "posted while {unanswered:?} is unanswered");
+                            post(&mut g, &mut unanswered, &mut posted_change, change_no);
+                        }
+                    }
+                    Ev::Explicit => post(&mut g, &mut unanswered, &mut posted_change, change_no),
+                    Ev::Answer => {
+                        if let Some(id) = unanswered.take() {
+                            idle_asked |= g.answered(id);
+                        }
+                    }
+                    Ev::Idle => {
+                        if std::mem::take(&mut idle_asked) && g.idle() {
+                            prop_assert!(unanswered.is_none());
+                            post(&mut g, &mut unanswered, &mut posted_change, change_no);
+                        }
+                    }
+                }
+            }
+            // Drain: answer and let idle moments come until nothing is asked.
+            for _ in 0..4 {
+                if let Some(id) = unanswered.take() {
+                    idle_asked |= g.answered(id);
+                }
+                if std::mem::take(&mut idle_asked) && g.idle() {
+                    post(&mut g, &mut unanswered, &mut posted_change, change_no);
+                }
+            }
+            prop_assert!(unanswered.is_none() && !g.busy());
+            prop_assert_eq!(posted_change, change_no, "the newest change was posted");
+        }
+    }
+}

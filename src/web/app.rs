@@ -28,6 +28,7 @@ use crate::ui::classroom::{Jump, URange};
 use crate::ui::controls::{self, plain, ControlSpec, SPECS};
 use crate::ui::export::Chart;
 use crate::ui::inputs::{Tick, TypedDraft, TYPING_PAUSE_MS};
+use crate::ui::live_gate::LiveGate;
 use crate::ui::oppoint;
 use crate::ui::paint::{PaintJob, PaintQueue, Refresh, RefreshNow};
 use crate::ui::url_state::{self, HashSettle, Link, PageState, Settled, View};
@@ -87,6 +88,8 @@ pub struct App {
     stories: stories_ui::StoriesUi,
     /// Live charts drawn in slices (issue 12 item 6): see [`LiveDraw`].
     ld: LiveDraw,
+    /// One live request of a drag in flight, the next at an idle moment.
+    gate: LiveGate,
     /// The live-chart worker, where the browser can run it ([`paint_ui`]).
     painter: Option<PainterClient>,
     /// Its drawing orders.
@@ -131,14 +134,18 @@ struct LiveDraw {
     chart_ms: [f64; 4],
     /// A continuation slice is scheduled.
     slice_scheduled: bool,
-    /// A request was posted in this animation frame; `deferred`: another is wanted after it.
-    posted_in_frame: bool,
-    deferred: bool,
+    /// The inputs' flush is scheduled for the next animation frame.
+    flush_scheduled: bool,
     /// Controls whose inputs are written at the next frame ([`App::flush_inputs`]).
     dirty: Vec<Control>,
     /// "solving…" is due in the status line at the next frame.
     solving: bool,
 }
+
+/// How long a change waiting behind an answered live request waits for the main thread to be
+/// idle before it is posted anyway ([`LiveGate`]): a page busy in every frame still gets a
+/// result every solve plus this.
+const LIVE_IDLE_WAIT_MS: u32 = 100;
 
 /// Main-thread time one slice of live drawing may take before yielding to the next frame:
 /// with the frame's own style, layout and paint it stays under RAIL's 50 ms long task.
@@ -436,6 +443,7 @@ pub fn start() {
         mp: map_ui::MapUi::default(),
         stories: stories_ui::StoriesUi::default(),
         ld: LiveDraw::default(),
+        gate: LiveGate::default(),
         painter: None,
         paint: PaintQueue::default(),
         hold: None,
@@ -657,8 +665,8 @@ fn wire_page_events() {
 impl App {
     fn set_message(&self, id: &str, message: &str) {
         if let Some(m) = by_id(&format!("{id}-msg")) {
-            m.set_text_content(Some(message));
-            let _ = m.set_attribute("title", message);
+            dom::put_text(&m, message);
+            dom::put_attr(&m, "title", message);
         }
         if let Some(n) = input(&format!("{id}-num")) {
             if message.is_empty() {
@@ -672,12 +680,18 @@ impl App {
     /// Put a control's value into its slider, number box and physical equivalent.
     fn sync_input(&self, s: &ControlSpec, number_too: bool) {
         let v = self.state.controls.get(s.control);
+        // Each written only when it differs: the dragged slider holds its value already.
         if let Some(r) = input(s.id) {
-            r.set_value_as_number(v);
+            if r.value_as_number() != v {
+                r.set_value_as_number(v);
+            }
         }
         if number_too {
             if let Some(n) = input(&format!("{}-num", s.id)) {
-                n.set_value(&controls::fmt_value(v));
+                let text = controls::fmt_value(v);
+                if n.value() != text {
+                    n.set_value(&text);
+                }
             }
         }
         self.sync_physical(s);
@@ -912,25 +926,37 @@ impl App {
         self.request_coalesced();
     }
 
-    /// [`Self::request`] at most once per animation frame: the first change of a frame posts
-    /// at once (no added latency), later ones in the same frame post once, at the next frame.
+    /// A live request for a change in a stream (a slider drag): now, or once the request in
+    /// flight is answered and the page has an idle moment ([`LiveGate`]). The inputs follow
+    /// at the next animation frame.
     fn request_coalesced(&mut self) {
-        if self.ld.posted_in_frame {
-            self.ld.deferred = true;
-            return;
+        if self.gate.change() {
+            self.post(false, false);
         }
-        self.post(false, false);
         self.ld.solving = true;
-        self.ld.posted_in_frame = true;
-        next_frame(|| {
-            with_app(|app| {
-                app.ld.posted_in_frame = false;
-                app.flush_inputs();
-                if std::mem::take(&mut app.ld.deferred) {
-                    app.request_coalesced();
-                }
-            })
-        });
+        if !self.ld.flush_scheduled {
+            self.ld.flush_scheduled = true;
+            next_frame(|| {
+                with_app(|app| {
+                    app.ld.flush_scheduled = false;
+                    app.flush_inputs();
+                })
+            });
+        }
+    }
+
+    /// The worker answered live request `id`: a change waiting behind it is posted at the
+    /// page's next idle moment (at most [`LIVE_IDLE_WAIT_MS`] later).
+    fn live_answered(&mut self, id: u64) {
+        if self.gate.answered(id) {
+            dom::when_idle(LIVE_IDLE_WAIT_MS, || {
+                with_app(|app| {
+                    if app.gate.idle() {
+                        app.post(false, false);
+                    }
+                })
+            });
+        }
     }
 
     /// The status line, written only when its text changes (reading text costs no layout).
@@ -1110,6 +1136,7 @@ impl App {
             self.drop_below = id;
             dom::set_text("jump", "");
         }
+        self.gate.posted(id);
         self.sent.push_back((id, dom::now_ms()));
         while self.sent.len() > 64 {
             self.sent.pop_front();
@@ -1143,8 +1170,12 @@ impl App {
                     c.mark_ready();
                 }
             }
-            Ok(Response::Live(result)) => self.on_result(result),
+            Ok(Response::Live(result)) => {
+                self.live_answered(result.id);
+                self.on_result(result);
+            }
             Ok(Response::Error { id, field, message }) => {
+                self.live_answered(id);
                 if self.on_stiffness_error(id, field.as_ref(), &message)
                     || self.on_load_error(id, &message)
                 {
@@ -1202,6 +1233,7 @@ impl App {
         later(|| {
             with_app(|app| {
                 app.restarting = false;
+                app.gate.reset();
                 let restarted = app.client.as_mut().map(|c| c.restart());
                 if let Some(Err(e)) = restarted {
                     show_banner(&e, true);

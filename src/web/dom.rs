@@ -33,13 +33,29 @@ pub fn html(id: &str) -> Option<HtmlElement> {
 /// Set the text of the element with this id (nothing if there is none).
 pub fn set_text(id: &str, text: &str) {
     if let Some(e) = by_id(id) {
-        e.set_text_content(Some(text));
+        put_text(&e, text);
     }
 }
 
 /// Set an attribute of the element with this id (nothing if there is none).
 pub fn set_attr(id: &str, name: &str, value: &str) {
     if let Some(e) = by_id(id) {
+        put_attr(&e, name, value);
+    }
+}
+
+/// Set `e`'s text, unless it is that already: a text written again is a new text node, which
+/// lays out the page in the next frame (reading the text costs no layout). A live read-out
+/// rewrites many unchanged texts at each refresh during a drag (issue 12 item 6).
+pub fn put_text(e: &Element, text: &str) {
+    if e.text_content().as_deref() != Some(text) {
+        e.set_text_content(Some(text));
+    }
+}
+
+/// Set `e`'s attribute `name`, unless it has that value already.
+pub fn put_attr(e: &Element, name: &str, value: &str) {
+    if e.get_attribute(name).as_deref() != Some(value) {
         let _ = e.set_attribute(name, value);
     }
 }
@@ -85,6 +101,20 @@ pub fn next_frame(f: impl FnOnce() + 'static) {
     let cb = wasm_bindgen::closure::Closure::once_into_js(f);
     if let Some(w) = web_sys::window() {
         let _ = w.request_animation_frame(cb.unchecked_ref());
+    }
+}
+
+/// Run `f` once when the main thread is next idle (`requestIdleCallback`), at most
+/// `timeout_ms` later; where the browser has no idle callbacks (Safari), on the next task.
+pub fn when_idle(timeout_ms: u32, f: impl FnOnce() + 'static) {
+    let cb = wasm_bindgen::closure::Closure::once_into_js(f);
+    let Some(w) = web_sys::window() else { return };
+    let options = web_sys::IdleRequestOptions::new();
+    options.set_timeout(timeout_ms);
+    if w.request_idle_callback_with_options(cb.unchecked_ref(), &options)
+        .is_err()
+    {
+        let _ = w.set_timeout_with_callback_and_timeout_and_arguments_0(cb.unchecked_ref(), 0);
     }
 }
 

@@ -178,6 +178,8 @@ try {
     cdp.on('Tracing.dataCollected', (d) => events.push(...d.value));
     await cdp.send('Tracing.start', { categories: 'devtools.timeline,disabled-by-default-devtools.timeline,blink,cc', transferMode: 'ReportEvents' });
   }
+  const chartsAt = () => page.evaluate(() => Number(document.querySelector('#motion').dataset.charts || 0));
+  const charts0 = await chartsAt();
   const tStart = await page.evaluate(() => performance.now());
   // Ω 0.8 → 1.3 and back to 1.1 over 5 s, a move every 16 ms. The moves are dispatched as a
   // mouse does: on time, not waiting for the page to handle the previous one.
@@ -214,12 +216,13 @@ try {
     console.log('Tasks over 50 ms (biggest events inside, ms):');
     for (const l of longTasks(events)) console.log(`- ${l}`);
   }
+  const chartsDuring = (await chartsAt()) - charts0;
   const finalV = Number(await page.inputValue('#omega'));
   const long = await page.evaluate(([a, b]) => window.__long.filter((e) => e.start >= a && e.start <= b), [tStart, tEnd]);
   const track = await page.evaluate(() => window.__track);
   const lag = await page.evaluate(() => window.__lag);
   const maxLong = long.reduce((m, e) => Math.max(m, e.dur), 0);
-  console.log(`drag: ${moves} pointer moves in ${DRAG_MS} ms at ${RATE}× throttle${HOG ? ', one core kept busy' : ''}; long tasks ${long.length}, max ${f1(maxLong)} ms, total ${f1(long.reduce((s, e) => s + e.dur, 0))} ms`);
+  console.log(`drag: ${moves} pointer moves in ${DRAG_MS} ms at ${RATE}× throttle${HOG ? ', one core kept busy' : ''}; long tasks ${long.length}, max ${f1(maxLong)} ms, total ${f1(long.reduce((s, e) => s + e.dur, 0))} ms; results drawn ${chartsDuring}`);
   check(`no main-thread task over ${LONG_TASK_MAX_MS} ms during the drag (${RATE}× throttle)`, maxLong <= LONG_TASK_MAX_MS,
     `${long.length} long tasks, max ${f1(maxLong)} ms`);
   check('the pointer moved every ~16 ms', moves >= DRAG_MS / 20, `${moves} moves`);
@@ -250,7 +253,7 @@ try {
     const upd = await page.getAttribute('#motion', 'data-updates');
     console.log(`results drawn (data-updates) at the end: ${upd}`);
     console.log('Script functions by self time (ms over the drag):');
-    for (const [k, v] of selfTimes(profile).slice(0, 15)) console.log(`- ${k}: ${f1(v)}`);
+    for (const [k, v] of selfTimes(profile).slice(0, Number(process.env.TOP || 15))) console.log(`- ${k}: ${f1(v)}`);
   }
   check('no console errors', errors.length === 0, errors.slice(0, 3).join(' | '));
 } catch (e) {

@@ -14,7 +14,7 @@ use crate::model::units::Units;
 use crate::protocol::LiveResult;
 use crate::ui::units::{live_view, scales_of, waveform_caption, LiveView, WaveQuantity};
 
-use super::super::dom::{by_id, set_attr, set_text};
+use super::super::dom::{by_id, put_attr, set_attr, set_text};
 use super::{listen, with_app, App};
 
 /// The note under the parameters in each unit system.
@@ -63,25 +63,25 @@ pub(super) fn build() {
 
 /// The waveform's force-view attributes (test contract above).
 pub(super) fn mark_waveform(canvas: &HtmlCanvasElement, v: &LiveView) {
-    let _ = canvas.set_attribute("data-quantity", v.wave.key());
+    put_attr(canvas, "data-quantity", v.wave.key());
     let refs: Vec<&str> = v.wave_refs.iter().map(|r| r.label.as_str()).collect();
-    let _ = canvas.set_attribute("data-refs", &refs.join("|"));
+    put_attr(canvas, "data-refs", &refs.join("|"));
     if v.wave == WaveQuantity::Force {
         let max = v.wave_y.iter().copied().fold(f64::NEG_INFINITY, f64::max);
         let min = v.wave_y.iter().copied().fold(f64::INFINITY, f64::min);
-        let _ = canvas.set_attribute("data-fd-max", &format!("{max}"));
-        let _ = canvas.set_attribute("data-fd-min", &format!("{min}"));
+        put_attr(canvas, "data-fd-max", &format!("{max}"));
+        put_attr(canvas, "data-fd-min", &format!("{min}"));
         if let Some(fm) = v.wave_refs.first() {
-            let _ = canvas.set_attribute("data-fm", &format!("{}", fm.value));
+            put_attr(canvas, "data-fm", &format!("{}", fm.value));
         }
     }
 }
 
 /// Record the titles a chart was drawn with on its canvas (the test contract above).
 pub(super) fn mark_titles(canvas: &HtmlCanvasElement, x: &str, y: &str, units: Units) {
-    let _ = canvas.set_attribute("data-x-title", x);
-    let _ = canvas.set_attribute("data-y-title", y);
-    let _ = canvas.set_attribute("data-units", units.key());
+    put_attr(canvas, "data-x-title", x);
+    put_attr(canvas, "data-y-title", y);
+    put_attr(canvas, "data-units", units.key());
 }
 
 impl App {
