@@ -48,8 +48,16 @@ pub fn set_attr(id: &str, name: &str, value: &str) {
 /// lays out the page in the next frame (reading the text costs no layout). A live read-out
 /// rewrites many unchanged texts at each refresh during a drag (issue 12 item 6).
 pub fn put_text(e: &Element, text: &str) {
-    if e.text_content().as_deref() != Some(text) {
-        e.set_text_content(Some(text));
+    if e.text_content().as_deref() == Some(text) {
+        return;
+    }
+    // A lone text child is changed in place: replacing it (textContent) removes and inserts a
+    // node, with a style recalc and a layout of its own; its data changed is only new text.
+    match e.first_child() {
+        Some(t) if t.next_sibling().is_none() && t.node_type() == web_sys::Node::TEXT_NODE => {
+            t.set_node_value(Some(text));
+        }
+        _ => e.set_text_content(Some(text)),
     }
 }
 

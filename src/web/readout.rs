@@ -18,16 +18,47 @@ pub fn qualifier(s: &Summary) -> String {
     }
 }
 
+/// `#motion`'s text: the motion type, then the qualifier in a `span.qual` (none if empty).
+/// Changed in place when the element has that shape already (a new qualifier is new text,
+/// not new nodes: issue 12 item 6), rebuilt otherwise.
+fn show_motion(m: &web_sys::Element, label: &str, qualifier: &str) {
+    let label_node = m
+        .first_child()
+        .filter(|t| t.node_type() == web_sys::Node::TEXT_NODE);
+    let span = m.first_element_child().filter(|e| e.class_name() == "qual");
+    let shape_ok = match (&label_node, &span) {
+        (Some(t), Some(q)) => {
+            !qualifier.is_empty()
+                && q.next_sibling().is_none()
+                && t.next_sibling().is_some_and(|n| n.is_same_node(Some(q)))
+        }
+        (Some(t), None) => qualifier.is_empty() && t.next_sibling().is_none(),
+        _ => false,
+    };
+    match (label_node, shape_ok) {
+        (Some(t), true) => {
+            if t.node_value().as_deref() != Some(label) {
+                t.set_node_value(Some(label));
+            }
+            if let Some(q) = span {
+                super::dom::put_text(&q, qualifier);
+            }
+        }
+        _ => {
+            m.set_text_content(Some(label));
+            if !qualifier.is_empty() {
+                let _ = m.append_child(&super::dom::el("span", "qual", Some(qualifier)));
+            }
+        }
+    }
+}
+
 /// Fill the read-out from a summary; `texts` are its unit-dependent cells in the page's units
 /// ([`crate::ui::units::readout_texts`]).
 pub fn show(s: &Summary, updates: u64, omega: f64, texts: &crate::ui::units::ReadoutTexts) {
     let diverged = s.motion == Motion::Diverged;
     if let Some(m) = by_id("motion") {
-        m.set_text_content(Some(&s.motion.label()));
-        let q = qualifier(s);
-        if !q.is_empty() {
-            let _ = m.append_child(&super::dom::el("span", "qual", Some(&q)));
-        }
+        show_motion(&m, &s.motion.label(), &qualifier(s));
     }
     set_attr("motion", "data-lle", &format!("{}", s.lle));
     set_text("urange-key", &texts.range_key);

@@ -176,7 +176,7 @@ try {
   const events = [];
   if (TRACE) {
     cdp.on('Tracing.dataCollected', (d) => events.push(...d.value));
-    await cdp.send('Tracing.start', { categories: 'devtools.timeline,disabled-by-default-devtools.timeline,blink,cc', transferMode: 'ReportEvents' });
+    await cdp.send('Tracing.start', { categories: 'devtools.timeline,disabled-by-default-devtools.timeline,blink,cc' + (process.env.LAYOUT_ROOTS === '1' ? ',disabled-by-default-devtools.timeline.invalidationTracking' : ''), transferMode: 'ReportEvents' });
   }
   const chartsAt = () => page.evaluate(() => Number(document.querySelector('#motion').dataset.charts || 0));
   const charts0 = await chartsAt();
@@ -212,6 +212,22 @@ try {
     for (const [k, v] of traceTotals(events)) console.log(`- ${k}: ${f1(v)} ms`);
     const layouts = events.filter((e) => e.name === 'Layout' && e.args?.beginData);
     const objs = layouts.map((e) => `${e.args.beginData.dirtyObjects}/${e.args.beginData.totalObjects}${e.args.beginData.partialLayout ? 'p' : ''} ${(e.dur / 1000).toFixed(0)}ms`);
+    if (process.env.LAYOUT_ROOTS === '1') {
+      const roots = new Map();
+      for (const e of events.filter((x) => x.name === 'Layout')) for (const r of (e.args?.endData?.layoutRoots || [])) roots.set(r.nodeId, (roots.get(r.nodeId) || 0) + 1);
+      await cdp.send('DOM.getDocument', { depth: -1 });
+      const ids = [...roots.keys()].filter((x) => x);
+      const { nodeIds } = await cdp.send('DOM.pushNodesByBackendIdsToFrontend', { backendNodeIds: ids }).catch(() => ({ nodeIds: [] }));
+      const out = [];
+      for (let i = 0; i < nodeIds.length; i++) {
+        const d = nodeIds[i] ? (await cdp.send('DOM.describeNode', { nodeId: nodeIds[i] })).node : null;
+        const attrs = d?.attributes || [];
+        const get = (k) => { const j = attrs.indexOf(k); return j >= 0 ? attrs[j + 1] : ''; };
+        out.push(`${d?.nodeName || '?'}#${get('id')}.${get('class')} ×${roots.get(ids[i])}`);
+      }
+      const inv = new Map(); for (const e of events) if (e.name === 'LayoutInvalidationTracking' || e.name === 'PaintInvalidationTracking' || e.name === 'StyleRecalcInvalidationTracking') { const d = e.args?.data || {}; const k = `${e.name.replace('InvalidationTracking', '')} ${d.nodeName || '?'} ${d.reason || ''}`; inv.set(k, (inv.get(k) || 0) + 1); }
+      console.log('invalidations (kind node reason ×n): ' + [...inv].sort((a, b) => b[1] - a[1]).slice(0, 40).map(([k, v]) => `${k} ×${v}`).join('; ')); console.log('layout roots: ' + out.join(', ') + ` (first event endData: ${JSON.stringify(layouts[1]?.args?.endData || {}).slice(0, 300)})`);
+    }
     console.log(`Layouts: ${layouts.length}; dirty/total objects and time of the first 15: ${objs.slice(0, 15).join(', ')}`);
     console.log('Tasks over 50 ms (biggest events inside, ms):');
     for (const l of longTasks(events)) console.log(`- ${l}`);
