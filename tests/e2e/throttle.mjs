@@ -10,14 +10,17 @@
 // main-thread time goes per pointer move (the table in BENCHMARKS.md, "Slow laptop").
 // HOG=1 keeps one core busy during the drag (a child process spinning), the reproducible
 // stand-in for a shared or busy host: the measurement of BENCHMARKS.md's "busy host" rows.
-// Usage: node throttle.mjs [dist-dir]   (PROFILE=1 node throttle.mjs dist, HOG=1 …)
+// THROTTLE=6 sets another rate (6× tells builds apart on a quiet host, where 4× gives 0 to both).
+// Usage: node throttle.mjs [dist-dir]   (PROFILE=1 node throttle.mjs dist, HOG=1, INVALIDATIONS=1 …)
 import path from "node:path";
 import { spawn } from "node:child_process";
 import { timedOmegaInput, waitUpdate, waitOmega, setSlider, tally, openPage, testPaths } from './lib.mjs';
 
 const { dist, shots } = testPaths();
 const PROFILE = process.env.PROFILE === '1';
-const TRACE = process.env.TRACE === '1';
+const TRACE = process.env.TRACE === '1' || process.env.INVALIDATIONS === '1';
+/** INVALIDATIONS=1: the trace also lists what dirtied style and layout during the drag. */
+const INVALIDATIONS = process.env.INVALIDATIONS === '1';
 const RATE = Number(process.env.THROTTLE || 4);
 const HOG = process.env.HOG === '1';
 /** The busy-core child process of HOG=1, while the drag runs. */
@@ -176,7 +179,7 @@ try {
   const events = [];
   if (TRACE) {
     cdp.on('Tracing.dataCollected', (d) => events.push(...d.value));
-    await cdp.send('Tracing.start', { categories: 'devtools.timeline,disabled-by-default-devtools.timeline,blink,cc' + (process.env.LAYOUT_ROOTS === '1' ? ',disabled-by-default-devtools.timeline.invalidationTracking' : ''), transferMode: 'ReportEvents' });
+    await cdp.send('Tracing.start', { categories: 'devtools.timeline,disabled-by-default-devtools.timeline,blink,cc' + (INVALIDATIONS ? ',disabled-by-default-devtools.timeline.invalidationTracking' : ''), transferMode: 'ReportEvents' });
   }
   const chartsAt = () => page.evaluate(() => Number(document.querySelector('#motion').dataset.charts || 0));
   const charts0 = await chartsAt();
@@ -212,21 +215,19 @@ try {
     for (const [k, v] of traceTotals(events)) console.log(`- ${k}: ${f1(v)} ms`);
     const layouts = events.filter((e) => e.name === 'Layout' && e.args?.beginData);
     const objs = layouts.map((e) => `${e.args.beginData.dirtyObjects}/${e.args.beginData.totalObjects}${e.args.beginData.partialLayout ? 'p' : ''} ${(e.dur / 1000).toFixed(0)}ms`);
-    if (process.env.LAYOUT_ROOTS === '1') {
-      const roots = new Map();
-      for (const e of events.filter((x) => x.name === 'Layout')) for (const r of (e.args?.endData?.layoutRoots || [])) roots.set(r.nodeId, (roots.get(r.nodeId) || 0) + 1);
-      await cdp.send('DOM.getDocument', { depth: -1 });
-      const ids = [...roots.keys()].filter((x) => x);
-      const { nodeIds } = await cdp.send('DOM.pushNodesByBackendIdsToFrontend', { backendNodeIds: ids }).catch(() => ({ nodeIds: [] }));
-      const out = [];
-      for (let i = 0; i < nodeIds.length; i++) {
-        const d = nodeIds[i] ? (await cdp.send('DOM.describeNode', { nodeId: nodeIds[i] })).node : null;
-        const attrs = d?.attributes || [];
-        const get = (k) => { const j = attrs.indexOf(k); return j >= 0 ? attrs[j + 1] : ''; };
-        out.push(`${d?.nodeName || '?'}#${get('id')}.${get('class')} ×${roots.get(ids[i])}`);
+    if (INVALIDATIONS) {
+      // What dirtied style and layout during the drag: Chromium's invalidation tracking, by
+      // kind, node and reason ("Text changed", "Node was inserted into tree", …).
+      const inv = new Map();
+      for (const e of events) {
+        const m = /^(Layout|StyleRecalc|Paint)InvalidationTracking$/.exec(e.name);
+        if (!m) continue;
+        const d = e.args?.data || {};
+        const k = `${m[1]} ${d.nodeName || '?'} ${d.reason || ''}`;
+        inv.set(k, (inv.get(k) || 0) + 1);
       }
-      const inv = new Map(); for (const e of events) if (e.name === 'LayoutInvalidationTracking' || e.name === 'PaintInvalidationTracking' || e.name === 'StyleRecalcInvalidationTracking') { const d = e.args?.data || {}; const k = `${e.name.replace('InvalidationTracking', '')} ${d.nodeName || '?'} ${d.reason || ''}`; inv.set(k, (inv.get(k) || 0) + 1); }
-      console.log('invalidations (kind node reason ×n): ' + [...inv].sort((a, b) => b[1] - a[1]).slice(0, 40).map(([k, v]) => `${k} ×${v}`).join('; ')); console.log('layout roots: ' + out.join(', ') + ` (first event endData: ${JSON.stringify(layouts[1]?.args?.endData || {}).slice(0, 300)})`);
+      console.log('Invalidations (kind, node, reason: count):');
+      for (const [k, v] of [...inv].sort((x, y) => y[1] - x[1]).slice(0, 20)) console.log(`- ${k}: ${v}`);
     }
     console.log(`Layouts: ${layouts.length}; dirty/total objects and time of the first 15: ${objs.slice(0, 15).join(', ')}`);
     console.log('Tasks over 50 ms (biggest events inside, ms):');
