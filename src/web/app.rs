@@ -688,10 +688,7 @@ impl App {
         }
         if number_too {
             if let Some(n) = input(&format!("{}-num", s.id)) {
-                let text = controls::fmt_value(v);
-                if n.value() != text {
-                    n.set_value(&text);
-                }
+                dom::put_value(&n, &controls::fmt_value(v));
             }
         }
         self.sync_physical(s);
@@ -733,7 +730,7 @@ impl App {
         let p = self.op_params();
         if number_too && !self.rpm_draft.is_pending() {
             if let Some(n) = input(oppoint::RPM_INPUT) {
-                n.set_value(&oppoint::rpm_text(p, omega));
+                dom::put_value(&n, &oppoint::rpm_text(p, omega));
             }
         }
         if !self.rpm_draft.is_pending() {
@@ -959,12 +956,9 @@ impl App {
         }
     }
 
-    /// The status line, written only when its text changes (reading text costs no layout).
+    /// The status line (written only when its text changes, [`dom::put_text`]).
     fn set_status(&self, text: &str) {
-        let shown = by_id("status").and_then(|e| e.text_content());
-        if shown.as_deref() != Some(text) {
-            readout::status(text);
-        }
+        readout::status(text);
     }
 
     /// A slider moved: the state changes and a request is posted at once; the number box, the
@@ -1175,12 +1169,14 @@ impl App {
                 self.on_result(result);
             }
             Ok(Response::Error { id, field, message }) => {
-                self.live_answered(id);
                 if self.on_stiffness_error(id, field.as_ref(), &message)
                     || self.on_load_error(id, &message)
                 {
                     return;
                 }
+                // A refused live request (stiffness and load requests share the id counter:
+                // their refusals are not answers to the live request in flight).
+                self.live_answered(id);
                 let spec = match field {
                     Some(ErrorField::Control(c)) => Some(controls::spec(c)),
                     _ => None,

@@ -61,6 +61,14 @@ pub fn put_text(e: &Element, text: &str) {
     }
 }
 
+/// Set a text box's value, unless it holds that text already (a new value is a new text node
+/// in the box's editor, as [`put_text`] says of text).
+pub fn put_value(i: &HtmlInputElement, text: &str) {
+    if i.value() != text {
+        i.set_value(text);
+    }
+}
+
 /// Set `e`'s attribute `name`, unless it has that value already.
 pub fn put_attr(e: &Element, name: &str, value: &str) {
     if e.get_attribute(name).as_deref() != Some(value) {

@@ -10,7 +10,8 @@
 //! (a page served over plain http from another host) only the error event is watched.
 //!
 //! Test hook: with `?test` in the page's URL, `window.__hcrgTest` can kill a worker silently
-//! (`kill(label)`), make the live-chart worker's next drawing fail (`failCharts()`), make its next solve panic (`panicNext(label)`), and report what happened
+//! (`kill(label)`), make its next solve panic (`panicNext(label)`), make the live-chart
+//! worker's next drawing fail (`failCharts()`), and report what happened
 //! (`log()`: `[ms, label, event]` rows; `outstanding(label)`: requests without an answer).
 //! Labels: `live`, `sweep-0`, `sweep-1`, …, and `charts` (the live-chart worker).
 

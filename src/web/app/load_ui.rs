@@ -216,8 +216,8 @@ impl App {
         ] {
             // Only what changed is written (this runs at every frame of an Ω drag).
             if !self.load.is_typing(b) {
-                if let Some(n) = input(b.id()).filter(|n| n.value() != text) {
-                    n.set_value(&text);
+                if let Some(n) = input(b.id()) {
+                    dom::put_value(&n, &text);
                 }
                 let msg = dom::by_id(&format!("{}-msg", b.id()));
                 if msg
@@ -228,14 +228,7 @@ impl App {
                 }
             }
         }
-        let load = oppoint::load_text(&p, omega);
-        if dom::by_id("op-load")
-            .and_then(|e| e.text_content())
-            .as_deref()
-            != Some(load.as_str())
-        {
-            dom::set_text("op-load", &load);
-        }
+        dom::set_text("op-load", &oppoint::load_text(&p, omega));
     }
 
     /// What a box's text is as P in kW, or the message beside it.
