@@ -11,16 +11,17 @@
 // HOG=1 keeps one core busy during the drag (a child process spinning), the reproducible
 // stand-in for a shared or busy host: the measurement of BENCHMARKS.md's "busy host" rows.
 // THROTTLE=6 sets another rate (6× tells builds apart on a quiet host, where 4× gives 0 to both).
-// Usage: node throttle.mjs [dist-dir]   (PROFILE=1 node throttle.mjs dist, HOG=1, INVALIDATIONS=1 …)
+// Usage: node throttle.mjs [dist-dir]   (PROFILE=1 node throttle.mjs dist, HOG=1, INVALIDATIONS=1 …;
+// TOP=n: how many script functions PROFILE lists)
 import path from "node:path";
 import { spawn } from "node:child_process";
 import { timedOmegaInput, waitUpdate, waitOmega, setSlider, tally, openPage, testPaths } from './lib.mjs';
 
 const { dist, shots } = testPaths();
 const PROFILE = process.env.PROFILE === '1';
-const TRACE = process.env.TRACE === '1' || process.env.INVALIDATIONS === '1';
 /** INVALIDATIONS=1: the trace also lists what dirtied style and layout during the drag. */
 const INVALIDATIONS = process.env.INVALIDATIONS === '1';
+const TRACE = process.env.TRACE === '1' || INVALIDATIONS;
 const RATE = Number(process.env.THROTTLE || 4);
 const HOG = process.env.HOG === '1';
 /** The busy-core child process of HOG=1, while the drag runs. */
@@ -268,7 +269,7 @@ try {
     for (const [k, v] of [...totals].sort((a, b) => b[1] - a[1])) console.log(`| ${k} | ${f1(v)} | ${(v / moves).toFixed(2)} |`);
     console.log(`| **busy (not idle)** | ${f1(busy)} | ${(busy / moves).toFixed(2)} |`);
     const upd = await page.getAttribute('#motion', 'data-updates');
-    console.log(`results drawn (data-updates) at the end: ${upd}`);
+    console.log(`read-outs shown (data-updates) at the end: ${upd}`);
     console.log('Script functions by self time (ms over the drag):');
     for (const [k, v] of selfTimes(profile).slice(0, Number(process.env.TOP || 15))) console.log(`- ${k}: ${f1(v)}`);
   }
