@@ -337,6 +337,21 @@ try {
     check(`${id}: its accessible summary changes with the motion (Ω 1.0 → 1.2)`, d10.d[id].length > 40 && d12.d[id].length > 40 && d10.d[id] !== d12.d[id], `${d10.d[id].slice(0, 90)} · ${d12.d[id].slice(0, 90)}`);
   }
   check('the waveform summary names the motion shown and its Ω', d10.d.waveform.includes(d10.motion) && d12.d.waveform.includes(d12.motion) && d12.d.waveform.includes('Ω = 1.2'), `${d10.motion} / ${d12.motion}: ${d12.d.waveform}`);
+  // The summaries are hidden nodes (not laid out at every refresh): the browser's own
+  // accessibility tree must still give each canvas its summary as its description.
+  {
+    const ax = await page.context().newCDPSession(page);
+    await ax.send('DOM.enable');
+    await ax.send('Accessibility.enable');
+    const { root } = await ax.send('DOM.getDocument', { depth: 0 });
+    for (const id of ['waveform', 'phase', 'poincare', 'spectrum']) {
+      const { nodeId } = await ax.send('DOM.querySelector', { nodeId: root.nodeId, selector: `#${id}` });
+      const { nodes } = await ax.send('Accessibility.getPartialAXTree', { nodeId, fetchRelatives: false });
+      const description = nodes[0]?.description?.value || '';
+      check(`${id}: the accessibility tree gives the canvas its summary as its description`, description.length > 40 && description === d12.d[id].trim(), `${description.slice(0, 90)} · ${d12.d[id].slice(0, 90)}`);
+    }
+    await ax.detach();
+  }
   check('the spectrum summary names a dominant frequency in terms of Ω', /dominant frequency [\d.]+ (= \d*Ω|, not a multiple)/.test(d12.d.spectrum), d12.d.spectrum);
   await page.goto('about:blank');
   await page.goto(`${server.url}#omega=1.05&view=projector`);

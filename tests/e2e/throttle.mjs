@@ -11,8 +11,13 @@
 // HOG=1 keeps one core busy during the drag (a child process spinning), the reproducible
 // stand-in for a shared or busy host: the measurement of BENCHMARKS.md's "busy host" rows.
 // THROTTLE=6 sets another rate (6× tells builds apart on a quiet host, where 4× gives 0 to both).
+// TRACE=1 prints the main thread's time by trace event, each thread's busy time, what forced
+// style and layout, and the tasks over 50 ms (LONG_TREE=1: each as a tree of its events).
+// EXTRA_CSS='…' adds a style sheet to the page before the drag (to try a CSS change on a built
+// page: the A/B runs of BENCHMARKS.md "Eighth session").
 // Usage: node throttle.mjs [dist-dir]   (PROFILE=1 node throttle.mjs dist, HOG=1, INVALIDATIONS=1 …;
-// TOP=n: how many script functions PROFILE lists)
+// TOP=n: how many script functions PROFILE lists, INCLUSIVE=1 also by inclusive time;
+// TRACE_TOP=n: how many trace events TRACE lists)
 import path from "node:path";
 import { spawn } from "node:child_process";
 import { timedOmegaInput, waitUpdate, waitOmega, setSlider, tally, openPage, testPaths } from './lib.mjs';
@@ -88,6 +93,25 @@ function breakdown(profile) {
   }
   return totals;
 }
+/** Inclusive time by function (name), ms, biggest first: each sample counted once per
+ * function on its stack (PROFILE=1, INCLUSIVE=1). */
+function inclusiveTimes(profile) {
+  const byId = new Map(profile.nodes.map((n) => [n.id, n]));
+  const parent = new Map();
+  for (const n of profile.nodes) for (const c of n.children || []) parent.set(c, n.id);
+  const sums = new Map();
+  const dts = profile.timeDeltas;
+  for (let i = 0; i < profile.samples.length; i++) {
+    const seen = new Set();
+    for (let x = profile.samples[i]; x !== undefined; x = parent.get(x)) {
+      const name = byId.get(x).callFrame.functionName || '(anonymous)';
+      if (['(idle)', '(program)', '(garbage collector)', '(root)'].includes(name)) continue;
+      seen.add(name);
+    }
+    for (const k of seen) sums.set(k, (sums.get(k) || 0) + (dts[i + 1] ?? 0) / 1000);
+  }
+  return [...sums].sort((a, b) => b[1] - a[1]);
+}
 /** Self time by function (name and script), ms, biggest first (PROFILE=1). */
 function selfTimes(profile) {
   const byId = new Map(profile.nodes.map((n) => [n.id, n]));
@@ -102,24 +126,84 @@ function selfTimes(profile) {
   return [...sums].sort((a, b) => b[1] - a[1]);
 }
 /** Main-thread time by trace event name over the drag (inclusive ms; TRACE=1). */
+/** The page's main thread in a trace: of the threads named CrRendererMain (one per renderer
+ * process), the busiest. */
+function mainThread(events) {
+  const mains = events.filter((e) => e.name === 'thread_name' && e.args?.name === 'CrRendererMain');
+  const busy = (m) => events.reduce((s, e) => s + (e.pid === m.pid && e.tid === m.tid && e.ph === 'X' ? e.dur || 0 : 0), 0);
+  return mains.map((m) => [m, busy(m)]).sort((a, b) => b[1] - a[1])[0]?.[0];
+}
+const onThread = (e, main) => main && e.pid === main.pid && e.tid === main.tid;
 function traceTotals(events) {
-  const main = events.find((e) => e.name === 'thread_name' && e.args?.name === 'CrRendererMain');
+  const main = mainThread(events);
   const sums = new Map();
   for (const e of events) {
-    if (!main || e.tid !== main.tid || e.ph !== 'X' || !e.dur) continue;
+    if (!onThread(e, main) || e.ph !== 'X' || !e.dur) continue;
     sums.set(e.name, (sums.get(e.name) || 0) + e.dur / 1000);
   }
-  return [...sums].sort((a, b) => b[1] - a[1]).slice(0, 25);
+  return [...sums].sort((a, b) => b[1] - a[1]).slice(0, Number(process.env.TRACE_TOP || 25));
+}
+/** Busy time of each named thread in a trace: the summed length of its outermost events. */
+function threadTotals(events) {
+  const names = new Map();
+  for (const e of events) if (e.name === 'thread_name') names.set(`${e.pid}:${e.tid}`, e.args?.name || '?');
+  const byThread = new Map();
+  for (const e of events) {
+    if (e.ph !== 'X' || !e.dur) continue;
+    const k = `${e.pid}:${e.tid}`;
+    if (!byThread.has(k)) byThread.set(k, []);
+    byThread.get(k).push(e);
+  }
+  const out = [];
+  for (const [k, evs] of byThread) {
+    evs.sort((a, b) => a.ts - b.ts || b.dur - a.dur);
+    let busy = 0; let end = -Infinity;
+    for (const e of evs) {
+      if (e.ts >= end) { busy += e.dur; end = e.ts + e.dur; } else if (e.ts + e.dur > end) { busy += e.ts + e.dur - end; end = e.ts + e.dur; }
+    }
+    out.push([`${names.get(k) || '?'} (${k})`, busy / 1000]);
+  }
+  return out.sort((a, b) => b[1] - a[1]).slice(0, 14);
+}
+/** Forced (synchronous) style and layout on the main thread, by the events around it: the
+ * innermost script call (its function name), else the innermost named phase (TRACE=1). */
+function forcedLayouts(events) {
+  const main = mainThread(events);
+  const mine = events.filter((e) => onThread(e, main) && e.ph === 'X' && e.dur);
+  const out = new Map();
+  for (const f of mine.filter((e) => e.name === 'Blink.ForcedStyleAndLayout.UpdateTime')) {
+    const around = mine.filter((e) => e.ts <= f.ts && e.ts + e.dur >= f.ts + f.dur && e !== f)
+      .sort((a, b) => b.ts - a.ts || a.dur - b.dur);
+    const named = (e) => {
+      const d = e.args?.data || {};
+      return `${e.name}${d.type ? ` ${d.type}` : ''}${d.functionName ? ` ${d.functionName}` : ''}`;
+    };
+    const k = around.filter((e) => !/^(Blink\.|Document::UpdateStyleAndLayout|LocalFrameView::UpdateStyleAndLayout|RunTask|ThreadControllerImpl)/.test(e.name))
+      .slice(0, 3).map(named).join(' < ') || '?';
+    const [ms, n] = out.get(k) || [0, 0];
+    out.set(k, [ms + f.dur / 1000, n + 1]);
+  }
+  return [...out].sort((a, b) => b[1][0] - a[1][0]).slice(0, 12);
 }
 /** The main thread's tasks over 50 ms and the biggest events inside each (TRACE=1). */
 function longTasks(events) {
-  const main = events.find((e) => e.name === 'thread_name' && e.args?.name === 'CrRendererMain');
-  const mine = events.filter((e) => main && e.tid === main.tid && e.ph === 'X' && e.dur);
+  const main = mainThread(events);
+  const mine = events.filter((e) => onThread(e, main) && e.ph === 'X' && e.dur);
   const out = [];
   for (const t of mine.filter((e) => e.name === 'RunTask' && e.dur > 50000)) {
     const inner = mine.filter((e) => e !== t && e.ts >= t.ts && e.ts + e.dur <= t.ts + t.dur && e.name !== 'RunTask');
     const top = inner.sort((a, b) => b.dur - a.dur).slice(0, 6).map((e) => `${e.name} ${(e.dur / 1000).toFixed(0)}`);
     out.push(`${(t.dur / 1000).toFixed(0)} ms: ${top.join(', ')}`);
+    if (process.env.LONG_TREE === '1') {
+      // The task's events over 1 ms as a tree (depth by nesting), in time order.
+      const stack = [];
+      for (const e of inner.filter((x) => x.dur > 1000).sort((a, b) => a.ts - b.ts || b.dur - a.dur)) {
+        while (stack.length && stack[stack.length - 1].ts + stack[stack.length - 1].dur <= e.ts) stack.pop();
+        const d = e.args?.data || {};
+        out.push(`    ${'  '.repeat(stack.length)}${e.name}${d.type ? ` ${d.type}` : ''}${d.functionName ? ` ${d.functionName}` : ''} ${(e.dur / 1000).toFixed(1)} @${((e.ts - t.ts) / 1000).toFixed(1)}`);
+        stack.push(e);
+      }
+    }
   }
   return out;
 }
@@ -138,6 +222,7 @@ try {
   check(`unthrottled live update median ≤ ${LIVE_MEDIAN_MAX_MS} ms`, median(live) <= LIVE_MEDIAN_MAX_MS,
     `median ${f1(median(live))} ms, p90 ${f1(pct(live, 0.9))} ms`);
 
+  if (process.env.EXTRA_CSS) await page.addStyleTag({ content: process.env.EXTRA_CSS });
   if (process.env.MESH_PAUSED === '1' && (await page.getAttribute('#mesh', 'data-playing')) === 'true') await page.evaluate(() => document.querySelector('#mesh-play').click());
   const cdp = await page.context().newCDPSession(page);
   await cdp.send('Emulation.setCPUThrottlingRate', { rate: RATE });
@@ -231,6 +316,10 @@ try {
       for (const [k, v] of [...inv].sort((x, y) => y[1] - x[1]).slice(0, 20)) console.log(`- ${k}: ${v}`);
     }
     console.log(`Layouts: ${layouts.length}; dirty/total objects and time of the first 15: ${objs.slice(0, 15).join(', ')}`);
+    console.log('Busy time by thread over the drag (top-level tasks, ms; 2 cores give 10000):');
+    for (const [k, v] of threadTotals(events)) console.log(`- ${k}: ${f1(v)} ms`);
+    console.log('Forced style and layout, by what forced it (ms, count):');
+    for (const [k, [ms, n]] of forcedLayouts(events)) console.log(`- ${k}: ${f1(ms)} ms, ${n}`);
     console.log('Tasks over 50 ms (biggest events inside, ms):');
     for (const l of longTasks(events)) console.log(`- ${l}`);
   }
@@ -272,6 +361,10 @@ try {
     console.log(`read-outs shown (data-updates) at the end: ${upd}`);
     console.log('Script functions by self time (ms over the drag):');
     for (const [k, v] of selfTimes(profile).slice(0, Number(process.env.TOP || 15))) console.log(`- ${k}: ${f1(v)}`);
+    if (process.env.INCLUSIVE === '1') {
+      console.log('Script functions by inclusive time (ms over the drag):');
+      for (const [k, v] of inclusiveTimes(profile).slice(0, Number(process.env.TOP || 15))) console.log(`- ${k}: ${f1(v)}`);
+    }
   }
   check('no console errors', errors.length === 0, errors.slice(0, 3).join(' | '));
 } catch (e) {
