@@ -1441,6 +1441,8 @@ impl App {
         if !diverged {
             super::mesh::show(result, &self.st.applied);
         }
+        // The new texts laid out in this task, not in the next drag frame.
+        dom::lay_out_now();
     }
 
     /// Name a branch change in the read-out (`#jump`) when the u range jumped since the last

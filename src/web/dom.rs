@@ -134,6 +134,19 @@ pub fn when_idle(timeout_ms: u32, f: impl FnOnce() + 'static) {
     }
 }
 
+/// Lay the page out now, in this task (a layout read, `getBoundingClientRect` of `<body>`).
+///
+/// Texts written outside an animation frame (a read-out refresh) are otherwise laid out at the
+/// next pointer move, whose hit test forces the layout inside the frame that also lays out
+/// the moved slider: one frame doing both is what makes a slow laptop's drag frames long
+/// (issue 12 item 6, BENCHMARKS.md "Eighth session"). Laid out here, the frame only has the
+/// slider's own change.
+pub fn lay_out_now() {
+    if let Some(b) = document().body() {
+        let _ = b.get_bounding_client_rect();
+    }
+}
+
 /// `performance.now()` in milliseconds (0 without a window).
 pub fn now_ms() -> f64 {
     web_sys::window()
