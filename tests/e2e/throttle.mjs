@@ -29,6 +29,8 @@ const INVALIDATIONS = process.env.INVALIDATIONS === '1';
 const TRACE = process.env.TRACE === '1' || INVALIDATIONS;
 const RATE = Number(process.env.THROTTLE || 4);
 const HOG = process.env.HOG === '1';
+/** RUNS=n: the drag n times, each from a fresh page (the benchmark's "k of n runs" line). */
+const RUNS = Math.max(1, Number(process.env.RUNS || 1));
 /** The busy-core child process of HOG=1, while the drag runs. */
 let hog = null;
 const DRAG_MS = 5000;
@@ -165,8 +167,8 @@ function threadTotals(events) {
   }
   return out.sort((a, b) => b[1] - a[1]).slice(0, 14);
 }
-/** Forced (synchronous) style and layout on the main thread, by the events around it: the
- * innermost script call (its function name), else the innermost named phase (TRACE=1). */
+/** Forced (synchronous) style and layout on the main thread, by the events around it: up to
+ * three enclosing events, innermost first, with their script function names (TRACE=1). */
 function forcedLayouts(events) {
   const main = mainThread(events);
   const mine = events.filter((e) => onThread(e, main) && e.ph === 'X' && e.dur);
@@ -222,149 +224,169 @@ try {
   check(`unthrottled live update median ≤ ${LIVE_MEDIAN_MAX_MS} ms`, median(live) <= LIVE_MEDIAN_MAX_MS,
     `median ${f1(median(live))} ms, p90 ${f1(pct(live, 0.9))} ms`);
 
-  if (process.env.EXTRA_CSS) await page.addStyleTag({ content: process.env.EXTRA_CSS });
-  if (process.env.MESH_PAUSED === '1' && (await page.getAttribute('#mesh', 'data-playing')) === 'true') await page.evaluate(() => document.querySelector('#mesh-play').click());
-  const cdp = await page.context().newCDPSession(page);
-  await cdp.send('Emulation.setCPUThrottlingRate', { rate: RATE });
-  await page.evaluate(() => {
-    window.__long = [];
-    new PerformanceObserver((l) => { for (const e of l.getEntries()) window.__long.push({ start: e.startTime, dur: e.duration }); })
-      .observe({ type: 'longtask', buffered: false });
-    // Event → next frame: how long the thumb waits to be painted after a pointer move; and each
-    // frame, the slider's value beside the pointer's last x.
-    window.__lag = [];
-    window.__track = [];
-    let lastX = null;
-    const slider = document.querySelector('#omega');
-    slider.addEventListener('pointermove', (e) => {
-      const t = e.timeStamp;
-      lastX = e.clientX;
-      requestAnimationFrame(() => window.__lag.push(performance.now() - t));
+  /** One throttled drag (run `run` of RUNS): its checks, suffixed with the run when there are
+   * several; gives its long tasks. */
+  const dragRun = async (run) => {
+    const tag = RUNS > 1 ? ` (run ${run} of ${RUNS})` : '';
+    if (run > 1) {
+      // Each run from the same start: the page loaded afresh at Ω = 0.8.
+      await page.goto('about:blank');
+      await page.goto(`${server.url}#omega=0.8`);
+      await waitUpdate(page, 0);
+      await waitOmega(page, 0.8);
+    }
+    if (process.env.EXTRA_CSS) await page.addStyleTag({ content: process.env.EXTRA_CSS });
+    if (process.env.MESH_PAUSED === '1' && (await page.getAttribute('#mesh', 'data-playing')) === 'true') await page.evaluate(() => document.querySelector('#mesh-play').click());
+    const cdp = await page.context().newCDPSession(page);
+    await cdp.send('Emulation.setCPUThrottlingRate', { rate: RATE });
+    await page.evaluate(() => {
+      window.__long = [];
+      new PerformanceObserver((l) => { for (const e of l.getEntries()) window.__long.push({ start: e.startTime, dur: e.duration }); })
+        .observe({ type: 'longtask', buffered: false });
+      // Event → next frame: how long the thumb waits to be painted after a pointer move; and each
+      // frame, the slider's value beside the pointer's last x.
+      window.__lag = [];
+      window.__track = [];
+      let lastX = null;
+      const slider = document.querySelector('#omega');
+      slider.addEventListener('pointermove', (e) => {
+        const t = e.timeStamp;
+        lastX = e.clientX;
+        requestAnimationFrame(() => window.__lag.push(performance.now() - t));
+      });
+      const frame = () => {
+        if (lastX !== null) window.__track.push({ x: lastX, v: Number(slider.value) });
+        if (!window.__stopTrack) requestAnimationFrame(frame);
+      };
+      requestAnimationFrame(frame);
     });
-    const frame = () => {
-      if (lastX !== null) window.__track.push({ x: lastX, v: Number(slider.value) });
-      if (!window.__stopTrack) requestAnimationFrame(frame);
-    };
-    requestAnimationFrame(frame);
-  });
 
-  const box = await page.locator('#omega').boundingBox();
-  const [min, max] = [0.2, 3.0];
-  const y = box.y + box.height / 2;
-  const xOf = (v) => box.x + box.width * (v - min) / (max - min);
-  const x0 = xOf(0.8);
-  await page.mouse.move(x0, y);
-  await page.mouse.down();
-  hog = HOG ? spawn(process.execPath, ['-e', 'for (;;) {}'], { stdio: 'ignore' }) : null;
-  if (hog) await new Promise((r) => setTimeout(r, 200));
-  if (PROFILE) {
-    await cdp.send('Profiler.enable');
-    await cdp.send('Profiler.setSamplingInterval', { interval: 200 });
-    await cdp.send('Profiler.start');
-  }
-  const events = [];
-  if (TRACE) {
-    cdp.on('Tracing.dataCollected', (d) => events.push(...d.value));
-    await cdp.send('Tracing.start', { categories: 'devtools.timeline,disabled-by-default-devtools.timeline,blink,cc' + (INVALIDATIONS ? ',disabled-by-default-devtools.timeline.invalidationTracking' : ''), transferMode: 'ReportEvents' });
-  }
-  const chartsAt = () => page.evaluate(() => Number(document.querySelector('#motion').dataset.charts || 0));
-  const charts0 = await chartsAt();
-  const tStart = await page.evaluate(() => performance.now());
-  // Ω 0.8 → 1.3 and back to 1.1 over 5 s, a move every 16 ms. The moves are dispatched as a
-  // mouse does: on time, not waiting for the page to handle the previous one.
-  const omegaAt = (t) => (t < 0.6 ? 0.8 + 0.5 * (t / 0.6) : 1.3 - 0.2 * ((t - 0.6) / 0.4));
-  const sent = [];
-  const t0 = Date.now();
-  let moves = 0;
-  let last = x0;
-  for (;;) {
-    const el = Date.now() - t0;
-    if (el > DRAG_MS) break;
-    last = xOf(omegaAt(el / DRAG_MS));
-    sent.push(cdp.send('Input.dispatchMouseEvent', { type: 'mouseMoved', x: last, y, button: 'left', buttons: 1 }));
-    moves += 1;
-    const wait = t0 + moves * MOVE_MS - Date.now();
-    if (wait > 0) await new Promise((r) => setTimeout(r, wait));
-  }
-  await Promise.all(sent);
-  await page.mouse.move(last, y);
-  await page.mouse.up();
-  hog?.kill();
-  const tEnd = await page.evaluate(() => { window.__stopTrack = true; return performance.now(); });
-  let profile = null;
-  if (PROFILE) ({ profile } = await cdp.send('Profiler.stop'));
-  if (TRACE) {
-    const done = new Promise((r) => cdp.once('Tracing.tracingComplete', r));
-    await cdp.send('Tracing.end');
-    await done;
-    console.log(`\nTrace of the drag, main thread, inclusive ms by event (${moves} pointer moves):`);
-    for (const [k, v] of traceTotals(events)) console.log(`- ${k}: ${f1(v)} ms`);
-    const layouts = events.filter((e) => e.name === 'Layout' && e.args?.beginData);
-    const objs = layouts.map((e) => `${e.args.beginData.dirtyObjects}/${e.args.beginData.totalObjects}${e.args.beginData.partialLayout ? 'p' : ''} ${(e.dur / 1000).toFixed(0)}ms`);
-    if (INVALIDATIONS) {
-      // What dirtied style and layout during the drag: Chromium's invalidation tracking, by
-      // kind, node and reason ("Text changed", "Node was inserted into tree", …).
-      const inv = new Map();
-      for (const e of events) {
-        const m = /^(Layout|StyleRecalc|Paint)InvalidationTracking$/.exec(e.name);
-        if (!m) continue;
-        const d = e.args?.data || {};
-        const k = `${m[1]} ${d.nodeName || '?'} ${d.reason || ''}`;
-        inv.set(k, (inv.get(k) || 0) + 1);
+    const box = await page.locator('#omega').boundingBox();
+    const [min, max] = [0.2, 3.0];
+    const y = box.y + box.height / 2;
+    const xOf = (v) => box.x + box.width * (v - min) / (max - min);
+    const x0 = xOf(0.8);
+    await page.mouse.move(x0, y);
+    await page.mouse.down();
+    hog = HOG ? spawn(process.execPath, ['-e', 'for (;;) {}'], { stdio: 'ignore' }) : null;
+    if (hog) await new Promise((r) => setTimeout(r, 200));
+    if (PROFILE) {
+      await cdp.send('Profiler.enable');
+      await cdp.send('Profiler.setSamplingInterval', { interval: 200 });
+      await cdp.send('Profiler.start');
+    }
+    const events = [];
+    if (TRACE) {
+      cdp.on('Tracing.dataCollected', (d) => events.push(...d.value));
+      await cdp.send('Tracing.start', { categories: 'devtools.timeline,disabled-by-default-devtools.timeline,blink,cc' + (INVALIDATIONS ? ',disabled-by-default-devtools.timeline.invalidationTracking' : ''), transferMode: 'ReportEvents' });
+    }
+    const chartsAt = () => page.evaluate(() => Number(document.querySelector('#motion').dataset.charts || 0));
+    const charts0 = await chartsAt();
+    const tStart = await page.evaluate(() => performance.now());
+    // Ω 0.8 → 1.3 and back to 1.1 over 5 s, a move every 16 ms. The moves are dispatched as a
+    // mouse does: on time, not waiting for the page to handle the previous one.
+    const omegaAt = (t) => (t < 0.6 ? 0.8 + 0.5 * (t / 0.6) : 1.3 - 0.2 * ((t - 0.6) / 0.4));
+    const sent = [];
+    const t0 = Date.now();
+    let moves = 0;
+    let last = x0;
+    for (;;) {
+      const el = Date.now() - t0;
+      if (el > DRAG_MS) break;
+      last = xOf(omegaAt(el / DRAG_MS));
+      sent.push(cdp.send('Input.dispatchMouseEvent', { type: 'mouseMoved', x: last, y, button: 'left', buttons: 1 }));
+      moves += 1;
+      const wait = t0 + moves * MOVE_MS - Date.now();
+      if (wait > 0) await new Promise((r) => setTimeout(r, wait));
+    }
+    await Promise.all(sent);
+    await page.mouse.move(last, y);
+    await page.mouse.up();
+    hog?.kill();
+    const tEnd = await page.evaluate(() => { window.__stopTrack = true; return performance.now(); });
+    let profile = null;
+    if (PROFILE) ({ profile } = await cdp.send('Profiler.stop'));
+    if (TRACE) {
+      const done = new Promise((r) => cdp.once('Tracing.tracingComplete', r));
+      await cdp.send('Tracing.end');
+      await done;
+      console.log(`\nTrace of the drag, main thread, inclusive ms by event (${moves} pointer moves):`);
+      for (const [k, v] of traceTotals(events)) console.log(`- ${k}: ${f1(v)} ms`);
+      const layouts = events.filter((e) => e.name === 'Layout' && e.args?.beginData);
+      const objs = layouts.map((e) => `${e.args.beginData.dirtyObjects}/${e.args.beginData.totalObjects}${e.args.beginData.partialLayout ? 'p' : ''} ${(e.dur / 1000).toFixed(0)}ms`);
+      if (INVALIDATIONS) {
+        // What dirtied style and layout during the drag: Chromium's invalidation tracking, by
+        // kind, node and reason ("Text changed", "Node was inserted into tree", …).
+        const inv = new Map();
+        for (const e of events) {
+          const m = /^(Layout|StyleRecalc|Paint)InvalidationTracking$/.exec(e.name);
+          if (!m) continue;
+          const d = e.args?.data || {};
+          const k = `${m[1]} ${d.nodeName || '?'} ${d.reason || ''}`;
+          inv.set(k, (inv.get(k) || 0) + 1);
+        }
+        console.log('Invalidations (kind, node, reason: count):');
+        for (const [k, v] of [...inv].sort((x, y) => y[1] - x[1]).slice(0, 20)) console.log(`- ${k}: ${v}`);
       }
-      console.log('Invalidations (kind, node, reason: count):');
-      for (const [k, v] of [...inv].sort((x, y) => y[1] - x[1]).slice(0, 20)) console.log(`- ${k}: ${v}`);
+      console.log(`Layouts: ${layouts.length}; dirty/total objects and time of the first 15: ${objs.slice(0, 15).join(', ')}`);
+      console.log('Busy time by thread over the drag (top-level tasks, ms; 2 cores give 10000):');
+      for (const [k, v] of threadTotals(events)) console.log(`- ${k}: ${f1(v)} ms`);
+      console.log('Forced style and layout, by what forced it (ms, count):');
+      for (const [k, [ms, n]] of forcedLayouts(events)) console.log(`- ${k}: ${f1(ms)} ms, ${n}`);
+      console.log('Tasks over 50 ms (biggest events inside, ms):');
+      for (const l of longTasks(events)) console.log(`- ${l}`);
     }
-    console.log(`Layouts: ${layouts.length}; dirty/total objects and time of the first 15: ${objs.slice(0, 15).join(', ')}`);
-    console.log('Busy time by thread over the drag (top-level tasks, ms; 2 cores give 10000):');
-    for (const [k, v] of threadTotals(events)) console.log(`- ${k}: ${f1(v)} ms`);
-    console.log('Forced style and layout, by what forced it (ms, count):');
-    for (const [k, [ms, n]] of forcedLayouts(events)) console.log(`- ${k}: ${f1(ms)} ms, ${n}`);
-    console.log('Tasks over 50 ms (biggest events inside, ms):');
-    for (const l of longTasks(events)) console.log(`- ${l}`);
-  }
-  const chartsDuring = (await chartsAt()) - charts0;
-  const finalV = Number(await page.inputValue('#omega'));
-  const long = await page.evaluate(([a, b]) => window.__long.filter((e) => e.start >= a && e.start <= b), [tStart, tEnd]);
-  const track = await page.evaluate(() => window.__track);
-  const lag = await page.evaluate(() => window.__lag);
-  const maxLong = long.reduce((m, e) => Math.max(m, e.dur), 0);
-  console.log(`drag: ${moves} pointer moves in ${DRAG_MS} ms at ${RATE}× throttle${HOG ? ', one core kept busy' : ''}; long tasks ${long.length}, max ${f1(maxLong)} ms, total ${f1(long.reduce((s, e) => s + e.dur, 0))} ms; results drawn ${chartsDuring}`);
-  check(`no main-thread task over ${LONG_TASK_MAX_MS} ms during the drag (${RATE}× throttle)`, maxLong <= LONG_TASK_MAX_MS,
-    `${long.length} long tasks, max ${f1(maxLong)} ms`);
-  check('the pointer moved every ~16 ms', moves >= DRAG_MS / 20, `${moves} moves`);
-  // The value of the pointer's x on the track (the thumb's centre runs over the track minus
-  // half a thumb at each end: allow 8 px of that plus 3 steps of 0.01).
-  const valueAt = (x) => min + (max - min) * (x - box.x) / box.width;
-  const tol = 3 * 0.01 + (max - min) * 8 / box.width;
-  const off = track.filter(({ x, v }) => Math.abs(v - valueAt(x)) > tol);
-  check('the slider value tracks the pointer in every frame of the drag', track.length > 30 && off.length === 0,
-    `${track.length} frames, ${off.length} off${off.length ? `: ${JSON.stringify(off.slice(0, 3))}` : ''}`);
-  check('the slider ends at the pointer', Math.abs(finalV - valueAt(last)) <= tol, `value ${finalV}, pointer ${valueAt(last).toFixed(3)}`);
-  check('pointer move → next frame: median ≤ 50 ms, p95 ≤ 100 ms', median(lag) <= 50 && pct(lag, 0.95) <= 100, `median ${f1(median(lag))} ms, p95 ${f1(pct(lag, 0.95))} ms over ${lag.length}`);
+    const chartsDuring = (await chartsAt()) - charts0;
+    const finalV = Number(await page.inputValue('#omega'));
+    const long = await page.evaluate(([a, b]) => window.__long.filter((e) => e.start >= a && e.start <= b), [tStart, tEnd]);
+    const track = await page.evaluate(() => window.__track);
+    const lag = await page.evaluate(() => window.__lag);
+    const maxLong = long.reduce((m, e) => Math.max(m, e.dur), 0);
+    console.log(`drag: ${moves} pointer moves in ${DRAG_MS} ms at ${RATE}× throttle${HOG ? ', one core kept busy' : ''}; long tasks ${long.length}, max ${f1(maxLong)} ms, total ${f1(long.reduce((s, e) => s + e.dur, 0))} ms; results drawn ${chartsDuring}`);
+    check(`no main-thread task over ${LONG_TASK_MAX_MS} ms during the drag (${RATE}× throttle)${tag}`, maxLong <= LONG_TASK_MAX_MS,
+      `${long.length} long tasks, max ${f1(maxLong)} ms`);
+    check('the pointer moved every ~16 ms' + tag, moves >= DRAG_MS / 20, `${moves} moves`);
+    // The value of the pointer's x on the track (the thumb's centre runs over the track minus
+    // half a thumb at each end: allow 8 px of that plus 3 steps of 0.01).
+    const valueAt = (x) => min + (max - min) * (x - box.x) / box.width;
+    const tol = 3 * 0.01 + (max - min) * 8 / box.width;
+    const off = track.filter(({ x, v }) => Math.abs(v - valueAt(x)) > tol);
+    check('the slider value tracks the pointer in every frame of the drag' + tag, track.length > 30 && off.length === 0,
+      `${track.length} frames, ${off.length} off${off.length ? `: ${JSON.stringify(off.slice(0, 3))}` : ''}`);
+    check('the slider ends at the pointer' + tag, Math.abs(finalV - valueAt(last)) <= tol, `value ${finalV}, pointer ${valueAt(last).toFixed(3)}`);
+    check('pointer move → next frame: median ≤ 50 ms, p95 ≤ 100 ms' + tag, median(lag) <= 50 && pct(lag, 0.95) <= 100, `median ${f1(median(lag))} ms, p95 ${f1(pct(lag, 0.95))} ms over ${lag.length}`);
 
-  await cdp.send('Emulation.setCPUThrottlingRate', { rate: 1 });
-  const shown = await waitOmega(page, finalV, 30000).then(() => true, () => false);
-  const drawnOmega = Number(await page.getAttribute('#motion', 'data-omega'));
-  check('the charts end showing the final value', shown && Math.abs(drawnOmega - finalV) < 1e-9, `slider ${finalV}, drawn ${drawnOmega}`);
-  await page.screenshot({ path: path.join(shots, 'throttle-after-drag.png') });
+    await cdp.send('Emulation.setCPUThrottlingRate', { rate: 1 });
+    const shown = await waitOmega(page, finalV, 30000).then(() => true, () => false);
+    const drawnOmega = Number(await page.getAttribute('#motion', 'data-omega'));
+    check('the charts end showing the final value' + tag, shown && Math.abs(drawnOmega - finalV) < 1e-9, `slider ${finalV}, drawn ${drawnOmega}`);
+    await page.screenshot({ path: path.join(shots, 'throttle-after-drag.png') });
 
-  if (PROFILE) {
-    const totals = breakdown(profile);
-    const busy = [...totals].filter(([k]) => k !== 'idle').reduce((s, [, v]) => s + v, 0);
-    console.log(`\nCPU profile of the drag (${moves} pointer moves; ms of main thread per move, throttled):`);
-    console.log('| where | total ms | per move |');
-    console.log('|---|---|---|');
-    for (const [k, v] of [...totals].sort((a, b) => b[1] - a[1])) console.log(`| ${k} | ${f1(v)} | ${(v / moves).toFixed(2)} |`);
-    console.log(`| **busy (not idle)** | ${f1(busy)} | ${(busy / moves).toFixed(2)} |`);
-    const upd = await page.getAttribute('#motion', 'data-updates');
-    console.log(`read-outs shown (data-updates) at the end: ${upd}`);
-    console.log('Script functions by self time (ms over the drag):');
-    for (const [k, v] of selfTimes(profile).slice(0, Number(process.env.TOP || 15))) console.log(`- ${k}: ${f1(v)}`);
-    if (process.env.INCLUSIVE === '1') {
-      console.log('Script functions by inclusive time (ms over the drag):');
-      for (const [k, v] of inclusiveTimes(profile).slice(0, Number(process.env.TOP || 15))) console.log(`- ${k}: ${f1(v)}`);
+    if (PROFILE) {
+      const totals = breakdown(profile);
+      const busy = [...totals].filter(([k]) => k !== 'idle').reduce((s, [, v]) => s + v, 0);
+      console.log(`\nCPU profile of the drag (${moves} pointer moves; ms of main thread per move, throttled):`);
+      console.log('| where | total ms | per move |');
+      console.log('|---|---|---|');
+      for (const [k, v] of [...totals].sort((a, b) => b[1] - a[1])) console.log(`| ${k} | ${f1(v)} | ${(v / moves).toFixed(2)} |`);
+      console.log(`| **busy (not idle)** | ${f1(busy)} | ${(busy / moves).toFixed(2)} |`);
+      const upd = await page.getAttribute('#motion', 'data-updates');
+      console.log(`read-outs shown (data-updates) at the end: ${upd}`);
+      console.log('Script functions by self time (ms over the drag):');
+      for (const [k, v] of selfTimes(profile).slice(0, Number(process.env.TOP || 15))) console.log(`- ${k}: ${f1(v)}`);
+      if (process.env.INCLUSIVE === '1') {
+        console.log('Script functions by inclusive time (ms over the drag):');
+        for (const [k, v] of inclusiveTimes(profile).slice(0, Number(process.env.TOP || 15))) console.log(`- ${k}: ${f1(v)}`);
+      }
     }
+    return long;
+  };
+  const perRun = [];
+  for (let run = 1; run <= RUNS; run++) perRun.push(await dragRun(run));
+  if (RUNS > 1) {
+    const clean = perRun.filter((l) => l.every((e) => e.dur <= LONG_TASK_MAX_MS)).length;
+    const maxes = perRun.map((l) => l.reduce((m, e) => Math.max(m, e.dur), 0));
+    console.log(`runs with no task over ${LONG_TASK_MAX_MS} ms: ${clean} of ${RUNS}; long tasks per run ${perRun.map((l) => l.filter((e) => e.dur > LONG_TASK_MAX_MS).length).join(', ')}; longest per run ${maxes.map(f1).join(', ')} ms`);
   }
   check('no console errors', errors.length === 0, errors.slice(0, 3).join(' | '));
 } catch (e) {
