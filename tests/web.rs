@@ -228,26 +228,70 @@ fn charts_survive_empty_and_non_finite_data() {
 // ---- the protocol on the wire ----
 
 #[wasm_bindgen_test]
-fn live_response_travels_as_transferable_float64_arrays() {
+fn live_response_travels_as_one_transferable_float64_array() {
     let r = sample_result();
     let (msg, transfer) = wire::encode_response(&Response::Live(r.clone())).unwrap();
-    assert_eq!(
-        transfer.length() as usize,
-        wire::BULK_FIELDS.len(),
-        "one buffer per bulk field"
-    );
-    let wave = js_sys::Reflect::get(&msg, &"waveform_u".into()).unwrap();
-    let wave: Float64Array = wave.dyn_into().expect("a Float64Array");
-    assert_eq!(wave.length() as usize, r.waveform_u.len());
+    assert_eq!(transfer.length(), 1, "one buffer for all bulk fields");
+    let bulk = js_sys::Reflect::get(&msg, &wire::BULK.into()).unwrap();
+    let bulk: Float64Array = bulk.dyn_into().expect("a Float64Array");
+    let fields = [
+        &r.waveform_tau,
+        &r.waveform_u,
+        &r.waveform_du,
+        &r.poincare_u,
+        &r.poincare_du,
+        &r.spectrum_freq,
+        &r.spectrum_amp,
+        &r.orbit_u,
+        &r.orbit_du,
+        &r.waveform_force_n,
+    ];
+    assert_eq!(fields.len(), wire::LIVE_BULK_FIELDS);
+    // The fields one after another, in wire order.
+    let packed: Vec<f64> = fields.iter().flat_map(|f| f.iter().copied()).collect();
+    assert!(r.waveform_u.len() > 10 && r.poincare_u.len() > 1);
+    assert_eq!(bulk.to_vec(), packed);
     // Its buffer is its own (a copy), not wasm memory.
     assert_ne!(
-        wasm_bindgen::JsValue::from(wave.buffer()),
+        wasm_bindgen::JsValue::from(bulk.buffer()),
         wasm_bindgen::memory()
             .dyn_into::<js_sys::WebAssembly::Memory>()
             .unwrap()
             .buffer()
     );
     assert_eq!(wire::decode_response(&msg).unwrap(), Response::Live(r));
+}
+
+/// Packed bulk whose lengths do not add up is refused with a message, never cut wrongly.
+#[wasm_bindgen_test]
+fn packed_bulk_with_wrong_lengths_is_refused() {
+    let all = [1.0, 2.0, 3.0, 4.0, 5.0];
+    assert_eq!(
+        wire::split_bulk(&all, &[2, 0, 3], 3).unwrap(),
+        vec![vec![1.0, 2.0], vec![], vec![3.0, 4.0, 5.0]]
+    );
+    assert!(
+        wire::split_bulk(&all, &[2, 2], 2).is_err(),
+        "too few values used"
+    );
+    assert!(
+        wire::split_bulk(&all, &[3, 3], 2).is_err(),
+        "more than there are"
+    );
+    assert!(
+        wire::split_bulk(&all, &[5], 2).is_err(),
+        "wrong field count"
+    );
+    let r = sample_result();
+    let (msg, _) = wire::encode_response(&Response::Live(r)).unwrap();
+    js_sys::Reflect::set(
+        &msg,
+        &wire::BULK_LENGTHS.into(),
+        &js_sys::Array::of1(&3.into()),
+    )
+    .unwrap();
+    let e = wire::decode_response(&msg).unwrap_err();
+    assert!(e.contains("bad message"), "{e}");
 }
 
 /// A chunk's carries cross the wire bit for bit (the walk compares them with `==`), and so
@@ -1007,7 +1051,7 @@ mod offscreen {
     fn a_live_view_crosses_to_the_worker_whole_with_its_arrays_transferred() {
         let v = view();
         let (message, transfer) = wire::encode_live_view(v.clone()).unwrap();
-        assert_eq!(transfer.length(), 10, "one buffer per bulk field");
+        assert_eq!(transfer.length(), 1, "one buffer for all bulk fields");
         let back = wire::decode_live_view(&message).unwrap();
         assert_eq!(back, v);
         assert!(!back.u.is_empty() && !back.freq.is_empty());

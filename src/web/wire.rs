@@ -1,8 +1,12 @@
 //! The protocol on the wire: [`Request`]s and [`Response`]s as JS values.
 //!
 //! Small fields go through serde (`serde-wasm-bindgen`); the bulk `Vec<f64>` fields of a
-//! [`LiveResult`] travel as `Float64Array`s copied out of wasm memory, whose buffers are
-//! transferred (never a view into wasm memory, which the next allocation may move).
+//! [`LiveResult`] (and of a [`LiveView`]) travel packed one after another in a single
+//! `Float64Array` copied out of wasm memory ([`BULK`], their lengths under [`BULK_LENGTHS`]),
+//! whose buffer is transferred (never a view into wasm memory, which the next allocation may
+//! move). One array, not one per field: each array is a JS object to make, serialise,
+//! transfer, deserialise and collect, on the page's main thread at every live result (issue 12
+//! item 6).
 
 use js_sys::{Array, Float64Array, Object, Reflect};
 use serde::Serialize;
@@ -11,19 +15,14 @@ use wasm_bindgen::{JsCast, JsValue};
 use crate::protocol::{LiveResult, Request, Response};
 use crate::ui::units::LiveView;
 
-/// The bulk fields of a [`LiveResult`], in wire order.
-pub const BULK_FIELDS: [&str; 10] = [
-    "waveform_tau",
-    "waveform_u",
-    "waveform_du",
-    "poincare_u",
-    "poincare_du",
-    "spectrum_freq",
-    "spectrum_amp",
-    "orbit_u",
-    "orbit_du",
-    "waveform_force_n",
-];
+/// How many bulk fields a [`LiveResult`] has ([`live_fields`] gives them in wire order).
+pub const LIVE_BULK_FIELDS: usize = 10;
+
+/// The field of a message holding its bulk fields packed in one `Float64Array`.
+pub const BULK: &str = "bulk";
+
+/// The field holding the lengths of the packed bulk fields, in wire order.
+pub const BULK_LENGTHS: &str = "bulk_lengths";
 
 /// The `kind` of a test-only message that makes the worker panic (exercises the crash path).
 pub const DEBUG_PANIC: &str = "debug_panic";
@@ -65,7 +64,8 @@ pub fn decode_request(message: &JsValue) -> Result<Request, String> {
     serde_wasm_bindgen::from_value(message.clone()).map_err(|e| format!("bad request: {e}"))
 }
 
-fn live_fields(result: &LiveResult) -> [&[f64]; 10] {
+/// The bulk fields of a [`LiveResult`], in wire order.
+fn live_fields(result: &LiveResult) -> [&[f64]; LIVE_BULK_FIELDS] {
     [
         &result.waveform_tau,
         &result.waveform_u,
@@ -92,19 +92,56 @@ pub fn encode_response(response: &Response) -> Result<(JsValue, Array), String> 
     set(&obj, "controls", &to_js(&result.controls)?);
     set(&obj, "summary", &to_js(&result.summary)?);
     set(&obj, "scales", &to_js(&result.scales)?);
-    for (name, data) in BULK_FIELDS.iter().zip(live_fields(result)) {
-        let array = f64_array(data);
-        transfer.push(&array.buffer());
-        set(&obj, name, &array);
-    }
+    put_bulk(&obj, &transfer, &live_fields(result))?;
     Ok((obj.into(), transfer))
 }
 
-fn bulk(message: &JsValue, name: &str) -> Result<Vec<f64>, String> {
-    get(message, name)
+/// Pack `fields` into one `Float64Array` under [`BULK`] (its buffer added to `transfer`) and
+/// their lengths under [`BULK_LENGTHS`].
+fn put_bulk(obj: &Object, transfer: &Array, fields: &[&[f64]]) -> Result<(), String> {
+    let lengths: Vec<usize> = fields.iter().map(|f| f.len()).collect();
+    let array = Float64Array::new_with_length(lengths.iter().sum::<usize>() as u32);
+    let mut at = 0u32;
+    for field in fields {
+        // A view of the new JS array (not of wasm memory) filled from wasm memory.
+        array.subarray(at, at + field.len() as u32).copy_from(field);
+        at += field.len() as u32;
+    }
+    transfer.push(&array.buffer());
+    set(obj, BULK, &array);
+    set(obj, BULK_LENGTHS, &to_js(&lengths)?);
+    Ok(())
+}
+
+/// The bulk fields packed by [`put_bulk`], `n` of them, in wire order (one copy into wasm
+/// memory, then split).
+fn take_bulk(message: &JsValue, n: usize) -> Result<Vec<Vec<f64>>, String> {
+    let lengths: Vec<usize> = serde_wasm_bindgen::from_value(get(message, BULK_LENGTHS))
+        .map_err(|e| format!("bad message: {BULK_LENGTHS}: {e}"))?;
+    let all = get(message, BULK)
         .dyn_into::<Float64Array>()
-        .map(|a| a.to_vec())
-        .map_err(|_| format!("bad response: {name} is not a Float64Array"))
+        .map_err(|_| format!("bad message: {BULK} is not a Float64Array"))?
+        .to_vec();
+    split_bulk(&all, &lengths, n)
+}
+
+/// `all` cut into `n` fields of `lengths`; an error unless they fit exactly.
+pub fn split_bulk(all: &[f64], lengths: &[usize], n: usize) -> Result<Vec<Vec<f64>>, String> {
+    if lengths.len() != n || lengths.iter().sum::<usize>() != all.len() {
+        return Err(format!(
+            "bad message: {} bulk values for lengths {lengths:?} (want {n} fields)",
+            all.len()
+        ));
+    }
+    let mut rest = all;
+    Ok(lengths
+        .iter()
+        .map(|&len| {
+            let (field, tail) = rest.split_at(len);
+            rest = tail;
+            field.to_vec()
+        })
+        .collect())
 }
 
 /// A response from a JS value (as made by [`encode_response`]).
@@ -120,21 +157,25 @@ pub fn decode_response(message: &JsValue) -> Result<Response, String> {
         .map_err(|e| format!("bad response controls: {e}"))?;
     let summary = serde_wasm_bindgen::from_value(get(message, "summary"))
         .map_err(|e| format!("bad response summary: {e}"))?;
+    let [waveform_tau, waveform_u, waveform_du, poincare_u, poincare_du, spectrum_freq, spectrum_amp, orbit_u, orbit_du, waveform_force_n]: [Vec<f64>; LIVE_BULK_FIELDS] =
+        take_bulk(message, LIVE_BULK_FIELDS)?
+            .try_into()
+            .map_err(|_| "bad response: bulk fields".to_string())?;
     Ok(Response::Live(LiveResult {
         id,
         controls,
         snapshot: crate::analysis::live::Snapshot {
             summary,
-            waveform_tau: bulk(message, BULK_FIELDS[0])?,
-            waveform_u: bulk(message, BULK_FIELDS[1])?,
-            waveform_du: bulk(message, BULK_FIELDS[2])?,
-            poincare_u: bulk(message, BULK_FIELDS[3])?,
-            poincare_du: bulk(message, BULK_FIELDS[4])?,
-            spectrum_freq: bulk(message, BULK_FIELDS[5])?,
-            spectrum_amp: bulk(message, BULK_FIELDS[6])?,
-            orbit_u: bulk(message, BULK_FIELDS[7])?,
-            orbit_du: bulk(message, BULK_FIELDS[8])?,
-            waveform_force_n: bulk(message, BULK_FIELDS[9])?,
+            waveform_tau,
+            waveform_u,
+            waveform_du,
+            poincare_u,
+            poincare_du,
+            spectrum_freq,
+            spectrum_amp,
+            orbit_u,
+            orbit_du,
+            waveform_force_n,
             scales: serde_wasm_bindgen::from_value(get(message, "scales"))
                 .map_err(|e| format!("bad response scales: {e}"))?,
         },
@@ -147,12 +188,13 @@ pub fn decode_response(message: &JsValue) -> Result<Response, String> {
 pub fn encode_live_view(mut view: LiveView) -> Result<(JsValue, Array), String> {
     let transfer = Array::new();
     let obj = Object::new();
-    for (name, data) in view.bulk_mut() {
-        let array = f64_array(data);
-        transfer.push(&array.buffer());
-        set(&obj, name, &array);
-        *data = Vec::new();
-    }
+    let bulk: Vec<Vec<f64>> = view
+        .bulk_mut()
+        .into_iter()
+        .map(|(_, data)| std::mem::take(data))
+        .collect();
+    let fields: Vec<&[f64]> = bulk.iter().map(Vec::as_slice).collect();
+    put_bulk(&obj, &transfer, &fields)?;
     set(&obj, "small", &to_js(&view)?);
     Ok((obj.into(), transfer))
 }
@@ -161,8 +203,10 @@ pub fn encode_live_view(mut view: LiveView) -> Result<(JsValue, Array), String> 
 pub fn decode_live_view(message: &JsValue) -> Result<LiveView, String> {
     let mut view: LiveView = serde_wasm_bindgen::from_value(get(message, "small"))
         .map_err(|e| format!("bad live view: {e}"))?;
-    for (name, data) in view.bulk_mut() {
-        *data = bulk(message, name)?;
+    let fields = view.bulk_mut();
+    let bulk = take_bulk(message, fields.len())?;
+    for ((_, data), values) in fields.into_iter().zip(bulk) {
+        *data = values;
     }
     Ok(view)
 }
