@@ -15,7 +15,8 @@ use wasm_bindgen::{JsCast, JsValue};
 use crate::protocol::{LiveResult, Request, Response};
 use crate::ui::units::LiveView;
 
-/// How many bulk fields a [`LiveResult`] has ([`live_fields`] gives them in wire order).
+/// How many bulk fields a [`LiveResult`] has on the wire (packed under [`BULK`], in the order
+/// of the `Snapshot` fields from `waveform_tau` to `waveform_force_n`).
 pub const LIVE_BULK_FIELDS: usize = 10;
 
 /// The field of a message holding its bulk fields packed in one `Float64Array`.
