@@ -157,19 +157,20 @@ pub struct LiveView {
 }
 
 impl LiveView {
-    /// The bulk fields by name (the wire sends them as typed arrays, the rest through serde).
-    pub fn bulk_mut(&mut self) -> [(&'static str, &mut Vec<f64>); 10] {
+    /// The bulk fields, in wire order (the wire packs them in one typed array, the rest goes
+    /// through serde).
+    pub fn bulk_mut(&mut self) -> [&mut Vec<f64>; 10] {
         [
-            ("wave_t", &mut self.wave_t),
-            ("wave_y", &mut self.wave_y),
-            ("u", &mut self.u),
-            ("du", &mut self.du),
-            ("poincare_u", &mut self.poincare_u),
-            ("poincare_du", &mut self.poincare_du),
-            ("orbit_u", &mut self.orbit_u),
-            ("orbit_du", &mut self.orbit_du),
-            ("freq", &mut self.freq),
-            ("amp", &mut self.amp),
+            &mut self.wave_t,
+            &mut self.wave_y,
+            &mut self.u,
+            &mut self.du,
+            &mut self.poincare_u,
+            &mut self.poincare_du,
+            &mut self.orbit_u,
+            &mut self.orbit_du,
+            &mut self.freq,
+            &mut self.amp,
         ]
     }
 }

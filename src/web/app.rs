@@ -956,11 +956,6 @@ impl App {
         }
     }
 
-    /// The status line (written only when its text changes, [`dom::put_text`]).
-    fn set_status(&self, text: &str) {
-        readout::status(text);
-    }
-
     /// A slider moved: the state changes and a request is posted at once; the number box, the
     /// physical value and the status are written on the next animation frame, with the frame's
     /// other DOM writes (a write here would make the slider's next pointer move, which reads
@@ -999,7 +994,7 @@ impl App {
             self.sync_input(controls::spec(key), true);
         }
         if std::mem::take(&mut self.ld.solving) {
-            self.set_status("solving…");
+            readout::status("solving…");
         }
     }
 
@@ -1136,7 +1131,7 @@ impl App {
             self.sent.pop_front();
         }
         if status_now {
-            self.set_status(if reset {
+            readout::status(if reset {
                 "restarting from rest…"
             } else {
                 "solving…"
@@ -1437,7 +1432,7 @@ impl App {
             ),
             (false, None) => "up to date".to_string(),
         };
-        self.set_status(&text);
+        readout::status(&text);
         if !diverged {
             super::mesh::show(result, &self.st.applied);
         }

@@ -99,8 +99,9 @@ pub fn show(s: &Summary, updates: u64, omega: f64, texts: &crate::ui::units::Rea
 
 /// Record on `#motion` that the charts of a result are drawn (the test and benchmark
 /// contract): `data-charts` counts results finished (drawn, or diverged with the charts
-/// kept), `data-drawn-at` is `performance.now()` then and `data-draw-ms` the drawing's time. The read-out's own `data-updates` may follow later
-/// (while results stream it is refreshed at most every `ui::paint::REFRESH_MS`).
+/// kept), `data-drawn-at` is `performance.now()` then and `data-draw-ms` the drawing's time.
+/// The read-out's own `data-updates` may follow later (while results stream it is refreshed at
+/// most every `ui::paint::REFRESH_MS`).
 pub fn charts_drawn(count: u64, draw_ms: f64) {
     if let Some(e) = by_id("motion") {
         let _ = e.set_attribute("data-charts", &count.to_string());

@@ -43,13 +43,6 @@ fn get(obj: &JsValue, key: &str) -> JsValue {
     Reflect::get(obj, &JsValue::from_str(key)).unwrap_or(JsValue::UNDEFINED)
 }
 
-/// A fresh `Float64Array` holding a copy of `data` (its own buffer, safe to transfer).
-pub fn f64_array(data: &[f64]) -> Float64Array {
-    let array = Float64Array::new_with_length(data.len() as u32);
-    array.copy_from(data);
-    array
-}
-
 /// A request as a JS value (plain objects, serde field names, `kind` tag).
 pub fn encode_request(request: &Request) -> Result<JsValue, String> {
     to_js(request)
@@ -158,25 +151,25 @@ pub fn decode_response(message: &JsValue) -> Result<Response, String> {
         .map_err(|e| format!("bad response controls: {e}"))?;
     let summary = serde_wasm_bindgen::from_value(get(message, "summary"))
         .map_err(|e| format!("bad response summary: {e}"))?;
-    let [waveform_tau, waveform_u, waveform_du, poincare_u, poincare_du, spectrum_freq, spectrum_amp, orbit_u, orbit_du, waveform_force_n]: [Vec<f64>; LIVE_BULK_FIELDS] =
-        take_bulk(message, LIVE_BULK_FIELDS)?
-            .try_into()
-            .map_err(|_| "bad response: bulk fields".to_string())?;
+    // `take_bulk` gave exactly LIVE_BULK_FIELDS fields; they are taken in wire order (the
+    // fields below are evaluated as written, the order of `live_fields`).
+    let mut bulk = take_bulk(message, LIVE_BULK_FIELDS)?.into_iter();
+    let mut next = || bulk.next().unwrap_or_default();
     Ok(Response::Live(LiveResult {
         id,
         controls,
         snapshot: crate::analysis::live::Snapshot {
             summary,
-            waveform_tau,
-            waveform_u,
-            waveform_du,
-            poincare_u,
-            poincare_du,
-            spectrum_freq,
-            spectrum_amp,
-            orbit_u,
-            orbit_du,
-            waveform_force_n,
+            waveform_tau: next(),
+            waveform_u: next(),
+            waveform_du: next(),
+            poincare_u: next(),
+            poincare_du: next(),
+            spectrum_freq: next(),
+            spectrum_amp: next(),
+            orbit_u: next(),
+            orbit_du: next(),
+            waveform_force_n: next(),
             scales: serde_wasm_bindgen::from_value(get(message, "scales"))
                 .map_err(|e| format!("bad response scales: {e}"))?,
         },
@@ -184,16 +177,12 @@ pub fn decode_response(message: &JsValue) -> Result<Response, String> {
 }
 
 /// A live view ([`crate::ui::units::LiveView`]) as a JS value plus the buffers to transfer:
-/// its bulk fields as `Float64Array`s ([`crate::ui::units::LiveView::bulk_mut`]), the rest
-/// through serde.
+/// its bulk fields packed in one `Float64Array` ([`crate::ui::units::LiveView::bulk_mut`]),
+/// the rest through serde.
 pub fn encode_live_view(mut view: LiveView) -> Result<(JsValue, Array), String> {
     let transfer = Array::new();
     let obj = Object::new();
-    let bulk: Vec<Vec<f64>> = view
-        .bulk_mut()
-        .into_iter()
-        .map(|(_, data)| std::mem::take(data))
-        .collect();
+    let bulk: Vec<Vec<f64>> = view.bulk_mut().into_iter().map(std::mem::take).collect();
     let fields: Vec<&[f64]> = bulk.iter().map(Vec::as_slice).collect();
     put_bulk(&obj, &transfer, &fields)?;
     set(&obj, "small", &to_js(&view)?);
@@ -206,7 +195,7 @@ pub fn decode_live_view(message: &JsValue) -> Result<LiveView, String> {
         .map_err(|e| format!("bad live view: {e}"))?;
     let fields = view.bulk_mut();
     let bulk = take_bulk(message, fields.len())?;
-    for ((_, data), values) in fields.into_iter().zip(bulk) {
+    for (data, values) in fields.into_iter().zip(bulk) {
         *data = values;
     }
     Ok(view)
