@@ -4,7 +4,8 @@
 # (scripts/serve.sh builds into target/serve-dist/, never here.)
 set -euo pipefail
 cd "$(dirname "$0")/.."
-export PATH="$HOME/.cargo/bin:$PATH"
+# Trunk finds wasm-opt on PATH (Trunk.toml pins its version).
+export PATH="$PWD/tools/web/node_modules/.bin:$HOME/.cargo/bin:$PATH"
 cargo fetch --locked
 trunk build --release --offline "$@"
 bash scripts/check-dist.sh dist

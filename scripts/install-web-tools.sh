@@ -3,7 +3,8 @@
 # (each step is version-guarded, so a warm machine does nothing). Idempotent.
 #   trunk 0.21.14, wasm-bindgen-cli 0.2.130 (= the crate's pinned wasm-bindgen),
 #   the wasm32 target, Debian's chromium + chromedriver, playwright-core (tests/e2e),
-#   Debian's GNU parallel (the regime-map recipe, tests/map_cli.rs).
+#   Debian's GNU parallel (the regime-map recipe, tests/map_cli.rs), binaryen's wasm-opt
+#   (npm, tools/web: Trunk shrinks both wasm files with it).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 
@@ -63,5 +64,14 @@ if [ "$have_pw" = "$want_pw" ] && [ "$have_axe" = "$want_axe" ]; then
 else
   say "installing playwright-core ${want_pw} and axe-core ${want_axe} in tests/e2e (no browser download)"
   (cd tests/e2e && PLAYWRIGHT_SKIP_BROWSER_DOWNLOAD=1 npm ci --no-audit --no-fund)
+fi
+want_binaryen=$(node -e 'console.log(require("./tools/web/package.json").dependencies.binaryen)')
+have_binaryen=$(node -e 'try{console.log(require("./tools/web/node_modules/binaryen/package.json").version)}catch(e){console.log("")}')
+if [ "$have_binaryen" = "$want_binaryen" ]; then
+  say "binaryen ${want_binaryen} (wasm-opt): present"
+else
+  # npm's binaryen, not Debian's: Debian's 108 breaks the release page (DESIGN.md).
+  say "installing binaryen ${want_binaryen} (wasm-opt) in tools/web"
+  (cd tools/web && npm ci --no-audit --no-fund)
 fi
 say "done"

@@ -8,7 +8,8 @@
 # (or use a private window) to see the new build.
 set -euo pipefail
 cd "$(dirname "$0")/.."
-export PATH="$HOME/.cargo/bin:$PATH"
+# Trunk finds wasm-opt on PATH (Trunk.toml pins its version).
+export PATH="$PWD/tools/web/node_modules/.bin:$HOME/.cargo/bin:$PATH"
 bash scripts/install-web-tools.sh
 cargo fetch --locked
 exec trunk serve --release --offline --dist target/serve-dist "$@"
