@@ -22,9 +22,10 @@ status=0
 # worker faults (killed live / sweep workers, solver panic) and edge values; the classroom
 # (typed values applied on Enter / blur / pause; banners), guided tours (stories) and mesh
 # canvas (the Ω drag at 4× CPU throttle is a speed target: it runs in scripts/bench-web.sh,
-# with the other speed targets); the operating-point rpm row under Ω (oppoint).
+# with the other speed targets); the operating-point rpm row under Ω (oppoint); the orbit
+# continuation (branch: the S-curve, parity with `hcrg branch`).
 for t in e2e sweep stiffness deploy offline hostile faults edges classroom design map kv \
-  stories mesh units oppoint; do
+  stories mesh units oppoint branch; do
   node "tests/e2e/$t.mjs" dist target/release/hcrg || status=1
 done
 exit $status

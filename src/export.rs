@@ -204,6 +204,25 @@ pub fn tvms_rows(c: &crate::gear::TvmsCurve) -> String {
     s
 }
 
+/// The settings lines of a branch run's files (`hcrg branch` and the page's export).
+pub fn branch_header(
+    spec: &crate::analysis::gear_branch::BranchSpec,
+    base: &Controls,
+    window: &Window,
+) -> String {
+    settings_header(
+        "branch",
+        base,
+        window,
+        &[
+            ("param", spec.param.name().to_string()),
+            ("from", spec.from.to_string()),
+            ("to", spec.to.to_string()),
+            ("max_points", spec.max_points.to_string()),
+        ],
+    )
+}
+
 /// The header of `hcrg branch`'s CSV.
 pub const BRANCH_COLUMNS: &str =
     "branch,point,value,period,stable,floquet_max_modulus,u_min,u_max,dynamic_factor,y1,y2,u,dy1,dy2,du";

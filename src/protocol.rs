@@ -9,11 +9,12 @@ use serde::{Deserialize, Serialize};
 pub use crate::analysis::classify::Motion;
 pub use crate::analysis::continuation::{BranchPoint, Carry, Extrema, Route};
 pub use crate::analysis::events::{Event, EventKind};
+pub use crate::analysis::gear_branch::{BranchField, BranchResult, BranchSpec};
 pub use crate::analysis::impact::ImpactRegime;
 pub use crate::analysis::live::Summary;
 pub use crate::analysis::sweep::{ChunkPlan, Direction, SweepParam};
 pub use crate::analysis::Window;
-pub use crate::model::Controls;
+pub use crate::model::{Controls, State};
 
 /// A page -> worker message.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -30,6 +31,10 @@ pub enum Request {
         window: Window,
         /// Restart from rest instead of continuing.
         reset: bool,
+        /// Start from this state instead (a stable orbit's section state picked on a computed
+        /// branch: the panel then shows that orbit); overrides `reset`.
+        #[serde(default)]
+        start: Option<State>,
     },
     /// Choose the mesh stiffness of every later request: the paper's Table 2, or the TVMS
     /// computed from a gear geometry (which also sets the teeth, module and pressure angle).
@@ -87,6 +92,36 @@ pub enum Request {
         points: Vec<BranchPoint>,
         /// The pairs (i, i + 1) to examine, i in `pairs[0]..pairs[1]` (indices into `points`).
         pairs: [usize; 2],
+    },
+    /// Continue the periodic orbits of `spec` (`analysis::gear_branch::orbit_branches`, what
+    /// `hcrg branch` runs); answered by [`Response::Branch`].
+    Branch {
+        /// Request id, echoed by the answer.
+        id: u64,
+        /// The swept control, its range and the start.
+        spec: BranchSpec,
+        /// Fixed values of the other controls.
+        base: Controls,
+        /// Integration window.
+        window: Window,
+    },
+    /// One orbit of a computed branch as a phase portrait
+    /// (`analysis::gear_branch::orbit_path`); answered by [`Response::Orbit`].
+    Orbit {
+        /// Request id, echoed by the answer.
+        id: u64,
+        /// The swept control.
+        param: SweepParam,
+        /// Its value at the orbit.
+        value: f64,
+        /// Fixed values of the other controls.
+        base: Controls,
+        /// Integration window.
+        window: Window,
+        /// The orbit's state on the section τ = 0 mod T.
+        state: State,
+        /// Its period in mesh periods.
+        period: usize,
     },
     /// Solve rows of a regime map (`analysis::map::solve_rows`); answered by
     /// [`Response::MapRows`].
@@ -474,6 +509,22 @@ pub enum Response {
         /// One line naming what is wrong.
         message: String,
     },
+    /// The branches of a [`Request::Branch`].
+    Branch {
+        /// Request id, echoed by the answer.
+        id: u64,
+        /// Rows, branches and events, as `hcrg branch` writes them.
+        result: BranchResult,
+    },
+    /// The orbit of a [`Request::Orbit`]: u and u′ along one period.
+    Orbit {
+        /// Request id, echoed by the answer.
+        id: u64,
+        /// u after every RK4 step, from the section state.
+        u: Vec<f64>,
+        /// u′ at the same steps.
+        du: Vec<f64>,
+    },
     /// Solved rows of a regime map: (row index, its pixels in ascending x), in request order.
     MapRows {
         /// Request id, echoed by the answer.
@@ -496,6 +547,8 @@ pub enum ErrorField {
     Map(crate::analysis::map::MapField),
     /// The input power of a [`Request::SetLoad`] (the page's kW box).
     Power,
+    /// An input of a [`Request::Branch`] or [`Request::Orbit`].
+    Branch(BranchField),
 }
 
 impl LiveResult {
@@ -538,13 +591,14 @@ pub fn serve(live: &mut crate::analysis::live::LiveSolver, request: &Request) ->
             controls,
             window,
             reset,
+            start,
         } => match controls.validate() {
             Err(e) => Response::Error {
                 id: *id,
                 field: Some(ErrorField::Control(e.control)),
                 message: e.message(),
             },
-            Ok(()) => match live.solve(controls, window, *reset) {
+            Ok(()) => match live.solve_from(controls, window, *reset, *start) {
                 Ok(s) => Response::Live(LiveResult::from_snapshot(*id, *controls, s)),
                 Err(e) => Response::Error {
                     id: *id,
@@ -641,6 +695,50 @@ pub fn serve(live: &mut crate::analysis::live::LiveSolver, request: &Request) ->
             window,
             rows,
         } => serve_map_rows(&live.params, *id, grid, base, window, rows),
+        Request::Branch {
+            id,
+            spec,
+            base,
+            window,
+        } => match crate::analysis::gear_branch::orbit_branches(&live.params, base, window, spec) {
+            Ok(result) => Response::Branch { id: *id, result },
+            Err(e) => branch_error(*id, e),
+        },
+        Request::Orbit {
+            id,
+            param,
+            value,
+            base,
+            window,
+            state,
+            period,
+        } => match crate::analysis::gear_branch::orbit_path(
+            &live.params,
+            base,
+            window,
+            *param,
+            *value,
+            state,
+            *period,
+        ) {
+            Ok((u, du)) => Response::Orbit { id: *id, u, du },
+            Err(e) => branch_error(*id, e),
+        },
+    }
+}
+
+/// A refused [`Request::Branch`] or [`Request::Orbit`]: the field when an input is at fault.
+fn branch_error(id: u64, e: crate::analysis::gear_branch::BranchError) -> Response {
+    let field = match &e {
+        crate::analysis::gear_branch::BranchError::Spec { field, .. } => {
+            Some(ErrorField::Branch(*field))
+        }
+        _ => None,
+    };
+    Response::Error {
+        id,
+        field,
+        message: e.to_string(),
     }
 }
 

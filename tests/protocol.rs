@@ -52,6 +52,7 @@ fn requests_round_trip_through_json() {
             controls: Controls::default(),
             window: Window::default(),
             reset: true,
+            start: None,
         },
         Request::SweepChunk {
             id: 8,
@@ -87,6 +88,7 @@ fn reqs_kind() -> Request {
         controls: Controls::default(),
         window: Window::default(),
         reset: false,
+        start: None,
     }
 }
 
@@ -103,6 +105,7 @@ fn live_request_gives_all_chart_data() {
             },
             window: Window::default(),
             reset: false,
+            start: None,
         },
     );
     let Response::Live(r) = r else {
@@ -155,6 +158,7 @@ fn bad_controls_come_back_as_errors_naming_the_field() {
                 controls,
                 window: Window::default(),
                 reset: false,
+                start: None,
             },
         );
         match r {
@@ -287,6 +291,7 @@ fn bad_windows_are_errors_not_panics() {
                 controls: Controls::default(),
                 window,
                 reset: false,
+                start: None,
             },
         );
         assert!(matches!(r, Response::Error { .. }), "{r:?}");
@@ -304,7 +309,7 @@ proptest::proptest! {
         let mut s = solver();
         let controls = Controls { omega, b, zeta, fe, bearing1: b1, bearing2: b2 };
         let window = Window { transient_periods: 30, sampled_periods: 12, steps_per_period: 64, waveform_periods: 4 };
-        match serve(&mut s, &Request::Live { id: 1, controls, window, reset: true }) {
+        match serve(&mut s, &Request::Live { id: 1, controls, window, reset: true, start: None }) {
             Response::Live(r) => {
                 if r.summary.motion == Motion::Diverged {
                     proptest::prop_assert!(r.spectrum_amp.is_empty());
@@ -355,6 +360,7 @@ fn stiffness_from_geometry_and_back() {
             },
             window: Window::default(),
             reset: false,
+            start: None,
         },
     );
     let Response::Live(l) = live else {
@@ -470,6 +476,7 @@ fn omega_lower_bound_is_where_rk4_still_settles() {
             controls: below,
             window: Window::default(),
             reset: true,
+            start: None,
         },
     );
     match r {
@@ -524,6 +531,7 @@ fn wire_enums_are_their_labels() {
                 waveform_periods: 4,
             },
             reset: true,
+            start: None,
         },
     );
     let Response::Live(l) = r else {
@@ -655,6 +663,7 @@ fn set_load_sets_the_power_of_the_live_solve() {
         controls: Controls::default(),
         window,
         reset: true,
+        start: None,
     };
     let summary = |r: Response| match r {
         Response::Live(l) => l,
@@ -717,6 +726,7 @@ fn set_load_continues_and_set_stiffness_keeps_the_power() {
         },
         window,
         reset,
+        start: None,
     };
     // Served: 200 kW, then SetLoad 50 kW, then a continuing solve.
     let mut s = solver();

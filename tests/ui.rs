@@ -230,6 +230,7 @@ fn live(id: u64) -> Request {
         controls: Controls::default(),
         window: Window::default(),
         reset: false,
+        start: None,
     }
 }
 

@@ -15,6 +15,7 @@ fn posts(fx: &[Effect]) -> Vec<(u64, Controls, bool)> {
                 id,
                 controls,
                 reset,
+                ..
             } => Some((*id, *controls, *reset)),
             _ => None,
         })

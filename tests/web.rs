@@ -137,6 +137,39 @@ fn waveform_draws_ink() {
     assert!(ink(&c) > 0.02, "ink {}", ink(&c));
 }
 
+/// An unstable orbit of a computed branch is drawn (dashed) over the phase portrait: the same
+/// trajectory with it has more ink than without it.
+#[wasm_bindgen_test]
+fn phase_portrait_draws_an_unstable_orbit_over_the_trajectory() {
+    let (_, u, du) = sine(2560, 10.0);
+    let ring: (Vec<f64>, Vec<f64>) = (0..=256)
+        .map(|k| {
+            let a = k as f64 / 256.0 * std::f64::consts::TAU;
+            (4.0 + 0.5 * a.cos(), 0.5 * a.sin())
+        })
+        .unzip();
+    let draw = |unstable: (&[f64], &[f64])| {
+        let c = canvas(600, 300);
+        phase::draw(
+            &c,
+            &u,
+            &du,
+            &[],
+            &[],
+            (&[], &[]),
+            unstable,
+            4.0,
+            ("u", "u′"),
+            (0.5, 0.5),
+        )
+        .unwrap();
+        ink(&c)
+    };
+    let without = draw((&[], &[]));
+    let with = draw((&ring.0, &ring.1));
+    assert!(with > without + 0.002, "{without} -> {with}");
+}
+
 #[wasm_bindgen_test]
 fn phase_portrait_draws_ink() {
     let c = canvas(600, 300);
@@ -148,6 +181,7 @@ fn phase_portrait_draws_ink() {
         &[4.0],
         &[2.0],
         (&[4.05], &[1.95]),
+        (&[], &[]),
         4.0,
         ("u", "u′"),
         (0.5, 0.5),
@@ -201,6 +235,7 @@ fn charts_survive_empty_and_non_finite_data() {
         &[f64::NAN],
         &[],
         &[],
+        (&[], &[]),
         (&[], &[]),
         4.0,
         ("u", "u′"),
@@ -350,6 +385,7 @@ fn small_responses_and_requests_round_trip() {
         controls: Controls::default(),
         window: Window::default(),
         reset: true,
+        start: None,
     };
     let msg = wire::encode_request(&req).unwrap();
     assert_eq!(wire::decode_request(&msg).unwrap(), req);
@@ -367,6 +403,7 @@ fn queue_keeps_only_the_newest_live_request() {
         controls: Controls::default(),
         window: Window::default(),
         reset: false,
+        start: None,
     };
     let chunk = plan_chunks(SweepParam::Omega, 1.0, 1.2, 2, &[Direction::Up], false).remove(0);
     let sweep = Request::SweepChunk {
@@ -399,6 +436,7 @@ fn handler_serves_a_live_request_in_wasm() {
         },
         window: Window::default(),
         reset: true,
+        start: None,
     });
     let Response::Live(r) = resp else {
         panic!("expected a live result, got {resp:?}")
@@ -428,6 +466,7 @@ fn handler_names_the_bad_field() {
         },
         window: Window::default(),
         reset: false,
+        start: None,
     });
     match resp {
         Response::Error { id, field, message } => {

@@ -384,15 +384,41 @@ pub struct BranchResult {
     pub events: Vec<BranchEvent>,
 }
 
+/// An input of a branch run ([`BranchSpec`]'s fields) that can be at fault.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum BranchField {
+    /// Start of the range.
+    From,
+    /// End of the range.
+    To,
+    /// Points per branch.
+    MaxPoints,
+    /// The start state.
+    X0,
+}
+
+impl BranchField {
+    /// Its name as the CLI's flag (without `--`) and the messages' prefix.
+    pub fn name(self) -> &'static str {
+        match self {
+            BranchField::From => "from",
+            BranchField::To => "to",
+            BranchField::MaxPoints => "max-points",
+            BranchField::X0 => "x0",
+        }
+    }
+}
+
 /// Why a branch run could not start.
 #[derive(Debug, Clone, PartialEq)]
 pub enum BranchError {
     /// A control or the window out of range, or a meaningless system.
     Run(SweepRunError),
-    /// The range or the point count is wrong (`field` is "from", "to" or "max-points").
+    /// The range, the point count or the start state is wrong.
     Spec {
         /// The input at fault.
-        field: &'static str,
+        field: BranchField,
         /// What is wrong, one line.
         message: String,
     },
@@ -411,7 +437,7 @@ impl std::fmt::Display for BranchError {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
         match self {
             BranchError::Run(e) => write!(f, "{e}"),
-            BranchError::Spec { field, message } => write!(f, "{field}: {message}"),
+            BranchError::Spec { field, message } => write!(f, "{}: {message}", field.name()),
             BranchError::NoPeriodicOrbit {
                 param,
                 value,
@@ -478,19 +504,19 @@ pub fn orbit_branches(
     let bad = |field, message: String| Err(BranchError::Spec { field, message });
     if !spec.from.is_finite() {
         return bad(
-            "from",
+            BranchField::From,
             format!("must be a finite number, got {}", spec.from),
         );
     }
     if !spec.to.is_finite() || spec.to <= spec.from {
         return bad(
-            "to",
+            BranchField::To,
             format!("need from < to, got {} and {}", spec.from, spec.to),
         );
     }
     if spec.max_points < 2 || spec.max_points > MAX_BRANCH_POINTS {
         return bad(
-            "max-points",
+            BranchField::MaxPoints,
             format!(
                 "must be in [2, {MAX_BRANCH_POINTS}], got {}",
                 spec.max_points
@@ -498,9 +524,12 @@ pub fn orbit_branches(
         );
     }
     if let Some(x) = spec.x0.filter(|x| !sane(x)) {
-        return bad("x0", format!("must be six finite numbers, got {x:?}"));
+        return bad(
+            BranchField::X0,
+            format!("must be six finite numbers, got {x:?}"),
+        );
     }
-    for (field, v) in [("from", spec.from), ("to", spec.to)] {
+    for (field, v) in [(BranchField::From, spec.from), (BranchField::To, spec.to)] {
         if let Err(e) = spec.param.apply(base, v).validate() {
             return bad(field, e.message());
         }
@@ -529,6 +558,46 @@ pub fn orbit_branches(
         motion: Motion::Periodic(orbit.period as u32),
     })?;
     Ok(result(&section, spec.param, &branches))
+}
+
+/// One orbit of a branch drawn as a phase portrait: u and u′ after every RK4 step of its
+/// `period` mesh periods from its section state `state`, at `param` = `value` over the fixed
+/// controls `base` (the state and period of a [`BranchRow`]; an unstable orbit too, which no
+/// run from a start reaches).
+pub fn orbit_path(
+    params: &GearPairParams,
+    base: &Controls,
+    window: &Window,
+    param: SweepParam,
+    value: f64,
+    state: &State,
+    period: usize,
+) -> Result<(Vec<f64>, Vec<f64>), BranchError> {
+    if let Err(e) = param.apply(base, value).validate() {
+        return Err(BranchError::Spec {
+            field: BranchField::From,
+            message: e.message(),
+        });
+    }
+    if !sane(state) || period == 0 || period > ContinuationOptions::default().max_period {
+        return Err(BranchError::Spec {
+            field: BranchField::X0,
+            message: format!("not an orbit's section state: {state:?}, period {period}"),
+        });
+    }
+    window.validate().map_err(SweepRunError::Window)?;
+    let sys = family(params, *base, param, window.steps_per_period).system_at(value)?;
+    // The branch's own map (boundary crossings resolved), so the drawn orbit closes.
+    let bounds = boundaries(&sys);
+    let (mut x, mut u, mut du) = (*state, vec![state[2]], vec![state[5]]);
+    for _ in 0..period {
+        for k in 0..sys.steps_per_period() {
+            resolved_step(&sys, &bounds, k, &mut x, None);
+            u.push(x[2]);
+            du.push(x[5]);
+        }
+    }
+    Ok((u, du))
 }
 
 /// The rows, summaries and events of continued branches.

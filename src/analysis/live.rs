@@ -161,6 +161,24 @@ impl LiveSolver {
         self.last_state = None;
     }
 
+    /// [`Self::solve`] from `start` when given (a state on a chosen orbit), else as `reset`
+    /// says.
+    pub fn solve_from(
+        &mut self,
+        controls: &Controls,
+        window: &Window,
+        reset: bool,
+        start: Option<State>,
+    ) -> Result<Snapshot, SolveError> {
+        match start {
+            Some(x) if x.iter().all(|v| v.is_finite()) => {
+                self.last_state = Some(x);
+                self.solve(controls, window, false)
+            }
+            _ => self.solve(controls, window, reset),
+        }
+    }
+
     /// Solve one parameter set. Errors name the offending control.
     pub fn solve(
         &mut self,

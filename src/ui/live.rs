@@ -17,7 +17,7 @@
 
 use std::collections::BTreeMap;
 
-use crate::model::{Control, Controls};
+use crate::model::{Control, Controls, State};
 
 use super::classroom::{Jump, URange};
 use super::controls::{parse_value, plain};
@@ -155,6 +155,14 @@ pub enum Msg {
         /// Solve from rest rather than continue.
         from_rest: bool,
     },
+    /// The live panel set to `controls` and started on a chosen orbit through `state` (a
+    /// stable point of a computed branch), so it shows that orbit.
+    StartOnOrbit {
+        /// The controls at the orbit.
+        controls: Controls,
+        /// Its state on the section τ = 0 mod T.
+        state: State,
+    },
     /// A link was opened (the hash changed): its state replaces the page's.
     FromLink(PageState),
     /// The solver answered live request `id` (a result or a refusal).
@@ -190,6 +198,8 @@ pub enum Effect {
         controls: Controls,
         /// From rest.
         reset: bool,
+        /// From this state (a chosen orbit) instead.
+        start: Option<State>,
     },
     /// Write a control's slider and physical value now, and its number box when
     /// `number_too`; its message cleared.
@@ -426,6 +436,14 @@ impl LivePanel {
                 fx.push(Effect::SyncAll);
                 self.post(from_rest, &mut fx);
             }
+            Msg::StartOnOrbit { controls, state } => {
+                self.state.controls = controls;
+                self.state.apart = controls.bearing1 != controls.bearing2;
+                self.drafts.clear();
+                fx.push(Effect::SyncAll);
+                fx.push(Effect::Status(Status::Restarting));
+                self.post_from(true, Some(state), &mut fx);
+            }
             Msg::FromLink(state) => {
                 self.state = state;
                 self.drafts.clear();
@@ -553,6 +571,11 @@ impl LivePanel {
 
     /// Post a live request; the status line follows with the inputs at the next frame.
     fn post_quietly(&mut self, reset: bool, fx: &mut Vec<Effect>) {
+        self.post_from(reset, None, fx);
+    }
+
+    /// Post a live request from `start` when given (as a reset: older answers are dropped).
+    fn post_from(&mut self, reset: bool, start: Option<State>, fx: &mut Vec<Effect>) {
         let id = self.issue_id();
         if reset {
             self.drop_below = id;
@@ -563,6 +586,7 @@ impl LivePanel {
             id,
             controls: self.state.controls,
             reset,
+            start,
         });
     }
 }

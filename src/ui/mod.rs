@@ -21,6 +21,7 @@
 //! - [`mesh`]: the mesh picture's geometry (tooth outlines, rotation, pairs in contact).
 //! - [`oppoint`]: the operating point in rpm, kW and N·m beside Ω.
 
+pub mod branch_panel;
 pub mod classroom;
 pub mod controls;
 pub mod export;
@@ -55,5 +56,6 @@ pub fn input_id(field: &ErrorField) -> Option<&'static str> {
         ErrorField::Geometry(g) => Some(stiffness::field_input(*g)),
         ErrorField::Map(field) => map_panel::field_input(*field),
         ErrorField::Power => Some(oppoint::POWER_INPUT),
+        ErrorField::Branch(field) => branch_panel::field_input(*field),
     }
 }

@@ -813,3 +813,51 @@ pub fn page_spec(
     spec.validate(base)?;
     Ok(spec)
 }
+
+/// Event labels that would overlap, grouped: one label per group of events whose marks lie
+/// within `width` (canvas px) of the group's first, at the group's mean position, reading the
+/// short labels of its kinds joined by "/" and "×n" for n events (`SN`, `CH ×5`, `SN/PD ×2`).
+#[derive(Debug, Clone, PartialEq)]
+pub struct LabelGroup {
+    /// Centre of the label, canvas px.
+    pub x: f64,
+    /// The label's text.
+    pub text: String,
+    /// Indices of the grouped events, in x order.
+    pub members: Vec<usize>,
+}
+
+/// Group the labels of events at canvas positions `marks` (x px, kind) as [`LabelGroup`]s.
+pub fn group_labels(marks: &[(f64, EventKind)], width: f64) -> Vec<LabelGroup> {
+    let mut order: Vec<usize> = (0..marks.len())
+        .filter(|&i| marks[i].0.is_finite())
+        .collect();
+    order.sort_by(|&a, &b| marks[a].0.total_cmp(&marks[b].0));
+    let mut groups: Vec<Vec<usize>> = Vec::new();
+    for i in order {
+        match groups.last_mut() {
+            Some(g) if marks[i].0 - marks[g[0]].0 < width => g.push(i),
+            _ => groups.push(vec![i]),
+        }
+    }
+    groups
+        .into_iter()
+        .map(|members| {
+            let mut kinds: Vec<&str> = Vec::new();
+            for &i in &members {
+                let l = event_label(marks[i].1);
+                if !kinds.contains(&l) {
+                    kinds.push(l);
+                }
+            }
+            let n = members.len();
+            let text = if n == 1 {
+                kinds.join("/")
+            } else {
+                format!("{} ×{n}", kinds.join("/"))
+            };
+            let x = members.iter().map(|&i| marks[i].0).sum::<f64>() / n as f64;
+            LabelGroup { x, text, members }
+        })
+        .collect()
+}

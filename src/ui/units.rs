@@ -130,6 +130,11 @@ pub struct LiveView {
     pub orbit_u: Vec<f64>,
     /// The confirmed orbit's own section points, y.
     pub orbit_du: Vec<f64>,
+    /// An unstable orbit picked on a computed branch at these controls, x along one period
+    /// (drawn dashed; empty when none).
+    pub unstable_u: Vec<f64>,
+    /// Its y.
+    pub unstable_du: Vec<f64>,
     /// b in the phase portrait's x units (the lines u = ±b).
     pub backlash: f64,
     /// The smallest span of the phase portrait's axes (x, y).
@@ -159,7 +164,7 @@ pub struct LiveView {
 impl LiveView {
     /// The bulk fields, in wire order (the wire packs them in one typed array, the rest goes
     /// through serde).
-    pub fn bulk_mut(&mut self) -> [&mut Vec<f64>; 10] {
+    pub fn bulk_mut(&mut self) -> [&mut Vec<f64>; 12] {
         [
             &mut self.wave_t,
             &mut self.wave_y,
@@ -169,9 +174,27 @@ impl LiveView {
             &mut self.poincare_du,
             &mut self.orbit_u,
             &mut self.orbit_du,
+            &mut self.unstable_u,
+            &mut self.unstable_du,
             &mut self.freq,
             &mut self.amp,
         ]
+    }
+}
+
+impl LiveView {
+    /// Add the unstable orbit `(u, u′)` (dimensionless, along one period) in the view's units.
+    pub fn with_unstable(mut self, (u, du): (&[f64], &[f64]), scales: &PhysicalScales) -> Self {
+        let units = self.units;
+        self.unstable_u = u
+            .iter()
+            .map(|x| scales.to_units(Quantity::Deflection, units, *x))
+            .collect();
+        self.unstable_du = du
+            .iter()
+            .map(|x| scales.to_units(Quantity::Velocity, units, *x))
+            .collect();
+        self
     }
 }
 
@@ -288,6 +311,8 @@ pub fn live_view(
         poincare_du: to(v, &r.poincare_du),
         orbit_u: to(d, &r.orbit_u),
         orbit_du: to(v, &r.orbit_du),
+        unstable_u: Vec::new(),
+        unstable_du: Vec::new(),
         backlash: b,
         phase_min_span: (one(d, U_MIN_SPAN), one(v, U_MIN_SPAN)),
         u_title: deflection_title(units, "deflection u", "deflection δ"),

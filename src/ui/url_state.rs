@@ -209,7 +209,7 @@ fn link_value(v: f64, valid: impl Fn(f64) -> bool) -> String {
 
 /// What a notice quotes of a link's key or value: decoded and shortened
 /// ([`crate::ui::controls::quoted`], at most `QUOTE_MAX_CHARS` characters).
-fn shown(s: &str) -> String {
+pub(crate) fn shown(s: &str) -> String {
     quoted(s)
 }
 
@@ -224,7 +224,7 @@ fn pairs(h: &str) -> impl Iterator<Item = (String, String)> + '_ {
 }
 
 /// The value of the first `key=…` of a hash, decoded.
-fn value_of(h: &str, key: &str) -> Option<String> {
+pub(crate) fn value_of(h: &str, key: &str) -> Option<String> {
     pairs(h).find(|(k, _)| k == key).map(|(_, v)| v)
 }
 
@@ -321,6 +321,7 @@ pub fn from_hash(hash: &str) -> (PageState, Vec<String>) {
             && !STIFF_KEYS.contains(&k)
             && !super::map_link::is_key(k)
             && !stories::KEYS.contains(&k)
+            && !super::branch_panel::LINK_KEYS.contains(&k)
         {
             notices.push(format!("unknown setting “{}”", shown(k)));
         }

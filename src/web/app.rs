@@ -34,6 +34,7 @@ use super::readout;
 use super::worker_client::{WorkerClient, WorkerEvent, WORKER_URL};
 use live_ui::{LiveDraw, Shown};
 
+mod branch_ui;
 mod live_ui;
 mod load_ui;
 mod map_ui;
@@ -80,6 +81,8 @@ pub struct App {
     mp: map_ui::MapUi,
     /// The guided tours (stories) through the paper's findings.
     stories: stories_ui::StoriesUi,
+    /// The orbit-continuation panel (its own worker, started at the first run).
+    br: branch_ui::BranchUi,
     /// Live charts drawn in slices, so a slow laptop's frames stay short: see [`LiveDraw`].
     ld: LiveDraw,
     /// The live-chart worker, where the browser can run it ([`paint_ui`]).
@@ -179,6 +182,7 @@ pub fn start() {
         load: load_ui::LoadUi::default(),
         mp: map_ui::MapUi::default(),
         stories: stories_ui::StoriesUi::default(),
+        br: branch_ui::BranchUi::default(),
         ld: LiveDraw::default(),
         painter: None,
         paint: PaintQueue::default(),
@@ -212,18 +216,28 @@ pub fn start() {
         app.request(false);
         app.start_from_link(extras);
         app.start_map_from_link(&location_hash());
+        app.start_branch_from_link(&location_hash());
         app.story(crate::ui::stories::Msg::FromLink(story));
         app.write_hash();
     });
     wire_page_events();
     let mut watched: Vec<&str> = Chart::LIVE.iter().map(|c| c.name()).collect();
-    watched.extend(["mesh", "bifurcation", "lle", "sweep-kv", "tvms", "map"]);
+    watched.extend([
+        "mesh",
+        "bifurcation",
+        "lle",
+        "sweep-kv",
+        "tvms",
+        "map",
+        "branch",
+    ]);
     charts::watch_sizes(&watched, || {
         super::mesh::refit();
         with_app(|app| {
             app.schedule_redraw();
             app.draw_sweep();
             app.draw_tvms();
+            app.draw_branch();
         })
     });
 }
@@ -348,6 +362,7 @@ fn wire_page_events() {
                 app.schedule_redraw();
                 app.draw_sweep();
                 app.draw_tvms();
+                app.draw_branch();
             })
         });
     }
@@ -391,7 +406,12 @@ impl App {
                 id,
                 controls,
                 reset,
+                start,
             } => {
+                if self.br.panel.picked().is_some() {
+                    // An orbit picked on the S-curve is drawn only at its own controls.
+                    self.branch_msg(crate::ui::branch_panel::Msg::LiveControls(controls));
+                }
                 self.sent.push_back((id, dom::now_ms()));
                 while self.sent.len() > 64 {
                     self.sent.pop_front();
@@ -401,6 +421,7 @@ impl App {
                     controls,
                     window: self.window,
                     reset,
+                    start,
                 };
                 if let Some(c) = self.client.as_mut() {
                     c.send(request);
@@ -530,6 +551,7 @@ impl App {
         self.schedule_redraw();
         self.draw_sweep();
         self.draw_tvms();
+        self.draw_branch();
     }
 
     fn write_hash(&mut self) {
@@ -540,7 +562,8 @@ impl App {
             story: self.stories.link(),
         }
         .to_hash()
-            + &self.mp.hash();
+            + &self.mp.hash()
+            + &self.br.panel.hash();
         if hash != self.written_hash {
             if let Some(w) = web_sys::window() {
                 if let Ok(h) = w.history() {
@@ -625,7 +648,9 @@ impl App {
                 Response::Load { .. }
                 | Response::SweepChunk { .. }
                 | Response::SweepEvents { .. }
-                | Response::MapRows { .. },
+                | Response::MapRows { .. }
+                | Response::Branch { .. }
+                | Response::Orbit { .. },
             ) => {}
             Err(message) => {
                 self.recover(&format!("The solver stopped ({message})"));

@@ -590,21 +590,11 @@ pub fn branch_cmd(
             param.symbol(),
             motion.label()
         )),
-        BranchError::Spec { field, message } => UserError(format!("--{field}: {message}")),
+        BranchError::Spec { field, message } => UserError(format!("--{}: {message}", field.name())),
         BranchError::Run(e) => UserError(e.to_string()),
     })?;
     let p = b.param;
-    let header = settings_header(
-        "branch",
-        &base,
-        &window,
-        &[
-            ("param", p.name().to_string()),
-            ("from", b.from.to_string()),
-            ("to", b.to.to_string()),
-            ("max_points", b.max_points.to_string()),
-        ],
-    );
+    let header = hcrg::export::branch_header(&spec, &base, &window);
     let in_units = CsvUnits {
         units,
         scales: PhysicalScales::of(&params),

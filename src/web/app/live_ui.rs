@@ -266,6 +266,7 @@ impl App {
             result.controls.omega,
             &self.readout_texts(result),
         );
+        self.show_coexisting(result);
         if !diverged {
             self.name_jump(result);
             // The summaries after the pass's drawing: a text change between two charts would

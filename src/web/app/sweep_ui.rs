@@ -88,7 +88,7 @@ impl SweepUi {
 }
 
 /// The form's texts.
-fn read_form() -> Form {
+pub(super) fn read_form() -> Form {
     Form {
         param: value_of("sweep-param"),
         from: value_of("sweep-from"),
@@ -456,6 +456,7 @@ impl App {
         if let Some(p) = self.sw.pool.as_mut() {
             p.set_preamble(preamble);
         }
+        self.set_branch_preamble();
     }
 
     fn on_pool(&mut self, i: usize, event: WorkerEvent) {

@@ -87,13 +87,18 @@ pub(super) fn mark_titles(canvas: &HtmlCanvasElement, x: &str, y: &str, units: U
 impl App {
     /// The live result `r` as the charts draw it in the page's units.
     pub(super) fn live_view(&self, r: &LiveResult) -> LiveView {
-        live_view(
+        let scales = scales_of(r, self.op_params());
+        let view = live_view(
             r,
             &r.controls,
-            &scales_of(r, self.op_params()),
+            &scales,
             self.state().units,
             self.state().wave,
-        )
+        );
+        match self.unstable_orbit(&r.controls) {
+            Some(orbit) => view.with_unstable(orbit, &scales),
+            None => view,
+        }
     }
 
     /// Put the units and the waveform's quantity into the selects, captions and notes.
@@ -151,6 +156,7 @@ impl App {
         self.schedule_redraw();
         self.show_readout();
         self.draw_sweep();
+        self.draw_branch();
     }
 
     /// The read-out of the last result drawn, again (its unit-dependent cells).

@@ -137,7 +137,7 @@ pub struct Geom {
 
 impl Geom {
     /// The plot area of `chart`, showing the data ranges `x` × `y`.
-    fn of(chart: &Chart, x: (f64, f64), y: (f64, f64), m: &Metrics) -> Geom {
+    pub fn of(chart: &Chart, x: (f64, f64), y: (f64, f64), m: &Metrics) -> Geom {
         let (xr, yr) = chart.plotting_area().get_pixel_range();
         Geom {
             left: xr.start,

@@ -49,6 +49,7 @@ pub fn draw<'v>(
                 &v.poincare_u,
                 &v.poincare_du,
                 (&v.orbit_u, &v.orbit_du),
+                (&v.unstable_u, &v.unstable_du),
                 v.backlash,
                 (&v.u_title, &v.du_title),
                 v.phase_min_span,

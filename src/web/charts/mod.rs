@@ -7,6 +7,7 @@
 
 pub mod backend;
 pub mod bifurcation;
+pub mod branch;
 pub mod kv;
 pub mod live;
 pub mod map;

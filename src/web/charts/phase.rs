@@ -16,10 +16,12 @@ pub fn draw(
     pu: &[f64],
     pdu: &[f64],
     orbit: (&[f64], &[f64]),
+    unstable: (&[f64], &[f64]),
     backlash: f64,
     titles: (&str, &str),
     min_span: (f64, f64),
 ) -> Result<Metrics, String> {
+    let ku = unstable.0.len().min(unstable.1.len());
     let k = orbit.0.len().min(orbit.1.len());
     let surface = target.into();
     let (root, m) = area(&surface)?;
@@ -33,8 +35,17 @@ pub fn draw(
         empty(&root, &m, "no trajectory")?;
         return Ok(m);
     }
-    let x = super::held("phase.u", extent(u[..n].iter().chain(pu), min_span.0));
-    let y = super::held("phase.du", extent(du[..n].iter().chain(pdu), min_span.1));
+    let x = super::held(
+        "phase.u",
+        extent(u[..n].iter().chain(pu).chain(&unstable.0[..ku]), min_span.0),
+    );
+    let y = super::held(
+        "phase.du",
+        extent(
+            du[..n].iter().chain(pdu).chain(&unstable.1[..ku]),
+            min_span.1,
+        ),
+    );
     let y_fmt = |v: &f64| tick(*v);
     let mut chart = frame(&root, &m, x, y, titles.0, titles.1, &y_fmt, None)?;
     for r in [backlash, -backlash] {
@@ -71,6 +82,22 @@ pub fn draw(
         )
         .map_err(err)?;
     super::poincare::orbit_points(&mut chart, &m, &orbit.0[..k], &orbit.1[..k])?;
+    if ku >= 2 {
+        // The unstable orbit of a computed branch: no run reaches it, so it is drawn dashed.
+        let pts: Vec<(f64, f64)> = unstable.0[..ku]
+            .iter()
+            .zip(&unstable.1[..ku])
+            .map(|(a, b)| (*a, *b))
+            .collect();
+        super::dashed(
+            &surface,
+            &chart,
+            &pts,
+            (m.px(6.0), m.px(4.0)),
+            super::branch::branch_colour(2),
+            m.line(2.0),
+        )?;
+    }
     root.present().map_err(err)?;
     Ok(m)
 }
