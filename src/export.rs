@@ -11,11 +11,13 @@ use crate::model::Controls;
 pub use crate::model::units::units_line;
 
 /// The physical quantity a swept parameter stands for ([`Quantity::of_control`]; b̄ = b̄_1 =
-/// b̄_2 a clearance in µm).
+/// b̄_2 a clearance in µm); none for a design input, whose values are in its flag's unit
+/// (mm, degrees, a coefficient, teeth, rpm) in either units.
 pub fn param_quantity(param: SweepParam) -> Option<Quantity> {
     match param {
         SweepParam::Control(c) => Quantity::of_control(c),
         SweepParam::BothBearings => Some(Quantity::Deflection),
+        SweepParam::Geometry(_) | SweepParam::Rpm => None,
     }
 }
 
@@ -36,6 +38,7 @@ pub fn value_column(param: SweepParam, units: Units) -> String {
     let stem = match param {
         SweepParam::Control(c) => c.def().column,
         SweepParam::BothBearings => "b_bearing",
+        SweepParam::Geometry(_) | SweepParam::Rpm => param.name(),
     };
     column_name(param_quantity(param), units, "value", stem)
 }
@@ -139,6 +142,18 @@ pub fn summary_rows_in(
     param: SweepParam,
     units: Option<&CsvUnits>,
 ) -> String {
+    summary_rows_over(pts, |v| param.apply(base, v).omega, param, units)
+}
+
+/// [`summary_rows_in`] with Ω of each value from `omega_at` (a design input's Ω follows each
+/// pair's natural frequency); a value that gives no pair is a row with motion `invalid` and
+/// the other columns empty.
+pub fn summary_rows_over(
+    pts: &[SweepPoint],
+    omega_at: impl Fn(f64) -> f64,
+    param: SweepParam,
+    units: Option<&CsvUnits>,
+) -> String {
     let physical = units.filter(|u| u.units == Units::Physical);
     let mut s = match physical {
         None => String::from("direction,value,motion,period,lle,lle_per_period,dynamic_factor\n"),
@@ -150,7 +165,12 @@ pub fn summary_rows_in(
     };
     let (p, rate) = (param_quantity(param), Some(Quantity::Rate));
     for pt in pts {
-        let period_tau = std::f64::consts::TAU / param.apply(base, pt.value).omega;
+        if pt.motion == crate::analysis::Motion::Invalid {
+            let x = physical.map_or(pt.value, |u| u.to(p, pt.value));
+            s += &format!("{},{x},invalid,,,,\n", pt.direction.name());
+            continue;
+        }
+        let period_tau = std::f64::consts::TAU / omega_at(pt.value);
         let n = pt
             .motion
             .period()

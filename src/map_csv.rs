@@ -117,8 +117,12 @@ pub fn pixel_line_in(p: &Pixel, spec: &MapSpec, units: &CsvUnits) -> String {
     })
 }
 
-/// One data line (with its newline).
+/// One data line (with its newline); a pixel that gives no pair to solve is its x, y and
+/// `invalid`, the other columns empty.
 pub fn pixel_line(p: &Pixel) -> String {
+    if p.motion == crate::analysis::Motion::Invalid {
+        return format!("{},{},invalid,,,,,,\n", p.x, p.y);
+    }
     let period = p.motion.period().map(|n| n.to_string()).unwrap_or_default();
     format!(
         "{},{},{},{period},{},{},{},{},{}\n",
@@ -142,11 +146,24 @@ pub fn write(settings: &MapSettings, shard: Shard, rows: &[Vec<Pixel>]) -> Strin
 /// [`write()`] in `units` (the pair's scales from `settings.params`); dimensionless is
 /// [`write()`]'s file byte for byte.
 pub fn write_in(settings: &MapSettings, shard: Shard, rows: &[Vec<Pixel>], units: Units) -> String {
+    write_with(settings, shard, rows, units, "")
+}
+
+/// [`write_in`] with `invalid`'s `# invalid …` lines (a design map's pixels that give no
+/// pair, with their reasons; the same in every shard, so [`merge`] compares them as
+/// settings) after the settings.
+pub fn write_with(
+    settings: &MapSettings,
+    shard: Shard,
+    rows: &[Vec<Pixel>],
+    units: Units,
+    invalid: &str,
+) -> String {
     let csv_units = CsvUnits {
         units,
         ..CsvUnits::dimensionless(&settings.params)
     };
-    let mut out = settings_lines_in(settings, units);
+    let mut out = settings_lines_in(settings, units) + invalid;
     if shard != Shard::WHOLE {
         out.push_str(&format!("{SHARD_PREFIX}{shard}\n"));
     }

@@ -23,16 +23,20 @@ pub enum Motion {
     Chaotic,
     /// The state left every sane bound or became non-finite (no steady motion).
     Diverged,
+    /// No pair to solve at this value of a design study (impossible geometry, or a speed
+    /// outside Ω's range for the pair): nothing was integrated.
+    Invalid,
 }
 
 impl Motion {
-    /// "period-n", "quasi-periodic", "chaotic", "diverged".
+    /// "period-n", "quasi-periodic", "chaotic", "diverged", "invalid".
     pub fn label(&self) -> String {
         match self {
             Motion::Periodic(n) => format!("period-{n}"),
             Motion::QuasiPeriodic => "quasi-periodic".into(),
             Motion::Chaotic => "chaotic".into(),
             Motion::Diverged => "diverged".into(),
+            Motion::Invalid => "invalid".into(),
         }
     }
 
@@ -42,6 +46,7 @@ impl Motion {
             "quasi-periodic" => Some(Motion::QuasiPeriodic),
             "chaotic" => Some(Motion::Chaotic),
             "diverged" => Some(Motion::Diverged),
+            "invalid" => Some(Motion::Invalid),
             l => l
                 .strip_prefix("period-")?
                 .parse()

@@ -141,6 +141,56 @@ pub struct BranchPoint {
     pub exit: Carry,
 }
 
+impl BranchPoint {
+    /// A value that gives no pair to solve ([`SweepRunError::Invalid`]): motion
+    /// [`Motion::Invalid`], nothing sampled, the exponent and K_v NaN ("not computed"), and
+    /// rest handed on (the next value starts afresh, as after a jump).
+    pub fn invalid(value: f64, direction: Direction) -> Self {
+        BranchPoint {
+            point: SweepPoint {
+                direction,
+                value,
+                poincare: Vec::new(),
+                motion: Motion::Invalid,
+                lle: f64::NAN,
+                dynamic_factor: f64::NAN,
+            },
+            route: Route::Integrated,
+            orbit: None,
+            lost: None,
+            branch_ended: false,
+            extrema: None,
+            section_size: 0.0,
+            u_range: [f64::NAN, f64::NAN],
+            exit: Carry::REST,
+        }
+    }
+}
+
+/// The system at `value`, or `None` where the value gives no pair to solve (any other error
+/// stops the sweep).
+fn valid_system(family: &impl Family, value: f64) -> Result<Option<GearSystem>, SweepRunError> {
+    match family.system_at(value) {
+        Ok(sys) => Ok(Some(sys)),
+        Err(SweepRunError::Invalid(_)) => Ok(None),
+        Err(e) => Err(e),
+    }
+}
+
+/// [`solve_value`] over a family: a value that gives no pair is [`BranchPoint::invalid`].
+fn solve_in_family(
+    family: &impl Family,
+    value: f64,
+    direction: Direction,
+    window: &Window,
+    carry: &Carry,
+) -> Result<BranchPoint, SweepRunError> {
+    Ok(match valid_system(family, value)? {
+        Some(sys) => solve_value(&sys, value, direction, window, carry),
+        None => BranchPoint::invalid(value, direction),
+    })
+}
+
 fn sup(x: &State) -> f64 {
     x.iter().fold(0.0f64, |m, v| m.max(v.abs()))
 }
@@ -539,8 +589,7 @@ pub fn solve_chunk(
             let mut c = Carry::REST;
             if !plan.reset {
                 for &v in &plan.lead_in {
-                    let sys = family.system_at(v)?;
-                    c = solve_value(&sys, v, plan.direction, window, &c).exit;
+                    c = solve_in_family(family, v, plan.direction, window, &c)?.exit;
                 }
             }
             c
@@ -554,11 +603,10 @@ pub fn solve_chunk(
     }
     let mut points = Vec::with_capacity(plan.values.len());
     for &v in &plan.values {
-        let sys = family.system_at(v)?;
         if plan.reset {
             carry = Carry::REST;
         }
-        let bp = solve_value(&sys, v, plan.direction, window, &carry);
+        let bp = solve_in_family(family, v, plan.direction, window, &carry)?;
         carry = bp.exit.clone();
         points.push(bp);
     }
@@ -569,7 +617,7 @@ pub fn solve_chunk(
 /// whose transients from the same start run side by side on SIMD lanes ([`LaneSet`], each
 /// lane the scalar RK4 bit for bit), then each value's sampled window, observed for K_v, and
 /// its analysis as the scalar solve does them. `None` when the values cannot share lanes
-/// (then the scalar loop runs).
+/// (then the scalar loop runs), among them a chunk with a value that gives no pair.
 fn solve_from_rest_on_lanes(
     family: &impl Family,
     plan: &ChunkPlan,
@@ -582,8 +630,11 @@ fn solve_from_rest_on_lanes(
     let systems = plan
         .values
         .iter()
-        .map(|&v| family.system_at(v))
-        .collect::<Result<Vec<GearSystem>, SweepRunError>>()?;
+        .map(|&v| valid_system(family, v))
+        .collect::<Result<Option<Vec<GearSystem>>, SweepRunError>>()?;
+    let Some(systems) = systems else {
+        return Ok(None);
+    };
     let refs: Vec<&GearSystem> = systems.iter().collect();
     let Ok(set) = LaneSet::new(&refs) else {
         return Ok(None);

@@ -12,13 +12,15 @@
 
 use serde::{Deserialize, Serialize};
 
+use crate::analysis::continuation::Family;
 use crate::analysis::engineering::{iso_dynamic_factor, DesignAccumulator, IsoOptions};
 use crate::analysis::point::analyse_observed;
+use crate::analysis::sweep::{SweepParam, SweepRunError};
 use crate::analysis::{Motion, Window};
 use crate::gear::iso6336::KvLimit;
 use crate::gear::{compute_tvms, GearPairGeometry, GeometryError, GeometryField, TvmsReport};
 use crate::model::units::{omega_at_rpm, with_load, Load};
-use crate::model::{Control, Controls, GearPairParams, GearSystem, REST};
+use crate::model::{Control, Controls, DimensionlessSystem, GearPairParams, GearSystem, REST};
 
 /// The geometry inputs a study can vary, in the order the help lists them.
 pub const VARIABLE_FIELDS: [GeometryField; 8] = [
@@ -249,6 +251,59 @@ pub fn geometry_at(input: &DesignStudyInput, value: f64) -> Result<GearPairGeome
     Ok(g)
 }
 
+/// A geometry check's error as the reason a value gives no pair.
+fn geometry_invalid(e: &GeometryError) -> Invalid {
+    Invalid::Geometry {
+        field: e.field(),
+        reason: e.reason(),
+    }
+}
+
+/// How the operating speed is held while a design input varies.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Speed {
+    /// The pinion speed n₁ in rpm is held: Ω follows each pair's natural frequency
+    /// ([`omega_at_rpm`], as `--rpm` sets it).
+    Rpm(f64),
+    /// Ω of the controls is held (as `--omega` sets it).
+    Omega,
+}
+
+/// The pair `params` with the TVMS `report` of `geometry` (when given) at the operating
+/// point: its parameters (the load at the speed) and controls (Ω of the speed, the other
+/// controls `controls`'). The one conversion a design study and a design sweep share.
+pub fn pair_at(
+    params: &GearPairParams,
+    controls: &Controls,
+    tvms: Option<(&GearPairGeometry, &TvmsReport)>,
+    speed: Speed,
+    torque_nm: Option<f64>,
+) -> Result<(GearPairParams, Controls), Invalid> {
+    let model = |e: &dyn std::fmt::Display| Invalid::Model {
+        reason: e.to_string(),
+    };
+    let params = match tvms {
+        Some((g, report)) => params.with_tvms(g, report),
+        None => params.clone(),
+    };
+    let omega = match speed {
+        Speed::Rpm(rpm) => {
+            let omega = omega_at_rpm(&params, rpm).map_err(|e| model(&e))?;
+            Control::Omega
+                .check(omega)
+                .map_err(|_| Invalid::Speed { omega })?
+        }
+        Speed::Omega => controls.omega,
+    };
+    let params = match torque_nm {
+        Some(t) => with_load(&params, omega, Load::TorqueNm(t)).map_err(|e| model(&e))?,
+        None => params,
+    };
+    let controls = Controls { omega, ..*controls };
+    Ok((params, controls))
+}
+
 /// The pair at `value` ready to integrate: its parameters (the geometry's stiffness, the
 /// load at the speed) and controls (Ω of the speed), with the TVMS report.
 fn point_setup(
@@ -256,31 +311,15 @@ fn point_setup(
     value: f64,
     cache: &mut TvmsCache,
 ) -> Result<(GearPairParams, Controls, TvmsReport, GearPairGeometry), Invalid> {
-    let model = |e: &dyn std::fmt::Display| Invalid::Model {
-        reason: e.to_string(),
-    };
     let g = geometry_at(input, value)?;
-    let report = cache
-        .get(&g)
-        .as_ref()
-        .map_err(|e| Invalid::Geometry {
-            field: e.field(),
-            reason: e.reason(),
-        })?
-        .clone();
-    let params = input.params.with_tvms(&g, &report);
-    let omega = omega_at_rpm(&params, input.pinion_rpm).map_err(|e| model(&e))?;
-    let omega = Control::Omega
-        .check(omega)
-        .map_err(|_| Invalid::Speed { omega })?;
-    let params = match input.torque_nm {
-        Some(t) => with_load(&params, omega, Load::TorqueNm(t)).map_err(|e| model(&e))?,
-        None => params,
-    };
-    let controls = Controls {
-        omega,
-        ..input.controls
-    };
+    let report = cache.get(&g).as_ref().map_err(geometry_invalid)?.clone();
+    let (params, controls) = pair_at(
+        &input.params,
+        &input.controls,
+        Some((&g, &report)),
+        Speed::Rpm(input.pinion_rpm),
+        input.torque_nm,
+    )?;
     Ok((params, controls, report, g))
 }
 
@@ -386,4 +425,222 @@ pub fn csv_rows(study: &DesignStudy) -> String {
         };
     }
     s
+}
+
+/// The pair a design sweep, map or branch varies, plain data: the gear geometry, the other
+/// physical inputs, the fixed controls and how the speed and load are held. Each value of a
+/// swept design input ([`SweepParam::is_design`]) is this pair with that input set
+/// ([`DesignPair::with`]), solved as `hcrg classify` solves one point.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct DesignPair {
+    /// The pair's geometry (`None`: no valid geometry was given; then only the speed and the
+    /// controls can vary and the stiffness is `params`').
+    pub geometry: Option<GearPairGeometry>,
+    /// The derived inputs to derive again when a geometry input changes.
+    pub derived: Derived,
+    /// Whether the mesh stiffness is the geometry's TVMS (always when a geometry input is
+    /// swept), else `params`' own (the paper's Table 2).
+    pub geometry_stiffness: bool,
+    /// Masses, inertias, bearings, power, force model and, without `geometry_stiffness`,
+    /// the stiffness.
+    pub params: GearPairParams,
+    /// The fixed controls (Ω among them when the speed is [`Speed::Omega`]).
+    pub controls: Controls,
+    /// How the speed is held.
+    pub speed: Speed,
+    /// T₁, pinion torque, N·m, held at every value; `None`: the params' input power.
+    pub torque_nm: Option<f64>,
+}
+
+impl DesignPair {
+    /// This pair with `param` set to `value`: a control (Ω then held as Ω), a geometry input
+    /// (in its flag's unit, the unset derived inputs derived again; the stiffness is then the
+    /// geometry's) or the speed in rpm.
+    pub fn with(&self, param: SweepParam, value: f64) -> Result<DesignPair, Invalid> {
+        let mut p = self.clone();
+        match param {
+            SweepParam::Control(_) | SweepParam::BothBearings => {
+                p.controls = param.apply(&self.controls, value);
+                if param == SweepParam::Omega {
+                    p.speed = Speed::Omega;
+                }
+            }
+            SweepParam::Rpm => p.speed = Speed::Rpm(value),
+            SweepParam::Geometry(field) => {
+                let Some(g) = p.geometry.as_mut() else {
+                    return Err(Invalid::Value {
+                        reason: format!("--{}: no gear geometry to vary", field.key()),
+                    });
+                };
+                set_field(g, field, value).map_err(|reason| Invalid::Value { reason })?;
+                if self.derived.hub_bore {
+                    g.hub_bore_radius_m = [g.derived_hub_bore_radius_m(); 2];
+                }
+                if self.derived.center_distance {
+                    g.center_distance_m = g.derived_center_distance_m();
+                }
+                p.geometry_stiffness = true;
+            }
+        }
+        Ok(p)
+    }
+
+    /// The pair's parameters and controls at its operating point ([`pair_at`]), the TVMS of
+    /// its geometry from `tvms`.
+    pub fn solved_with(&self, tvms: &SharedTvms) -> Result<(GearPairParams, Controls), Invalid> {
+        let report = match (&self.geometry, self.geometry_stiffness) {
+            (Some(g), true) => Some((g, tvms.get(g).map_err(|e| geometry_invalid(&e))?)),
+            (None, true) => {
+                return Err(Invalid::Value {
+                    reason: "no gear geometry for the mesh stiffness".into(),
+                })
+            }
+            (_, false) => None,
+        };
+        pair_at(
+            &self.params,
+            &self.controls,
+            report.as_ref().map(|(g, r)| (*g, r)),
+            self.speed,
+            self.torque_nm,
+        )
+    }
+
+    /// The speed in rpm for reasons ([`Invalid::reason`]): the held rpm, else Ω's.
+    fn rpm(&self) -> f64 {
+        match self.speed {
+            Speed::Rpm(n) => n,
+            Speed::Omega => crate::model::units::PhysicalScales::of(&self.params)
+                .pinion_rpm(self.controls.omega),
+        }
+    }
+}
+
+/// A [`TvmsCache`] shared by threads (the rows of a map): each geometry's TVMS computed once,
+/// outside the lock.
+#[derive(Debug, Default)]
+pub struct SharedTvms {
+    cache: std::sync::Mutex<Vec<(GearPairGeometry, Result<TvmsReport, GeometryError>)>>,
+}
+
+impl SharedTvms {
+    /// An empty cache.
+    pub fn new() -> Self {
+        Self::default()
+    }
+
+    /// The TVMS of `geometry` (its check's first error when it describes no pair), as
+    /// [`TvmsCache::get`] computes it.
+    pub fn get(&self, geometry: &GearPairGeometry) -> Result<TvmsReport, GeometryError> {
+        let lock = || self.cache.lock().unwrap_or_else(|e| e.into_inner());
+        if let Some((_, r)) = lock().iter().find(|(g, _)| g == geometry) {
+            return r.clone();
+        }
+        let r = TvmsCache::new().get(geometry).clone();
+        let mut c = lock();
+        if !c.iter().any(|(g, _)| g == geometry) {
+            c.push((geometry.clone(), r.clone()));
+        }
+        r
+    }
+
+    /// Geometries computed so far.
+    pub fn len(&self) -> usize {
+        self.cache.lock().map_or(0, |c| c.len())
+    }
+
+    /// Whether nothing was computed yet.
+    pub fn is_empty(&self) -> bool {
+        self.len() == 0
+    }
+}
+
+/// One value's pair, or why it has none (one line).
+type Solved = Result<(GearPairParams, Controls), String>;
+
+/// The systems of a design sweep: `param` over a [`DesignPair`], each value's pair
+/// ([`DesignPair::with`], [`DesignPair::solved_with`]) computed once and kept; a value that
+/// gives no pair is [`SweepRunError::Invalid`] with its reason, which the sweep writes as a
+/// row with motion `invalid`.
+pub struct DesignFamily<'a> {
+    base: Result<DesignPair, Invalid>,
+    param: SweepParam,
+    steps: u32,
+    tvms: &'a SharedTvms,
+    solved: std::sync::Mutex<Vec<(u64, Solved)>>,
+}
+
+impl<'a> DesignFamily<'a> {
+    /// `param` over `base` on `steps` steps per period, the TVMS from `tvms`.
+    pub fn new(base: DesignPair, param: SweepParam, steps: u32, tvms: &'a SharedTvms) -> Self {
+        Self::over(Ok(base), param, steps, tvms)
+    }
+
+    /// [`Self::new`] over a base that may itself give no pair (a map row whose y value is
+    /// impossible: every value of the row is then invalid for that reason).
+    pub fn over(
+        base: Result<DesignPair, Invalid>,
+        param: SweepParam,
+        steps: u32,
+        tvms: &'a SharedTvms,
+    ) -> Self {
+        Self {
+            base,
+            param,
+            steps,
+            tvms,
+            solved: std::sync::Mutex::new(Vec::new()),
+        }
+    }
+
+    /// The pair at `value`: its parameters and controls, or why it has none.
+    pub fn pair_at(&self, value: f64) -> Solved {
+        let key = value.to_bits();
+        let lock = || self.solved.lock().unwrap_or_else(|e| e.into_inner());
+        if let Some((_, r)) = lock().iter().find(|(k, _)| *k == key) {
+            return r.clone();
+        }
+        let r = self.solve(value);
+        lock().push((key, r.clone()));
+        r
+    }
+
+    fn solve(&self, value: f64) -> Solved {
+        let base = self.base.as_ref().map_err(|e| e.reason(f64::NAN))?;
+        let pair = base
+            .with(self.param, value)
+            .map_err(|e| e.reason(base.rpm()))?;
+        pair.solved_with(self.tvms)
+            .map_err(|e| e.reason(pair.rpm()))
+    }
+
+    /// The ISO 6336-1 Method B K_v at `value` (`None` where the value gives no pair or the
+    /// standard's inputs leave its range), of the value's geometry.
+    pub fn iso_kv(&self, value: f64, options: &IsoOptions) -> Option<f64> {
+        let (params, controls) = self.pair_at(value).ok()?;
+        let base = self.base.as_ref().ok()?;
+        let pair = base.with(self.param, value).ok()?;
+        let geometry = pair.geometry?.validate().ok()?;
+        iso_dynamic_factor(&params, &geometry, controls.omega, options)
+            .ok()
+            .map(|d| d.kv)
+    }
+}
+
+impl Family for DesignFamily<'_> {
+    fn system_at(&self, value: f64) -> Result<GearSystem, SweepRunError> {
+        Ok(GearSystem::new(
+            self.constants_at(value)?,
+            self.steps as usize,
+        ))
+    }
+
+    fn constants_at(&self, value: f64) -> Result<DimensionlessSystem, SweepRunError> {
+        let (params, controls) = self.pair_at(value).map_err(SweepRunError::Invalid)?;
+        controls.validate()?;
+        Ok(DimensionlessSystem::derive(
+            &params.with_controls(&controls),
+            controls.omega,
+        )?)
+    }
 }

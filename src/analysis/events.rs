@@ -348,8 +348,29 @@ pub fn detect(
     Ok(out)
 }
 
-/// The events between values i and i + 1 of a branch.
+/// The events between values i and i + 1 of a branch; none where either value, or a value
+/// the refinement meets between them, gives no pair to solve ([`Motion::Invalid`]).
 pub fn events_at(
+    family: &impl Family,
+    branch: &Branch,
+    window: &Window,
+    i: usize,
+) -> Result<Vec<Event>, SweepRunError> {
+    let pts = &branch.points;
+    if [&pts[i], &pts[i + 1]]
+        .iter()
+        .any(|p| p.point.motion == Motion::Invalid)
+    {
+        return Ok(Vec::new());
+    }
+    match events_between(family, branch, window, i) {
+        Err(SweepRunError::Invalid(_)) => Ok(Vec::new()),
+        r => r,
+    }
+}
+
+/// [`events_at`] between two values that both give a pair.
+fn events_between(
     family: &impl Family,
     branch: &Branch,
     window: &Window,
@@ -493,7 +514,7 @@ fn orbit_events(
 fn converged(family: &impl Family, p: &BranchPoint) -> Result<[f64; 2], SweepRunError> {
     match p.point.motion {
         Motion::Periodic(_) => Ok([p.point.lle, 0.0]),
-        Motion::Diverged => Ok([f64::NAN, f64::NAN]),
+        Motion::Diverged | Motion::Invalid => Ok([f64::NAN, f64::NAN]),
         _ => {
             let sys = family.system_at(p.point.value)?;
             let est =

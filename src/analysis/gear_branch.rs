@@ -475,6 +475,20 @@ pub fn orbit_branches(
     window: &Window,
     spec: &BranchSpec,
 ) -> Result<BranchResult, BranchError> {
+    let f = family(params, *base, spec.param, window.steps_per_period);
+    orbit_branches_in(&f, base, window, spec)
+}
+
+/// [`orbit_branches`] over any family of systems (a design input's
+/// [`DesignFamily`](super::design::DesignFamily): the TVMS of each value's geometry); `base`
+/// the fixed controls the range is checked against. A value that gives no pair ends the
+/// branch there, as a step no orbit could be corrected at.
+pub fn orbit_branches_in(
+    f: &impl Family,
+    base: &Controls,
+    window: &Window,
+    spec: &BranchSpec,
+) -> Result<BranchResult, BranchError> {
     let bad = |field, message: String| Err(BranchError::Spec { field, message });
     if !spec.from.is_finite() {
         return bad(
@@ -506,7 +520,6 @@ pub fn orbit_branches(
         }
     }
     window.validate().map_err(SweepRunError::Window)?;
-    let f = family(params, *base, spec.param, window.steps_per_period);
     let sys = f.system_at(spec.from)?;
     let orbit =
         start_orbit(&sys, window, spec.x0).map_err(|motion| BranchError::NoPeriodicOrbit {
@@ -514,7 +527,7 @@ pub fn orbit_branches(
             value: spec.from,
             motion,
         })?;
-    let section = GearSection::new(&f);
+    let section = GearSection::new(f);
     let branches = continue_with_switching(
         &section,
         &orbit.state,

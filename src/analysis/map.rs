@@ -16,7 +16,7 @@ use super::point::analyse_run;
 use super::steady::{
     aligning_periods, run_observed, sane, Integrator, Record, SampleObserver, SteadyRun,
 };
-use super::sweep::{family, grid, Direction, SweepParam};
+use super::sweep::{grid, ControlFamily, Direction, SweepParam};
 use super::Window;
 
 /// Most pixels one map may have: 4 million (a 2000 x 2000 map; its CSV is about 400 MB).
@@ -314,38 +314,67 @@ pub fn solve_row_group(
     ys: &[f64],
     window: &Window,
 ) -> Result<Vec<Vec<Pixel>>, String> {
+    let rows = control_rows(params, base, spec, window);
+    solve_row_group_in(&rows, spec, ys, window)
+}
+
+/// The family of each row of a map over fixed physical inputs: `spec.x.param` over `base`
+/// with `spec.y.param` set to the row's y.
+fn control_rows<'a>(
+    params: &'a GearPairParams,
+    base: &'a Controls,
+    spec: &'a MapSpec,
+    window: &Window,
+) -> impl Fn(f64) -> ControlFamily<'a> + Sync + 'a {
+    let steps = window.steps_per_period;
+    move |y: f64| ControlFamily {
+        params,
+        base: spec.y.param.apply(base, y),
+        param: spec.x.param,
+        steps,
+    }
+}
+
+/// [`solve_row_group`] over any row families (`rows(y)`: the systems of row y over x, e.g. a
+/// design map's [`DesignFamily`](super::design::DesignFamily)). A pixel whose value gives no
+/// pair is [`Motion::Invalid`] and its row goes on from rest.
+pub fn solve_row_group_in<F: Family>(
+    rows_of: &(impl Fn(f64) -> F + Sync),
+    spec: &MapSpec,
+    ys: &[f64],
+    window: &Window,
+) -> Result<Vec<Vec<Pixel>>, String> {
     window.validate().map_err(|e| format!("window: {e}"))?;
     let mut xs = spec.x.values();
     if spec.direction == Direction::Down {
         xs.reverse();
     }
-    let families: Vec<_> = ys
-        .iter()
-        .map(|&y| {
-            family(
-                params,
-                spec.y.param.apply(base, y),
-                spec.x.param,
-                window.steps_per_period,
-            )
-        })
-        .collect();
+    let families: Vec<F> = ys.iter().map(|&y| rows_of(y)).collect();
     let sampled = window.sampled_periods as usize;
     let mut carries = vec![Carry::REST; ys.len()];
     let mut rows: Vec<Vec<Pixel>> = ys.iter().map(|_| Vec::with_capacity(xs.len())).collect();
     for &x in &xs {
-        let systems = families
-            .iter()
-            .map(|f| f.system_at(x).map_err(|e| e.to_string()))
-            .collect::<Result<Vec<GearSystem>, String>>()?;
+        let mut systems: Vec<Option<GearSystem>> = Vec::with_capacity(ys.len());
+        for f in &families {
+            match f.system_at(x) {
+                Ok(sys) => systems.push(Some(sys)),
+                Err(super::sweep::SweepRunError::Invalid(_)) => systems.push(None),
+                Err(e) => return Err(e.to_string()),
+            }
+        }
         let mut solved: Vec<Option<continuation::BranchPoint>> = vec![None; ys.len()];
         let mut pending: Vec<(usize, continuation::Fallback)> = Vec::new();
         for (r, sys) in systems.iter().enumerate() {
+            let Some(sys) = sys else {
+                solved[r] = Some(continuation::BranchPoint::invalid(x, spec.direction));
+                continue;
+            };
             match continuation::solve_by_newton(sys, x, spec.direction, window, &carries[r]) {
                 Ok(bp) => solved[r] = Some(bp),
                 Err(f) => pending.push((r, f)),
             }
         }
+        let system = |r: usize| systems[r].as_ref();
         // Rows discarding the same transient (`continuation::transient_periods`) integrate
         // together, and the sampled window's mesh-force peaks (K_v of a value that is not a
         // confirmed orbit) are observed in the same pass as `continuation::solve_value`
@@ -360,7 +389,7 @@ pub fn solve_row_group(
         pending.sort_by_key(|p| p.2);
         let mut peaks: Vec<MeshForcePeaks> = pending
             .iter()
-            .map(|(r, _, _)| MeshForcePeaks::of_system(&systems[*r]))
+            .filter_map(|(r, _, _)| system(*r).map(MeshForcePeaks::of_system))
             .collect();
         let mut runs: Vec<SteadyRun> = Vec::with_capacity(pending.len());
         let mut lo = 0;
@@ -368,7 +397,7 @@ pub fn solve_row_group(
             let transient = pending[lo].2;
             let hi = lo + pending[lo..].partition_point(|p| p.2 == transient);
             let group = &pending[lo..hi];
-            let sys: Vec<&GearSystem> = group.iter().map(|(r, _, _)| &systems[*r]).collect();
+            let sys: Vec<&GearSystem> = group.iter().filter_map(|(r, _, _)| system(*r)).collect();
             let starts: Vec<State> = group.iter().map(|(r, _, _)| carries[*r].state).collect();
             runs.extend(first_windows(
                 &sys,
@@ -381,9 +410,10 @@ pub fn solve_row_group(
         }
         let pending = pending.into_iter().map(|(r, f, _)| (r, f));
         for (((r, fallback), run0), peaks) in pending.zip(runs).zip(&peaks) {
-            let a = analyse_run(&systems[r], run0, window);
+            let sys = system(r).ok_or("a pixel lost its system")?;
+            let a = analyse_run(sys, run0, window);
             solved[r] = Some(continuation::solve_integrated(
-                &systems[r],
+                sys,
                 x,
                 spec.direction,
                 window,
@@ -399,7 +429,10 @@ pub fn solve_row_group(
                 y: ys[r],
                 motion: bp.point.motion,
                 lle: bp.point.lle,
-                impact: ImpactRegime::from_range(bp.u_range[0], systems[r].constants.backlash),
+                impact: match system(r) {
+                    Some(sys) => ImpactRegime::from_range(bp.u_range[0], sys.constants.backlash),
+                    None => ImpactRegime::from_range(f64::NAN, f64::NAN),
+                },
                 u_min: bp.u_range[0],
                 u_max: bp.u_range[1],
                 dynamic_factor: bp.point.dynamic_factor,
@@ -458,6 +491,18 @@ pub fn solve_rows(
     rows: &[usize],
     progress: impl Fn(usize) + Sync,
 ) -> Result<Vec<Vec<Pixel>>, String> {
+    let families = control_rows(params, base, spec, window);
+    solve_rows_in(&families, spec, window, rows, progress)
+}
+
+/// [`solve_rows`] over any row families ([`solve_row_group_in`]).
+pub fn solve_rows_in<F: Family>(
+    rows_of: &(impl Fn(f64) -> F + Sync),
+    spec: &MapSpec,
+    window: &Window,
+    rows: &[usize],
+    progress: impl Fn(usize) + Sync,
+) -> Result<Vec<Vec<Pixel>>, String> {
     let ys = spec.y.values();
     let one = |group: &[usize]| -> Result<Vec<Vec<Pixel>>, String> {
         let gy = group
@@ -468,7 +513,7 @@ pub fn solve_rows(
                     .ok_or_else(|| format!("row {r} is outside the map's {} rows", ys.len()))
             })
             .collect::<Result<Vec<f64>, String>>()?;
-        let out = solve_row_group(params, base, spec, &gy, window)?;
+        let out = solve_row_group_in(rows_of, spec, &gy, window)?;
         group.iter().for_each(|r| progress(*r));
         Ok(out)
     };

@@ -4,14 +4,23 @@
 use serde::{Deserialize, Serialize};
 
 /// A swept parameter: one control of Eq. 8, or both bearing clearances at once (the CLI's
-/// `--param bearing`). Name, symbol, range and how it sets [`Controls`] come from the
-/// control's one definition ([`Control`]). On the wire it is its name ("omega", "bearing").
+/// `--param bearing`), or a design input: a gear geometry input (its TVMS recomputed at every
+/// value) or the pinion speed in rpm. Name, symbol, range and how it sets [`Controls`] come
+/// from the control's one definition ([`Control`]), a geometry input's from [`GeometryField`].
+/// On the wire it is its name ("omega", "bearing", "addendum", "rpm").
+///
+/// A design input does not set the controls ([`SweepParam::apply`] leaves them); its values
+/// are solved by [`crate::analysis::design::DesignFamily`].
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
 pub enum SweepParam {
     /// One control.
     Control(Control),
     /// b̄ = b̄_1 = b̄_2.
     BothBearings,
+    /// A gear geometry input (one of [`VARIABLE_FIELDS`]), in its flag's unit.
+    Geometry(GeometryField),
+    /// n₁, the pinion speed in rpm (Ω through the pair's natural frequency).
+    Rpm,
 }
 
 /// Sweep direction.
@@ -24,6 +33,8 @@ pub enum Direction {
     Down,
 }
 
+use crate::analysis::design::VARIABLE_FIELDS;
+use crate::gear::GeometryField;
 use crate::model::{
     Control, ControlError, Controls, DimensionlessSystem, GearPairParams, GearSystem, ModelError,
 };
@@ -48,8 +59,26 @@ impl SweepParam {
     pub const Bearing: SweepParam = SweepParam::BothBearings;
 }
 
+/// The design inputs a sweep, a map axis or a branch can vary: the gear geometry inputs of a
+/// design study ([`VARIABLE_FIELDS`]), then the pinion speed.
+pub const DESIGN_PARAMS: [SweepParam; 9] = {
+    let f = VARIABLE_FIELDS;
+    [
+        SweepParam::Geometry(f[0]),
+        SweepParam::Geometry(f[1]),
+        SweepParam::Geometry(f[2]),
+        SweepParam::Geometry(f[3]),
+        SweepParam::Geometry(f[4]),
+        SweepParam::Geometry(f[5]),
+        SweepParam::Geometry(f[6]),
+        SweepParam::Geometry(f[7]),
+        SweepParam::Rpm,
+    ]
+};
+
 impl SweepParam {
-    /// All swept parameters, in the CLI's order.
+    /// The control parameters (what the page sweeps and maps), in the CLI's order; the
+    /// design inputs follow in [`DESIGN_PARAMS`].
     pub const ALL: [SweepParam; 5] = [
         SweepParam::Omega,
         SweepParam::B,
@@ -58,7 +87,8 @@ impl SweepParam {
         SweepParam::Bearing,
     ];
 
-    /// The controls this parameter sets (the first one stands for it: key, range).
+    /// The controls this parameter sets (the first one stands for it: key, range); none for
+    /// a design input.
     pub fn controls(&self) -> &'static [Control] {
         match self {
             SweepParam::Control(c) => {
@@ -66,44 +96,71 @@ impl SweepParam {
                 std::slice::from_ref(&all[*c as usize])
             }
             SweepParam::BothBearings => Control::Bearing1.linked(false),
+            SweepParam::Geometry(_) | SweepParam::Rpm => &[],
         }
     }
 
-    /// CLI / URL name: the control's key, or "bearing".
+    /// Whether this is a design input (a geometry input or the speed in rpm), solved by
+    /// [`crate::analysis::design::DesignFamily`] rather than over fixed physical inputs.
+    pub const fn is_design(&self) -> bool {
+        matches!(self, SweepParam::Geometry(_) | SweepParam::Rpm)
+    }
+
+    /// CLI / URL name: the control's key, "bearing", the geometry input's flag
+    /// ([`GeometryField::key`]) or "rpm".
     pub const fn name(&self) -> &'static str {
         match self {
             SweepParam::Control(c) => c.key(),
             SweepParam::BothBearings => "bearing",
+            SweepParam::Geometry(f) => f.key(),
+            SweepParam::Rpm => "rpm",
         }
     }
 
-    /// Symbol in the paper: the control's, or "b̄" for both bearings.
+    /// Symbol in the paper: the control's, "b̄" for both bearings, the geometry input's
+    /// ([`GeometryField::symbol`]) or "n₁".
     pub fn symbol(&self) -> &'static str {
         match self {
             SweepParam::Control(c) => c.symbol(),
             SweepParam::BothBearings => "b̄",
+            SweepParam::Geometry(f) => f.symbol(),
+            SweepParam::Rpm => "n₁",
         }
     }
 
-    /// What it is: the control's meaning, or "bearing half clearance (both bearings)".
+    /// What it is: the control's meaning, "bearing half clearance (both bearings)", the
+    /// geometry input's, or "pinion speed, rpm".
     pub fn meaning(&self) -> &'static str {
         match self {
             SweepParam::Control(c) => c.meaning(),
             SweepParam::BothBearings => "bearing half clearance (both bearings)",
+            SweepParam::Geometry(f) => f.meaning(),
+            SweepParam::Rpm => "pinion speed, rpm",
         }
     }
 
-    /// Parse a CLI / URL name.
+    /// Parse a CLI / URL name: a control parameter ([`Self::ALL`]) or a design input
+    /// ([`DESIGN_PARAMS`]).
     pub fn parse(name: &str) -> Option<Self> {
-        Self::ALL.into_iter().find(|p| p.name() == name)
+        Self::ALL
+            .into_iter()
+            .chain(DESIGN_PARAMS)
+            .find(|p| p.name() == name)
+    }
+
+    /// Parse the name of a control parameter only ([`Self::ALL`]: what the page sweeps and
+    /// maps; a design input's name gives `None`).
+    pub fn parse_control(name: &str) -> Option<Self> {
+        Self::parse(name).filter(|p| !p.is_design())
     }
 
     /// `base` with this parameter set to `value` (`bearing` sets b̄_1 = b̄_2: b̄_2 follows
-    /// b̄_1, [`Controls::set_linked`]).
+    /// b̄_1, [`Controls::set_linked`]); a design input leaves the controls as they are.
     pub fn apply(&self, base: &Controls, value: f64) -> Controls {
         match self {
             SweepParam::Control(c) => base.with(*c, value),
             SweepParam::BothBearings => base.with_linked(Control::Bearing1, value, false),
+            SweepParam::Geometry(_) | SweepParam::Rpm => *base,
         }
     }
 }
@@ -246,6 +303,13 @@ pub enum SweepRunError {
     Model(ModelError),
     /// A direction's walker ended without a result (a worker died).
     Unfinished(Direction),
+    /// The value gives no pair to solve (a design input's impossible geometry, or a speed
+    /// outside Ω's range): the sweep writes the value as [`Motion::Invalid`](super::Motion)
+    /// and goes on from rest.
+    Invalid(String),
+    /// A design input given where only a control can be swept (a family over fixed physical
+    /// inputs, [`family`]).
+    NotAControl(SweepParam),
 }
 
 impl std::fmt::Display for SweepRunError {
@@ -255,6 +319,13 @@ impl std::fmt::Display for SweepRunError {
             SweepRunError::Window(e) => write!(f, "window: {e}"),
             SweepRunError::Model(e) => write!(f, "{e}"),
             SweepRunError::Unfinished(d) => write!(f, "the {} sweep did not finish", d.name()),
+            SweepRunError::Invalid(why) => write!(f, "{why}"),
+            SweepRunError::NotAControl(p) => write!(
+                f,
+                "{} is a design input: it is swept over a gear geometry, not over fixed \
+                 physical inputs",
+                p.name()
+            ),
         }
     }
 }
@@ -296,11 +367,11 @@ pub fn family<'a>(
 }
 
 /// [`family`]: one swept control over fixed others.
-struct ControlFamily<'a> {
-    params: &'a GearPairParams,
-    base: Controls,
-    param: SweepParam,
-    steps: u32,
+pub(crate) struct ControlFamily<'a> {
+    pub(crate) params: &'a GearPairParams,
+    pub(crate) base: Controls,
+    pub(crate) param: SweepParam,
+    pub(crate) steps: u32,
 }
 
 impl Family for ControlFamily<'_> {
@@ -309,6 +380,9 @@ impl Family for ControlFamily<'_> {
     }
 
     fn constants_at(&self, v: f64) -> Result<DimensionlessSystem, SweepRunError> {
+        if self.param.is_design() {
+            return Err(SweepRunError::NotAControl(self.param));
+        }
         let c = self.param.apply(&self.base, v);
         c.validate()?;
         Ok(DimensionlessSystem::derive(

@@ -92,7 +92,7 @@ pub fn parse(hash: &str, base: &Controls) -> (Option<MapLink>, Vec<String>) {
     let link = (|| {
         let param = |k: &str| {
             let v = get(k).unwrap_or("");
-            SweepParam::parse(v).ok_or(format!("map {k} = “{v}” is not a map parameter"))
+            SweepParam::parse_control(v).ok_or(format!("map {k} = “{v}” is not a map parameter"))
         };
         let num = |k: &str| {
             let v = get(k).unwrap_or("");

@@ -710,7 +710,7 @@ impl Form {
     /// fault (its id) and why.
     pub fn spec(&self, base: &Controls) -> Result<MapSpec, (&'static str, String)> {
         let param = |s: &str, field: &'static str| {
-            SweepParam::parse(s.trim()).ok_or((field, format!("unknown parameter “{s}”")))
+            SweepParam::parse_control(s.trim()).ok_or((field, format!("unknown parameter “{s}”")))
         };
         let num = |s: &str, field: &'static str| {
             s.trim()

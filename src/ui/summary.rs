@@ -43,6 +43,7 @@ pub fn motion_text(s: &Summary) -> String {
             num(s.lle)
         ),
         Motion::Diverged => "a diverged solution".to_string(),
+        Motion::Invalid => "no pair to solve at this value".to_string(),
     }
 }
 
@@ -94,6 +95,7 @@ pub fn phase(s: &Summary, u: &[f64], du: &[f64], section_points: usize) -> Strin
         Motion::QuasiPeriodic => "a band of loops that never close (a torus)".to_string(),
         Motion::Chaotic => "a tangle of loops that never repeat".to_string(),
         Motion::Diverged => "a trajectory that left every bound".to_string(),
+        Motion::Invalid => "no trajectory".to_string(),
     };
     format!(
         "Phase portrait: {}, {}; u from {}, velocity u′ from {}; {} section points τ = kT marked.",
@@ -121,6 +123,7 @@ pub fn poincare(s: &Summary, pu: &[f64], pdu: &[f64], orbit: usize) -> String {
         (Motion::QuasiPeriodic, _) => "they lie along a closed curve".to_string(),
         (Motion::Chaotic, _) => "they scatter over a fractal-looking cloud".to_string(),
         (Motion::Diverged, _) => "they left every bound".to_string(),
+        (Motion::Invalid, _) => "there is no pair to solve".to_string(),
     };
     format!(
         "Poincaré map: {n} sampled point{} (u, u′) at τ = kT; {what}; u(kT) from {}, u′(kT) from {}.",

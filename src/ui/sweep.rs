@@ -39,7 +39,7 @@ impl MotionClass {
             Motion::Periodic(_) => Self::PeriodN,
             Motion::QuasiPeriodic => Self::QuasiPeriodic,
             Motion::Chaotic => Self::Chaotic,
-            Motion::Diverged => Self::Diverged,
+            Motion::Diverged | Motion::Invalid => Self::Diverged,
         }
     }
 }
@@ -734,7 +734,9 @@ pub fn param_options() -> Vec<(&'static str, String)> {
 /// other charts.
 pub fn axis_label(p: SweepParam) -> String {
     use super::controls::{plain, u_label};
-    let c = p.controls()[0];
+    let Some(&c) = p.controls().first() else {
+        return format!("{} {}", p.meaning(), plain(p.symbol()));
+    };
     let name = match p {
         SweepParam::BothBearings => format!(
             "bearing half clearance {} = {}",
@@ -742,6 +744,7 @@ pub fn axis_label(p: SweepParam) -> String {
             plain(Control::Bearing2.symbol())
         ),
         SweepParam::Control(c) => format!("{} {}", c.meaning(), plain(c.symbol())),
+        SweepParam::Geometry(_) | SweepParam::Rpm => format!("{} {}", p.meaning(), p.symbol()),
     };
     match c {
         Control::Omega => format!("{name} = {}", plain(c.unit())),

@@ -615,8 +615,8 @@ impl Form {
 
     /// The sweep the form asks for over `base`, or the field that is wrong and why.
     pub fn spec(&self, base: &Controls) -> Result<SweepSpec, (&'static str, String)> {
-        let param =
-            SweepParam::parse(&self.param).ok_or(("param", "choose a parameter".to_string()))?;
+        let param = SweepParam::parse_control(&self.param)
+            .ok_or(("param", "choose a parameter".to_string()))?;
         let num = |id: &'static str, t: &str| -> Result<f64, (&'static str, String)> {
             t.trim()
                 .replace(',', ".")

@@ -439,7 +439,7 @@ pub fn extras_from_hash(hash: &str, base: &Controls) -> (Extras, Vec<String>) {
     let Some(sp) = get("sp") else {
         return (extras, notices);
     };
-    let Some(param) = SweepParam::parse(&sp) else {
+    let Some(param) = SweepParam::parse_control(&sp) else {
         notices.push(format!("sweep parameter “{}” is unknown", shown(&sp)));
         return (extras, notices);
     };

@@ -319,6 +319,8 @@ pub fn sweep_param_parser() -> impl clap::builder::TypedValueParser<Value = Swee
     use clap::builder::{PossibleValue, PossibleValuesParser, TypedValueParser};
     PossibleValuesParser::new(
         SweepParam::ALL
+            .into_iter()
+            .chain(hcrg::analysis::sweep::DESIGN_PARAMS)
             .map(|p| PossibleValue::new(p.name()).help(format!("{}, {}", p.symbol(), p.meaning()))),
     )
     .map(|name| SweepParam::parse(&name).expect("a possible value"))

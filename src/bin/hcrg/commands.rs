@@ -6,22 +6,26 @@ use std::path::{Path, PathBuf};
 
 use indicatif::{ProgressBar, ProgressStyle};
 
+use hcrg::analysis::continuation::{run_continued, Family};
 use hcrg::analysis::continuation::{Branch, Route};
+use hcrg::analysis::design::{DesignFamily, SharedTvms};
 use hcrg::analysis::engineering::{DesignAccumulator, IsoOptions};
 use hcrg::analysis::events;
-use hcrg::analysis::gear_branch::{orbit_branches, BranchError, BranchSpec};
+use hcrg::analysis::gear_branch::{orbit_branches, orbit_branches_in, BranchError, BranchSpec};
 use hcrg::analysis::live::Summary;
 use hcrg::analysis::lyapunov;
 use hcrg::analysis::point::analyse;
 use hcrg::analysis::spectrum::run_spectrum;
 use hcrg::analysis::steady::{run, run_observed, Record, SampleObserver};
-use hcrg::analysis::sweep::{family, run_branches, Direction, SweepParam, SweepPoint, SweepSpec};
+use hcrg::analysis::sweep::{family, Direction, SweepParam, SweepPoint, SweepSpec};
+use hcrg::analysis::Motion;
 use hcrg::analysis::Window;
 use hcrg::export::{
-    bifurcation_rows_in, branch_events_rows, branch_rows, settings_header, summary_rows_in,
+    bifurcation_rows_in, branch_events_rows, branch_rows, settings_header, summary_rows_over,
     tvms_rows, CsvUnits,
 };
 use hcrg::gear::iso6336::{DynamicFactor, KvLimit};
+use hcrg::gear::GeometryField;
 use hcrg::model::limits::CLI_FIGURE_DENSITY;
 use hcrg::model::units::{column_name, units_line, PhysicalScales, Quantity, Units};
 use hcrg::model::{Controls, GearPairParams, GearSystem, REST};
@@ -358,6 +362,18 @@ pub fn sweep(
     spec: &SweepSpec,
     label: &str,
 ) -> Result<Vec<Branch>> {
+    let f = family(params, *base, spec.param, window.steps_per_period);
+    sweep_over(&f, base, window, spec, label)
+}
+
+/// [`sweep`] over any family of systems (a design input's `DesignFamily`).
+pub fn sweep_over(
+    f: &impl Family,
+    base: &Controls,
+    window: &Window,
+    spec: &SweepSpec,
+    label: &str,
+) -> Result<Vec<Branch>> {
     spec.validate(base)
         .map_err(|e| UserError(format!("--{}: {}", e.field, e.message)))?;
     let plans = spec.plan();
@@ -370,9 +386,7 @@ pub fn sweep(
         .unwrap_or_else(|_| ProgressStyle::default_bar()),
     );
     bar.set_prefix(label.to_string());
-    let out = run_branches(params, base, window, &plans, |plan| {
-        bar.inc(plan.values.len() as u64)
-    });
+    let out = run_continued(f, &plans, window, |plan| bar.inc(plan.values.len() as u64));
     bar.finish_and_clear();
     Ok(out?)
 }
@@ -392,17 +406,20 @@ fn columns(branches: &[Branch]) -> Vec<SweepPoint> {
 /// the value's Ω (empty where the standard's inputs leave its range).
 fn summary_with_sources(
     branches: &[Branch],
-    base: &Controls,
     p: SweepParam,
     units: &CsvUnits,
-    iso_kv: impl Fn(f64) -> Option<f64>,
+    at: &ValueFacts,
 ) -> String {
-    let rows = summary_rows_in(&columns(branches), base, p, Some(units));
+    let rows = summary_rows_over(&columns(branches), &at.omega, p, Some(units));
     let mut lines = rows.lines();
     let mut s = lines.next().unwrap_or_default().to_string();
     s += ",lle_source,floquet_max_modulus,route,iso_kv\n";
     let points = branches.iter().flat_map(|b| &b.points);
     for (line, bp) in lines.zip(points) {
+        if bp.point.motion == Motion::Invalid {
+            s += &format!("{line},,,,\n");
+            continue;
+        }
         let (source, mu) = match &bp.orbit {
             Some(o) => ("floquet", o.floquet_moduli[0].to_string()),
             None => ("window", String::new()),
@@ -411,12 +428,62 @@ fn summary_with_sources(
             Route::Newton => "newton",
             Route::Integrated => "integrated",
         };
-        let iso = iso_kv(p.apply(base, bp.point.value).omega)
+        let iso = (at.iso_kv)(bp.point.value)
             .map(|k| k.to_string())
             .unwrap_or_default();
         s += &format!("{line},{source},{mu},{route},{iso}\n");
     }
     s
+}
+
+/// What the summary reads of each value besides its solution: Ω (for the exponent per
+/// period), the ISO 6336-1 K_v, and why it gives no pair (a design input's invalid value).
+pub struct ValueFacts<'a> {
+    pub omega: Box<dyn Fn(f64) -> f64 + 'a>,
+    pub iso_kv: Box<dyn Fn(f64) -> Option<f64> + 'a>,
+    pub invalid: Box<dyn Fn(f64) -> Option<String> + 'a>,
+}
+
+/// `# invalid <value> = <reason>` lines for the values of `branches` that give no pair, each
+/// value once (as `hcrg design` writes them).
+fn invalid_lines(branches: &[Branch], at: &ValueFacts) -> String {
+    let mut seen: Vec<u64> = Vec::new();
+    let mut s = String::new();
+    for bp in branches.iter().flat_map(|b| &b.points) {
+        let v = bp.point.value;
+        if bp.point.motion != Motion::Invalid || seen.contains(&v.to_bits()) {
+            continue;
+        }
+        seen.push(v.to_bits());
+        if let Some(why) = (at.invalid)(v) {
+            s += &format!("# invalid {v} = {why}\n");
+        }
+    }
+    s
+}
+
+/// Refuse a design sweep where no value gives a pair, naming the flag at fault: `--rpm` when
+/// every value's speed is outside Ω's range, else the range.
+pub fn check_some_valid(
+    f: &DesignFamily,
+    flag: &str,
+    values: &[f64],
+    speed_held: bool,
+) -> Result<()> {
+    let reasons: Vec<String> = values.iter().filter_map(|&v| f.pair_at(v).err()).collect();
+    if values.is_empty() || reasons.len() < values.len() {
+        return Ok(());
+    }
+    let outside = |r: &String| r.contains("outside Ω's range");
+    if speed_held && reasons.iter().all(outside) {
+        return fail(format!("--rpm: {}", reasons[0]));
+    }
+    fail(format!(
+        "{flag}: no value in [{}, {}] gives a pair to solve (first: {})",
+        values[0],
+        values[values.len() - 1],
+        reasons[0]
+    ))
 }
 
 /// The ranges where the up and down branches differ (`events::coexistence`), as a settings
@@ -477,16 +544,99 @@ pub fn bifurcation(
     if csv.is_none() && summary.is_none() && svg.is_none() && events_path.is_none() {
         return fail("a sweep needs at least one output: --csv, --summary, --svg or --events");
     }
-    let base = model.controls()?;
-    let window = model.window.window()?;
-    let params = model.params()?;
     let spec = s.spec();
     let p = spec.param;
+    let window = model.window.window()?;
+    if p.is_design() {
+        if units == Units::Physical {
+            return fail(format!(
+                "--units: a sweep of {} is written in its own unit with dimensionless results \
+                 (each value has its own scales); drop --units physical",
+                p.name()
+            ));
+        }
+        let pair = model.design_pair(&[p])?;
+        let base = pair.controls;
+        let params = pair.params.clone();
+        let tvms = SharedTvms::new();
+        let f = DesignFamily::new(pair, p, window.steps_per_period, &tvms);
+        spec.validate(&base)
+            .map_err(|e| UserError(format!("--{}: {}", e.field, e.message)))?;
+        let values = hcrg::analysis::sweep::grid(spec.from, spec.to, spec.points);
+        check_some_valid(
+            &f,
+            "--from/--to",
+            &values,
+            model.rpm.is_some() || p == SweepParam::Rpm,
+        )?;
+        let iso = model.iso.options()?;
+        let facts = ValueFacts {
+            omega: Box::new(|v| f.pair_at(v).map_or(f64::NAN, |(_, c)| c.omega)),
+            iso_kv: Box::new(|v| f.iso_kv(v, &iso)),
+            invalid: Box::new(|v| f.pair_at(v).err()),
+        };
+        let out = Outputs {
+            csv,
+            summary: &summary,
+            svg,
+            events: events_path,
+            units,
+        };
+        return sweep_and_write(&f, &params, &base, &window, s, &spec, &out, &facts);
+    }
+    let base = model.controls()?;
+    let params = model.params()?;
+    let f = family(&params, base, p, window.steps_per_period);
+    let facts = ValueFacts {
+        omega: Box::new(|v| p.apply(&base, v).omega),
+        iso_kv: Box::new(|v| {
+            model
+                .iso_kv(&params, p.apply(&base, v).omega)
+                .ok()
+                .flatten()
+                .map(|d| d.kv)
+        }),
+        invalid: Box::new(|_| None),
+    };
+    let out = Outputs {
+        csv,
+        summary: &summary,
+        svg,
+        events: events_path,
+        units,
+    };
+    sweep_and_write(&f, &params, &base, &window, s, &spec, &out, &facts)
+}
+
+/// Where a sweep's results go.
+pub struct Outputs<'a> {
+    pub csv: &'a Option<PathBuf>,
+    pub summary: &'a Option<PathBuf>,
+    pub svg: &'a Option<PathBuf>,
+    pub events: &'a Option<PathBuf>,
+    pub units: Units,
+}
+
+/// Run a sweep over `f` and write its outputs (`hcrg bifurcation`).
+#[allow(clippy::too_many_arguments)]
+fn sweep_and_write(
+    f: &impl Family,
+    params: &GearPairParams,
+    base: &Controls,
+    window: &Window,
+    s: &SweepArgs,
+    spec: &SweepSpec,
+    out: &Outputs,
+    facts: &ValueFacts,
+) -> Result<()> {
+    let (csv, summary, svg, events_path, units) =
+        (out.csv, out.summary, out.svg, out.events, out.units);
+    let (base, window, p) = (*base, *window, spec.param);
     let created = match events_path {
         Some(path) => probe_events_path(path)?,
         None => false,
     };
-    let branches = match sweep(&params, &base, &window, &spec, "bifurcation") {
+    let branches = match sweep_over(f, &base, &window, spec, "bifurcation") {
         Ok(b) => b,
         Err(e) => {
             if let (true, Some(path)) = (created, events_path) {
@@ -509,22 +659,19 @@ pub fn bifurcation(
     let header = settings_header("bifurcation", &base, &window, &extra);
     let in_units = CsvUnits {
         units,
-        scales: PhysicalScales::of(&params),
+        scales: PhysicalScales::of(params),
     };
-    let units_header = header.clone() + &units_line(units);
+    let units_header = header.clone() + &units_line(units) + &invalid_lines(&branches, facts);
     if let Some(csv) = csv {
         write_file(
             csv,
             &(units_header.clone() + &bifurcation_rows_in(&pts, p, &in_units)),
         )?;
     }
-    if let Some(path) = &summary {
+    if let Some(path) = summary {
         write_file(
             path,
-            &(units_header
-                + &summary_with_sources(&branches, &base, p, &in_units, |w| {
-                    model.iso_kv(&params, w).ok().flatten().map(|d| d.kv)
-                })),
+            &(units_header + &summary_with_sources(&branches, p, &in_units, facts)),
         )?;
     }
     if let Some(svg) = svg {
@@ -533,10 +680,9 @@ pub fn bifurcation(
         write_file(svg, &plot::bifurcation_svg(&pts, &axes, &title))?;
     }
     if let Some(path) = events_path {
-        let f = family(&params, base, p, window.steps_per_period);
         let mut found = Vec::new();
         for b in &branches {
-            found.extend(events::detect(&f, b, &window)?);
+            found.extend(events::detect(f, b, &window)?);
         }
         fs::write(path, header + &events::to_csv(&found))
             .map_err(|e| UserError(format!("--events {}: {e}", path.display())))?;
@@ -557,9 +703,31 @@ pub fn branch_cmd(
     if model.integrator == IntegratorArg::Dopri {
         return fail("--integrator: branches are continued on the RK4 map only");
     }
-    let base = model.controls()?;
     let window = model.window.window()?;
-    let params = model.params()?;
+    let design = b.param.is_design();
+    if design && units == Units::Physical {
+        return fail(format!(
+            "--units: a branch over {} is written in its own unit with dimensionless results; \
+             drop --units physical",
+            b.param.name()
+        ));
+    }
+    if let SweepParam::Geometry(GeometryField::Teeth(_)) = b.param {
+        return fail(format!(
+            "--param: {} is a whole number of teeth; orbits are continued over a parameter \
+             that varies continuously (sweep teeth with `hcrg bifurcation`)",
+            b.param.name()
+        ));
+    }
+    let pair = if design {
+        Some(model.design_pair(&[b.param])?)
+    } else {
+        None
+    };
+    let (base, params) = match &pair {
+        Some(p) => (p.controls, p.params.clone()),
+        None => (model.controls()?, model.params()?),
+    };
     let x0 = match &b.x0 {
         None => None,
         Some(v) => match <[f64; 6]>::try_from(v.as_slice()) {
@@ -579,7 +747,15 @@ pub fn branch_cmd(
         max_points: b.max_points,
         x0,
     };
-    let r = orbit_branches(&params, &base, &window, &spec).map_err(|e| match e {
+    let tvms = SharedTvms::new();
+    let r = match pair {
+        Some(pair) => {
+            let f = DesignFamily::new(pair, b.param, window.steps_per_period, &tvms);
+            orbit_branches_in(&f, &base, &window, &spec)
+        }
+        None => orbit_branches(&params, &base, &window, &spec),
+    };
+    let r = r.map_err(|e| match e {
         BranchError::NoPeriodicOrbit {
             param,
             value,
@@ -591,6 +767,9 @@ pub fn branch_cmd(
             motion.label()
         )),
         BranchError::Spec { field, message } => UserError(format!("--{field}: {message}")),
+        BranchError::Run(hcrg::analysis::sweep::SweepRunError::Invalid(why)) => {
+            UserError(format!("--from: no pair to start from ({why})"))
+        }
         BranchError::Run(e) => UserError(e.to_string()),
     })?;
     let p = b.param;

@@ -1,6 +1,7 @@
 //! Argument types -> library values, every value checked: the one place a flag becomes a
 //! `Controls`, `GearPairParams`, `Window`, `Tolerances`, `GearPairGeometry` or `SweepSpec`.
 
+use hcrg::analysis::design::{Derived, DesignPair, Speed};
 use hcrg::analysis::engineering::{iso_dynamic_factor, IsoOptions, IsoStiffnessSource};
 use hcrg::analysis::lyapunov::SINGLE_POINT;
 use hcrg::analysis::point::{analyse_observed, converge_exponent, first_look, PointAnalysis};
@@ -171,6 +172,38 @@ impl IsoArgs {
 }
 
 impl ModelArgs {
+    /// The pair a design sweep varies (`analysis::design::DesignPair`) when `swept` holds a
+    /// design input: the geometry of the flags (which must describe a pair when a geometry
+    /// input is swept or `--stiffness geometry` is set), its stiffness the geometry's then,
+    /// the speed held as `--rpm` gives it (else Ω), the load as `--torque-nm` gives it.
+    pub fn design_pair(&self, swept: &[SweepParam]) -> Result<DesignPair> {
+        let geometry_swept = swept.iter().any(|p| matches!(p, SweepParam::Geometry(_)));
+        let geometry_stiffness = geometry_swept || self.stiffness == StiffnessArg::Geometry;
+        let g = &self.geometry;
+        let geometry = if geometry_stiffness {
+            Some(g.geometry()?)
+        } else {
+            g.geometry().ok()
+        };
+        Ok(DesignPair {
+            geometry,
+            derived: Derived {
+                hub_bore: g.hub_bore_mm.is_none()
+                    && g.hub_bore1_mm.is_none()
+                    && g.hub_bore2_mm.is_none(),
+                center_distance: g.center_distance_mm.is_none(),
+            },
+            geometry_stiffness,
+            params: self.pair()?,
+            controls: self.controls.controls()?,
+            speed: match self.rpm {
+                Some(rpm) => Speed::Rpm(positive("rpm", rpm)?),
+                None => Speed::Omega,
+            },
+            torque_nm: self.torque_nm.map(|t| finite("torque-nm", t)).transpose()?,
+        })
+    }
+
     /// The ISO 6336-1 Method B K_v of the model's pair at Ω (`None` where the standard's
     /// inputs leave its range, e.g. geometry flags that describe no pair while the stiffness
     /// is Table 2's).

@@ -7,6 +7,7 @@ use std::path::PathBuf;
 use clap::{Args, ValueEnum};
 use indicatif::{ProgressBar, ProgressStyle};
 
+use hcrg::analysis::design::{DesignFamily, SharedTvms};
 use hcrg::analysis::map::{self, Axis, MapSpec, Pixel, Shard};
 use hcrg::analysis::sweep::{Direction, SweepParam};
 use hcrg::export::{param_quantity, param_title, CsvUnits};
@@ -111,9 +112,20 @@ pub fn settings(a: &MapArgs) -> Result<(MapSettings, Shard)> {
     if matches!(a.model.integrator, IntegratorArg::Dopri) {
         return fail("--integrator: a map integrates with rk4 (the sweeps' continuation)");
     }
-    let base = a.model.controls()?;
+    let design = a.x.is_design() || a.y.is_design();
+    if design && a.units == Units::Physical {
+        return fail(
+            "--units: a map over a design input is written in the inputs' own units with \
+             dimensionless results; drop --units physical",
+        );
+    }
+    let (base, params) = if design {
+        let pair = a.model.design_pair(&[a.x, a.y])?;
+        (pair.controls, pair.params)
+    } else {
+        (a.model.controls()?, a.model.params()?)
+    };
     let window = a.model.window.window()?;
-    let params = a.model.params()?;
     let spec = MapSpec {
         x: Axis {
             param: a.x,
@@ -159,12 +171,23 @@ pub fn run(a: &MapArgs) -> Result<()> {
         .unwrap_or_else(|_| ProgressStyle::default_bar()),
     );
     let nx = s.spec.x.count as u64;
-    let solved = map::solve_rows(&s.params, &s.base, &s.spec, &s.window, &rows, |_| {
-        bar.inc(nx)
-    });
+    let tvms = SharedTvms::new();
+    let mut invalid = String::new();
+    let solved = if s.spec.x.param.is_design() || s.spec.y.param.is_design() {
+        let pair = a.model.design_pair(&[s.spec.x.param, s.spec.y.param])?;
+        let (spec, steps) = (s.spec, s.window.steps_per_period);
+        let row =
+            |y: f64| DesignFamily::over(pair.with(spec.y.param, y), spec.x.param, steps, &tvms);
+        invalid = invalid_lines(&spec, &row, a.model.rpm.is_some())?;
+        map::solve_rows_in(&row, &s.spec, &s.window, &rows, |_| bar.inc(nx))
+    } else {
+        map::solve_rows(&s.params, &s.base, &s.spec, &s.window, &rows, |_| {
+            bar.inc(nx)
+        })
+    };
     bar.finish_and_clear();
     let solved = solved.map_err(UserError)?;
-    let text = map_csv::write_in(&s, shard, &solved, a.units);
+    let text = map_csv::write_with(&s, shard, &solved, a.units, &invalid);
     if let Some(path) = &a.png {
         let units = CsvUnits {
             units: a.units,
@@ -185,6 +208,64 @@ pub fn run(a: &MapArgs) -> Result<()> {
         None => {}
     }
     Ok(())
+}
+
+/// The `# invalid y = Y, x = A … B = reason` lines of a design map, for the whole map (so
+/// every shard writes the same lines and merge compares them as settings): each row's runs
+/// of consecutive x values that give no pair for the same reason. Refuses a map where no
+/// pixel gives a pair, naming the flag at fault.
+fn invalid_lines<'t>(
+    spec: &MapSpec,
+    row: &impl Fn(f64) -> DesignFamily<'t>,
+    speed_held: bool,
+) -> Result<String> {
+    let mut s = String::new();
+    let (mut total, mut bad, mut first, mut all_speed) = (0usize, 0usize, None, true);
+    let xs = spec.x.values();
+    for y in spec.y.values() {
+        let f = row(y);
+        let mut run: Option<(f64, f64, String)> = None;
+        let flush = |s: &mut String, run: &mut Option<(f64, f64, String)>| {
+            if let Some((a, b, why)) = run.take() {
+                let x = if a == b {
+                    format!("{a}")
+                } else {
+                    format!("{a} … {b}")
+                };
+                s.push_str(&format!("# invalid y = {y}, x = {x} = {why}\n"));
+            }
+        };
+        for &x in &xs {
+            total += 1;
+            match f.pair_at(x) {
+                Ok(_) => flush(&mut s, &mut run),
+                Err(why) => {
+                    bad += 1;
+                    all_speed &= why.contains("outside Ω's range");
+                    first.get_or_insert_with(|| why.clone());
+                    match &mut run {
+                        Some((_, b, w)) if *w == why => *b = x,
+                        _ => {
+                            flush(&mut s, &mut run);
+                            run = Some((x, x, why));
+                        }
+                    }
+                }
+            }
+        }
+        flush(&mut s, &mut run);
+    }
+    if total > 0 && bad == total {
+        let why = first.unwrap_or_default();
+        let speed = speed_held || [spec.x.param, spec.y.param].contains(&SweepParam::Rpm);
+        if speed && all_speed {
+            return fail(format!("--rpm: {why}"));
+        }
+        return fail(format!(
+            "--x-from/--y-from: no pixel of the map gives a pair to solve (first: {why})"
+        ));
+    }
+    Ok(s)
 }
 
 /// `hcrg merge`.

@@ -527,7 +527,7 @@ impl GeometryField {
 
     /// The input's key, its command-line flag without the dashes (`teeth1`, `module-mm`,
     /// `shift2`, …), in the unit of [`Self::unit`].
-    pub fn key(self) -> &'static str {
+    pub const fn key(self) -> &'static str {
         use GeometryField::*;
         match self {
             Teeth(0) => "teeth1",
@@ -547,6 +547,54 @@ impl GeometryField {
             CenterDistance => "center-distance-mm",
             Sampling => "samples",
             Pair => "gear-pair",
+        }
+    }
+
+    /// The input's symbol in the paper's notation (z₁, m, α, h_a*, x₁, L, …).
+    pub fn symbol(self) -> &'static str {
+        use GeometryField::*;
+        match self {
+            Teeth(0) => "z₁",
+            Teeth(_) => "z₂",
+            Module => "m",
+            PressureAngle => "α",
+            Addendum => "h_a*",
+            TipClearance => "c*",
+            RackTipRadius => "ρ*",
+            ProfileShift(0) => "x₁",
+            ProfileShift(_) => "x₂",
+            FaceWidth => "L",
+            YoungsModulus => "E",
+            Poisson => "ν",
+            HubBore(0) => "r_int,1",
+            HubBore(_) => "r_int,2",
+            CenterDistance => "a′",
+            Sampling => "samples",
+            Pair => "pair",
+        }
+    }
+
+    /// What the input is, in words with its unit (for axis titles and help).
+    pub fn meaning(self) -> &'static str {
+        use GeometryField::*;
+        match self {
+            Teeth(0) => "pinion teeth",
+            Teeth(_) => "wheel teeth",
+            Module => "module, mm",
+            PressureAngle => "pressure angle, °",
+            Addendum => "addendum coefficient",
+            TipClearance => "tip clearance coefficient",
+            RackTipRadius => "rack tip radius coefficient",
+            ProfileShift(0) => "pinion profile shift coefficient",
+            ProfileShift(_) => "wheel profile shift coefficient",
+            FaceWidth => "face width, mm",
+            YoungsModulus => "Young's modulus, GPa",
+            Poisson => "Poisson's ratio",
+            HubBore(0) => "pinion hub bore radius, mm",
+            HubBore(_) => "wheel hub bore radius, mm",
+            CenterDistance => "centre distance, mm",
+            Sampling => "TVMS samples or Fourier order",
+            Pair => "the gear pair",
         }
     }
 

@@ -82,7 +82,7 @@ impl MotionClass {
             Motion::Periodic(_) => MotionClass::Higher,
             Motion::QuasiPeriodic => MotionClass::Quasi,
             Motion::Chaotic => MotionClass::Chaotic,
-            Motion::Diverged => MotionClass::Diverged,
+            Motion::Diverged | Motion::Invalid => MotionClass::Diverged,
         }
     }
 

@@ -166,7 +166,7 @@ pub fn build() {
     ] {
         if let Some(s) = by_id(axis) {
             listen(&s, "change", move |_| {
-                if let Some(p) = SweepParam::parse(&value_of(axis)) {
+                if let Some(p) = SweepParam::parse_control(&value_of(axis)) {
                     let (a, b) = default_range(p);
                     set_value(from, &fmt_value(a));
                     set_value(to, &fmt_value(b));

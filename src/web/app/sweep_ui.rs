@@ -196,7 +196,7 @@ pub fn build() {
     });
     if let Some(s) = by_id("sweep-param") {
         listen(&s, "change", |_| {
-            if let Some(p) = SweepParam::parse(&value_of("sweep-param")) {
+            if let Some(p) = SweepParam::parse_control(&value_of("sweep-param")) {
                 let (a, b) = default_range(p);
                 set_value("sweep-from", &fmt_value(a));
                 set_value("sweep-to", &fmt_value(b));
