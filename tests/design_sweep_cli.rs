@@ -1,0 +1,407 @@
+//! Design inputs as swept parameters through the command line: a geometry input's sweep at
+//! Table 1's geometry is the one-point solve of that geometry, the linear model's K_v peaks
+//! at the Campbell diagram's first-order crossings, an impossible geometry is a row (never
+//! an abort), a design map's shards merge to the unsharded map, and bad input is one line.
+
+#[path = "support/cli.rs"]
+mod cli;
+use cli::{hcrg, json, refusal, stdout, tmp};
+
+/// The data rows of a summary CSV, split into cells.
+fn rows(text: &str) -> Vec<Vec<String>> {
+    text.lines()
+        .filter(|l| l.starts_with("up,") || l.starts_with("down,"))
+        .map(|l| l.split(',').map(str::to_string).collect())
+        .collect()
+}
+
+/// A sweep's summary file as text.
+fn summary(name: &str, args: &[&str]) -> String {
+    let path = tmp(name);
+    let p = path.to_str().unwrap();
+    let mut all = vec!["bifurcation"];
+    all.extend_from_slice(args);
+    all.extend_from_slice(&["--summary", p]);
+    let o = hcrg(&all);
+    assert!(
+        o.status.success(),
+        "{all:?}: {}",
+        String::from_utf8_lossy(&o.stderr)
+    );
+    std::fs::read_to_string(&path).unwrap()
+}
+
+#[test]
+fn an_addendum_sweep_at_table_1_geometry_is_classify_with_the_geometry_stiffness() {
+    // Table 1's h_a* is 1.3: the sweep's value there is the pair `classify --stiffness
+    // geometry` solves at the same speed
+    let point = json(&[
+        "classify",
+        "--json",
+        "--stiffness",
+        "geometry",
+        "--rpm",
+        "13337",
+    ]);
+    let omega = point["omega"].as_f64().unwrap();
+    let by_addendum = summary(
+        "addendum-at-table1.csv",
+        &[
+            "--param", "addendum", "--from", "1.3", "--to", "1.3", "--points", "1", "--rpm",
+            "13337",
+        ],
+    );
+    let w = omega.to_string();
+    let by_omega = summary(
+        "omega-at-table1.csv",
+        &[
+            "--stiffness",
+            "geometry",
+            "--param",
+            "omega",
+            "--from",
+            &w,
+            "--to",
+            &w,
+            "--points",
+            "1",
+        ],
+    );
+    let (a, o) = (&rows(&by_addendum)[0], &rows(&by_omega)[0]);
+    // the same system at the same Ω: every result column equal, bit for bit
+    assert_eq!(a[2..], o[2..], "addendum sweep {a:?} vs Ω sweep {o:?}");
+    assert_eq!(a[2], point["motion"].as_str().unwrap());
+    // K_v over one period of the orbit against classify's over the window
+    let (kv, want) = (
+        a[6].parse::<f64>().unwrap(),
+        point["dynamic_factor"].as_f64().unwrap(),
+    );
+    assert!(
+        (kv - want).abs() < 1e-5 * want,
+        "K_v {kv} vs classify {want}"
+    );
+    let iso: f64 = a[10].parse().unwrap();
+    assert!((iso - point["iso_kv"].as_f64().unwrap()).abs() < 1e-9);
+}
+
+#[test]
+fn a_pointed_or_overlapping_geometry_is_an_invalid_row_and_the_study_goes_on() {
+    let text = summary(
+        "addendum-invalid.csv",
+        &[
+            "--param", "addendum", "--from", "1.0", "--to", "1.6", "--points", "7", "--rpm",
+            "13337",
+        ],
+    );
+    let r = rows(&text);
+    assert_eq!(r.len(), 7);
+    for row in &r[..4] {
+        assert!(
+            row[2].starts_with("period-") || row[2] == "quasi-periodic",
+            "{row:?}"
+        );
+        assert!(row[6].parse::<f64>().unwrap() > 1.0);
+    }
+    for row in &r[4..] {
+        assert_eq!(row[2], "invalid", "{row:?}");
+        assert!(row[3..].iter().all(|c| c.is_empty()), "{row:?}");
+        let line = text
+            .lines()
+            .find(|l| l.starts_with(&format!("# invalid {} = ", row[1])))
+            .unwrap_or_else(|| panic!("no reason for {}", row[1]));
+        assert!(
+            line.contains("rack-tip-radius") && line.contains("overlap"),
+            "{line}"
+        );
+    }
+    // a pointed tip: a large addendum on a positive shift
+    let text = summary(
+        "addendum-pointed.csv",
+        &[
+            "--param",
+            "addendum",
+            "--from",
+            "1.3",
+            "--to",
+            "1.6",
+            "--points",
+            "2",
+            "--shift1",
+            "0.5",
+            "--rack-tip-radius",
+            "0.1",
+            "--rpm",
+            "13337",
+        ],
+    );
+    let r = rows(&text);
+    assert_ne!(r[0][2], "invalid", "{text}");
+    assert_eq!(r[1][2], "invalid", "{text}");
+    assert!(
+        text.contains("# invalid 1.6 = addendum: too large: the pinion's teeth come to a point"),
+        "{text}"
+    );
+}
+
+#[test]
+fn the_linear_model_kv_peaks_at_the_campbell_first_order_crossings() {
+    // tiny error, bearings without clearance: the teeth never part, so the model is the
+    // linear one the Campbell diagram linearises
+    let c = tmp("campbell-linear.csv");
+    let o = hcrg(&[
+        "campbell",
+        "--rpm-from",
+        "2000",
+        "--rpm-to",
+        "30000",
+        "--csv",
+        c.to_str().unwrap(),
+    ]);
+    assert!(o.status.success());
+    let crossings: Vec<f64> = std::fs::read_to_string(&c)
+        .unwrap()
+        .lines()
+        .filter(|l| l.starts_with("# crossing order=1 "))
+        .map(|l| l.rsplit("rpm=").next().unwrap().parse().unwrap())
+        .collect();
+    assert_eq!(crossings.len(), 3, "{crossings:?}");
+    let step = 200.0;
+    let text = summary(
+        "rpm-linear.csv",
+        &[
+            "--param",
+            "rpm",
+            "--from",
+            "2000",
+            "--to",
+            "30000",
+            "--points",
+            "141",
+            "--fe",
+            "0.01",
+            "--bearing",
+            "0",
+        ],
+    );
+    let kv: Vec<(f64, f64, String)> = rows(&text)
+        .iter()
+        .map(|r| (r[1].parse().unwrap(), r[6].parse().unwrap(), r[2].clone()))
+        .collect();
+    assert!(
+        kv.iter().all(|k| k.2 == "period-1"),
+        "the linear limit is period-1 throughout"
+    );
+    let peaks: Vec<f64> = kv
+        .windows(3)
+        .filter(|w| w[1].1 > w[0].1 && w[1].1 > w[2].1)
+        .map(|w| w[1].0)
+        .collect();
+    for n in crossings {
+        let near = peaks
+            .iter()
+            .map(|p| (p - n).abs())
+            .fold(f64::INFINITY, f64::min);
+        assert!(
+            near <= step,
+            "no K_v peak within {step} rpm of the crossing at {n} rpm: {peaks:?}"
+        );
+    }
+}
+
+#[test]
+fn a_design_map_writes_invalid_rows_with_reasons_and_its_shards_merge() {
+    let args = |extra: &[&str]| -> Vec<String> {
+        let mut v: Vec<String> = [
+            "map",
+            "--x",
+            "rpm",
+            "--x-from",
+            "5000",
+            "--x-to",
+            "30000",
+            "--nx",
+            "4",
+            "--y",
+            "addendum",
+            "--y-from",
+            "1.0",
+            "--y-to",
+            "1.5",
+            "--ny",
+            "3",
+            "--transient",
+            "60",
+            "--periods",
+            "20",
+        ]
+        .map(String::from)
+        .to_vec();
+        v.extend(extra.iter().map(|s| s.to_string()));
+        v
+    };
+    let run = |extra: &[&str]| {
+        let a = args(extra);
+        let r: Vec<&str> = a.iter().map(String::as_str).collect();
+        let o = hcrg(&r);
+        assert!(
+            o.status.success(),
+            "{r:?}: {}",
+            String::from_utf8_lossy(&o.stderr)
+        );
+    };
+    let (whole, s1, s2, merged) = (
+        tmp("dmap.csv"),
+        tmp("dmap-1.csv"),
+        tmp("dmap-2.csv"),
+        tmp("dmap-merged.csv"),
+    );
+    run(&["--csv", whole.to_str().unwrap()]);
+    run(&["--shard", "1/2", "--csv", s1.to_str().unwrap()]);
+    run(&["--shard", "2/2", "--csv", s2.to_str().unwrap()]);
+    let o = hcrg(&[
+        "merge",
+        "--csv",
+        merged.to_str().unwrap(),
+        s2.to_str().unwrap(),
+        s1.to_str().unwrap(),
+    ]);
+    assert!(o.status.success());
+    let text = std::fs::read_to_string(&whole).unwrap();
+    assert_eq!(text, std::fs::read_to_string(&merged).unwrap());
+    assert!(
+        text.contains("# invalid y = 1.5, x = 5000 … 30000 = rack-tip-radius"),
+        "{text}"
+    );
+    let lines: Vec<&str> = text
+        .lines()
+        .filter(|l| !l.starts_with('#'))
+        .skip(1)
+        .collect();
+    assert_eq!(lines.len(), 12);
+    assert!(
+        lines[8..].iter().all(|l| l.ends_with(",1.5,invalid,,,,,,")),
+        "{lines:?}"
+    );
+    assert!(
+        lines[..8].iter().all(|l| !l.contains("invalid")),
+        "{lines:?}"
+    );
+}
+
+/// A failed run: exit code 2 and one line on stderr that names `flag`.
+fn refused(args: &[&str], flag: &str) {
+    let err = refusal(&hcrg(args), &format!("{args:?}"));
+    assert!(err.contains(flag), "{args:?}: {err} should name {flag}");
+}
+
+#[test]
+fn bad_design_input_is_one_line_naming_the_flag_and_exit_2() {
+    let out = tmp("bad-design.csv");
+    let s = out.to_str().unwrap();
+    // not a geometry input
+    refused(
+        &[
+            "bifurcation",
+            "--param",
+            "hub-bore1-mm",
+            "--from",
+            "20",
+            "--to",
+            "22",
+            "--points",
+            "3",
+            "--summary",
+            s,
+        ],
+        "--param",
+    );
+    refused(
+        &[
+            "map",
+            "--x",
+            "youngs-gpa",
+            "--x-from",
+            "1",
+            "--x-to",
+            "2",
+            "--nx",
+            "2",
+            "--y",
+            "b",
+            "--y-from",
+            "1",
+            "--y-to",
+            "2",
+            "--ny",
+            "2",
+            "--csv",
+            s,
+        ],
+        "--x",
+    );
+    // a range where no value gives a pair
+    refused(
+        &[
+            "bifurcation",
+            "--param",
+            "addendum",
+            "--from",
+            "1.5",
+            "--to",
+            "1.7",
+            "--points",
+            "3",
+            "--summary",
+            s,
+        ],
+        "--from/--to",
+    );
+    // a speed outside Ω's range at every value
+    refused(
+        &[
+            "bifurcation",
+            "--param",
+            "addendum",
+            "--from",
+            "1.0",
+            "--to",
+            "1.2",
+            "--points",
+            "3",
+            "--rpm",
+            "90000",
+            "--summary",
+            s,
+        ],
+        "--rpm",
+    );
+    refused(
+        &[
+            "map", "--x", "rpm", "--x-from", "80000", "--x-to", "90000", "--nx", "2", "--y",
+            "addendum", "--y-from", "1", "--y-to", "1.2", "--ny", "2", "--csv", s,
+        ],
+        "--rpm",
+    );
+    refused(
+        &[
+            "bifurcation",
+            "--param",
+            "rpm",
+            "--from",
+            "80000",
+            "--to",
+            "90000",
+            "--points",
+            "3",
+            "--summary",
+            s,
+        ],
+        "--rpm",
+    );
+    // teeth are not continued as orbits
+    refused(
+        &["branch", "--param", "teeth1", "--from", "20", "--to", "30"],
+        "--param",
+    );
+    let _ = stdout;
+}
