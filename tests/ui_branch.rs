@@ -229,7 +229,7 @@ fn two_stable_orbits_coexist_inside_the_jump_range_and_the_live_panel_shows_eith
                 _ => None,
             })
             .expect("a stable pick starts the live panel on the orbit");
-        assert_eq!(param_value(SweepParam::Omega, &controls), row.value);
+        assert_eq!(param_value(SweepParam::Omega, &controls), Some(row.value));
         let mut live = LiveSolver::new(GearPairParams::paper());
         let snap = live.solve_from(&controls, &w, true, Some(state)).unwrap();
         let s = &snap.summary;
@@ -348,6 +348,7 @@ fn a_broken_link_drops_the_run_with_a_notice() {
     let base = Controls::default();
     for bad in [
         "#bp=teeth&bf=1&bt=2",
+        "#bp=addendum&bf=1&bt=1.2",
         "#bp=omega&bf=x&bt=2",
         "#bp=omega&bf=2&bt=1",
         "#bp=omega&bf=0.9&bt=1&bq=speed",

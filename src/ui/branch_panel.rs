@@ -623,7 +623,9 @@ impl BranchPanel {
             return Vec::new();
         };
         let param = s.result.param;
-        let v = param_value(param, c);
+        let Some(v) = param_value(param, c) else {
+            return Vec::new();
+        };
         if param.apply(&s.base, v) != *c {
             return Vec::new();
         }
@@ -730,9 +732,10 @@ impl BranchPanel {
     }
 }
 
-/// The value of `param` in `c` (the first control it sets).
-pub fn param_value(param: SweepParam, c: &Controls) -> f64 {
-    c.get(param.controls()[0])
+/// The value of `param` in `c` (the first control it sets; `None` for a design input, which
+/// the controls do not hold).
+pub fn param_value(param: SweepParam, c: &Controls) -> Option<f64> {
+    param.controls().first().map(|k| c.get(*k))
 }
 
 /// The page input beside which a refused branch run's message is shown: the sweep form's
@@ -790,7 +793,7 @@ pub fn from_hash(hash: &str, base: &Controls) -> (Option<BranchLink>, Vec<String
         return (None, Vec::new());
     };
     let fail = |m: String| (None, vec![m]);
-    let Some(param) = SweepParam::parse(&p) else {
+    let Some(param) = SweepParam::parse_control(&p) else {
         return fail(format!(
             "branch parameter “{}” is unknown",
             crate::ui::url_state::shown(&p)
@@ -837,7 +840,7 @@ pub fn spec_of_form(
     form: &crate::ui::sweep_panel::Form,
     base: &Controls,
 ) -> Result<BranchSpec, (BranchField, String)> {
-    let param = SweepParam::parse(&form.param)
+    let param = SweepParam::parse_control(&form.param)
         .ok_or((BranchField::From, "choose a parameter".to_string()))?;
     let num = |field: BranchField, t: &str| {
         t.trim()
