@@ -7,7 +7,7 @@
 
 use hcrg::analysis::impact::ImpactRegime;
 use hcrg::analysis::point::analyse;
-use hcrg::analysis::sweep::{Direction, SweepSpec};
+use hcrg::analysis::sweep::{Direction, SweepParam, SweepSpec};
 use hcrg::analysis::Window;
 use hcrg::model::{Control, Controls, GearPairParams, GearSystem, REST};
 use hcrg::presets::preset;
@@ -59,6 +59,12 @@ fn action_error(action: &Action) -> Option<String> {
     let set = match *action {
         Action::Keep => return None,
         Action::Live { set, .. } | Action::Sweep { set, .. } => set,
+        Action::Branch { set, from, to, .. } => {
+            if from.partial_cmp(&to) != Some(std::cmp::Ordering::Less) {
+                return Some(format!("branch range {from}..{to}"));
+            }
+            set
+        }
         Action::Preset(id) => {
             return preset(id).is_none().then(|| format!("no preset {id}"));
         }
@@ -88,7 +94,7 @@ fn the_tours_data_parses_into_the_five_stories_and_their_steps() {
     assert_eq!(
         got,
         [
-            ("jump", 5),
+            ("jump", 6),
             ("hopf", 4),
             ("doubling", 5),
             ("backlash", 5),
@@ -382,16 +388,18 @@ fn open_next_back_reveal_close() {
         );
     }
     assert!(p.update(Msg::Next).is_empty());
-    // Reveal on a step that asks: the answer and its experiment; a second time: nothing.
-    let last = s.steps.len();
-    let predict = s.steps[last - 1]
+    // Reveal on a step that asks: the answer and its experiment; a second time: nothing. The
+    // paper's step (the one before the S-curve's) reveals the rest-start sweep.
+    p.update(Msg::Back);
+    let paper = s.steps.len() - 1;
+    let predict = s.steps[paper - 1]
         .predict
-        .expect("the jump story's last step asks");
+        .expect("the jump story's paper step asks");
     let fx = p.update(Msg::Reveal);
-    assert_eq!(step_of(&p), (last, true));
+    assert_eq!(step_of(&p), (paper, true));
     assert!(fx.contains(&Effect::Render));
     let Action::Sweep { reset, .. } = predict.then else {
-        panic!("the last step reveals the rest-start sweep")
+        panic!("the paper step reveals the rest-start sweep")
     };
     assert!(reset);
     assert!(fx
@@ -400,7 +408,14 @@ fn open_next_back_reveal_close() {
     assert!(p.update(Msg::Reveal).is_empty());
     // A step change hides the answer again.
     p.update(Msg::Back);
-    assert_eq!(step_of(&p), (last - 1, false));
+    assert_eq!(step_of(&p), (paper - 1, false));
+    // The S-curve's step continues the orbits.
+    let fx = p.update(Msg::Next);
+    assert!(!fx.iter().any(|e| matches!(e, Effect::RunBranch(_))));
+    let fx2 = p.update(Msg::Next);
+    assert!(fx2
+        .iter()
+        .any(|e| matches!(e, Effect::RunBranch(spec) if spec.from == 0.85 && spec.to == 1.1)));
     // Close: the pointer goes, the link loses its story.
     let fx = p.update(Msg::Close);
     assert_eq!(p.view(), View::Closed);
@@ -588,6 +603,38 @@ fn check(claim: &Claim) -> Result<(), String> {
             ((up.1 - down.1).abs() > by)
                 .then_some(())
                 .ok_or(format!("at Ω = {at}: up u {} vs down u {}", up.1, down.1))
+        }
+        Claim::Folds {
+            from,
+            to,
+            at,
+            within,
+        } => {
+            let r = hcrg::analysis::gear_branch::orbit_branches(
+                &GearPairParams::paper(),
+                &Controls::default(),
+                &Window::default(),
+                &hcrg::analysis::gear_branch::BranchSpec::new(SweepParam::Omega, from, to),
+            )
+            .map_err(|e| e.to_string())?;
+            let mut folds: Vec<f64> = r
+                .events
+                .iter()
+                .filter(|e| e.kind == hcrg::analysis::events::EventKind::Fold)
+                .map(|e| e.value)
+                .collect();
+            folds.sort_by(f64::total_cmp);
+            let near = folds.len() == at.len()
+                && folds.iter().zip(at).all(|(f, a)| (f - a).abs() <= within);
+            let (lo, hi) = (folds.first().copied(), folds.last().copied());
+            let unstable_between = r.rows.iter().any(|row| {
+                !row.stable
+                    && lo.is_some_and(|l| row.value > l)
+                    && hi.is_some_and(|h| row.value < h)
+            });
+            (near && unstable_between).then_some(()).ok_or(format!(
+                "folds at {folds:?} (claimed {at:?} ± {within}), unstable between: {unstable_between}"
+            ))
         }
         Claim::Jump {
             from,

@@ -75,6 +75,19 @@ pub enum Action {
         /// Every value from rest (the paper's protocol) instead of a continuation.
         reset: bool,
     },
+    /// The orbit continuation over the defaults with `set` applied (also put on the live
+    /// panel, from rest): the periodic orbits of `param` over [from, to], stable and unstable.
+    Branch {
+        /// The controls changed from the defaults.
+        #[serde(deserialize_with = "data::set")]
+        set: Set,
+        /// The continued parameter.
+        param: SweepParam,
+        /// First value (the orbit found there is continued).
+        from: f64,
+        /// Last value.
+        to: f64,
+    },
 }
 
 impl Action {
@@ -98,7 +111,7 @@ impl Action {
                 reset,
             }),
             Action::Preset(id) => crate::presets::preset(id).and_then(|p| p.sweep_spec()),
-            Action::Keep | Action::Live { .. } => None,
+            Action::Keep | Action::Live { .. } | Action::Branch { .. } => None,
         }
     }
 }
@@ -204,6 +217,20 @@ pub enum Claim {
         at: f64,
         /// Smallest difference of the section's u.
         by: f64,
+    },
+    /// The periodic orbits continued in Ω over [from, to] (from the attractor at `from`, the
+    /// defaults otherwise: `hcrg branch`) turn at folds at the values `at` (within `within`)
+    /// and are unstable between them.
+    Folds {
+        /// Low end.
+        from: f64,
+        /// High end.
+        to: f64,
+        /// The folds, ascending.
+        #[serde(deserialize_with = "data::leak_slice")]
+        at: &'static [f64],
+        /// Largest distance of a fold from its claimed value.
+        within: f64,
     },
     /// A continuation of Ω over [from, to] in `direction` has its largest change of the
     /// Poincaré u between two neighbouring values inside `between` (the jump off a fold).
@@ -401,6 +428,8 @@ pub enum Effect {
     RunPreset(&'static str),
     /// Run this sweep over the live panel's controls (unless it is shown already).
     RunSweep(SweepSpec),
+    /// Continue the orbits of this run over the live panel's controls (unless shown already).
+    RunBranch(crate::analysis::gear_branch::BranchSpec),
     /// Point at this (None: remove the pointer).
     Point(Option<Point>),
     /// Move the keyboard focus to the panel.
@@ -513,6 +542,20 @@ fn act(action: &Action, fx: &mut Vec<Effect>) {
                 });
                 fx.push(Effect::RunSweep(spec));
             }
+        }
+        Action::Branch {
+            set,
+            param,
+            from,
+            to,
+        } => {
+            fx.push(Effect::SetLive {
+                controls: controls_of(set),
+                from_rest: true,
+            });
+            fx.push(Effect::RunBranch(
+                crate::analysis::gear_branch::BranchSpec::new(param, from, to),
+            ));
         }
     }
 }

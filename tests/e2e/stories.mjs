@@ -25,6 +25,7 @@ const STEPS = {
     { omega: 1.02, hold: true },
     { omega: 0.95, sweep: sweepOmega(0.85, 1.05, 'both') },
     { omega: 0.95, sweep: sweepOmega(0.85, 1.05, 'both') },
+    { omega: 0.95, branch: true },
   ],
   hopf: [
     { omega: 1.04 },
@@ -120,6 +121,11 @@ async function checkStep(id, n) {
   const set = [['Ω', await num('#omega-num'), want.omega], ['b', await num('#b-num'), want.b ?? 4], ['b̄', await num('#bearing1-num'), want.bearing ?? 1]];
   check(`${where}: controls set (${set.map(([k, , w]) => `${k} = ${w}`).join(', ')}) and solved`, set.every(([, g, w]) => Math.abs(g - w) < 1e-9) && Math.abs(omega - want.omega) < 1e-9, JSON.stringify(set) + ` solved Ω ${omega}`);
   if (want.hold !== undefined) check(`${where}: hold axes ${want.hold ? 'on' : 'off'}`, (await page.isChecked('#hold')) === want.hold);
+  if (want.branch) {
+    await page.waitForFunction(() => document.querySelector('#branch-status')?.dataset.state === 'done', null, { timeout: 60000 }).catch(() => {});
+    const b = await page.evaluate(() => ({ state: document.querySelector('#branch-status').dataset.state, unstable: Number(document.querySelector('#branch').dataset.unstable), folds: document.querySelectorAll('#branch-events li[data-kind="fold"]').length }));
+    check(`${where}: the orbits are continued, unstable middle and two folds`, b.state === 'done' && b.unstable > 0 && b.folds === 2, JSON.stringify(b));
+  }
   if (want.sweep) {
     const f = await page.evaluate(() => ({
       param: document.querySelector('#sweep-param').value, from: Number(document.querySelector('#sweep-from').value),
@@ -246,7 +252,7 @@ try {
   await waitUpdate(page, 0);
   s = await panelState();
   const banner = await page.textContent('#banner');
-  check('step=99: the last step, a notice says so, the link is corrected', s.step === 5 && /has 5 steps/.test(banner) && s.hash.includes('story=jump&step=5'), `${s.step} · ${banner} · ${s.hash}`);
+  check('step=99: the last step, a notice says so, the link is corrected', s.step === 6 && /has 6 steps/.test(banner) && s.hash.includes('story=jump&step=6'), `${s.step} · ${banner} · ${s.hash}`);
 
   // ---- Escape closes (the pointer and the link's story go, focus back to the button).
   await page.click('#banner-close').catch(() => {});

@@ -213,6 +213,15 @@ impl App {
                         });
                     }
                 }
+                Effect::RunBranch(spec) => {
+                    let shown = self.br.panel.link().is_some_and(|(p, from, to, _)| {
+                        (p, from, to) == (spec.param, spec.from, spec.to)
+                    });
+                    if !shown {
+                        let base = self.state().controls;
+                        self.branch_msg(crate::ui::branch_panel::Msg::Run { spec, base });
+                    }
+                }
                 Effect::Point(p) => self.point_at(p),
                 Effect::Focus => {
                     if let Some(p) = html("story-panel") {
