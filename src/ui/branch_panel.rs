@@ -269,6 +269,8 @@ pub struct Status {
     pub unstable: usize,
     /// The note about the picked point ("" when none).
     pub picked: String,
+    /// How long the shown run took, ms (`data-elapsed-ms`).
+    pub elapsed_ms: Option<f64>,
 }
 
 /// One stretch of a branch of one stability: the chart's solid or dashed line.
@@ -530,6 +532,9 @@ impl BranchPanel {
             points,
             unstable,
             picked: self.picked_note(),
+            elapsed_ms: (self.phase() == Phase::Done)
+                .then(|| self.shown.as_ref().map(|s| s.elapsed_ms))
+                .flatten(),
         }
     }
 

@@ -99,6 +99,9 @@ impl BranchView {
             put_text(&self.status, &now.text);
         }
         put_attr(&self.status, "data-state", now.state);
+        if let Some(ms) = now.elapsed_ms {
+            put_attr(&self.status, "data-elapsed-ms", &format!("{ms:.0}"));
+        }
         put_attr(&self.canvas, "data-points", &now.points.to_string());
         put_attr(&self.canvas, "data-unstable", &now.unstable.to_string());
         for b in &self.exports {

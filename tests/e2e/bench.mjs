@@ -82,6 +82,24 @@ for (let i = 0; i < fig4Runs; i++) {
   await page.waitForFunction(() => document.querySelector('#sweep-status').dataset.state === 'done', null, { timeout: 180000 });
   both.push(Number(await page.getAttribute('#sweep-status', 'data-elapsed-ms')));
 }
+// Continue orbits over the Fig. 4 jump range Ω 0.85–1.1 (`hcrg branch --param omega --from
+// 0.85 --to 1.1`): the first run starts the panel's worker, the others reuse it.
+const branch = [];
+await page.goto(`${server.url}?branch`);
+await waitUpdate(page, 0);
+for (let i = 0; i < 3; i++) {
+  await page.selectOption('#sweep-param', 'omega');
+  await page.fill('#sweep-from', '0.85');
+  await page.fill('#sweep-to', '1.1');
+  await page.evaluate(() => document.querySelector('#branch-status').removeAttribute('data-elapsed-ms'));
+  await page.click('#branch-run');
+  await page.waitForFunction(() => {
+    const s = document.querySelector('#branch-status');
+    return s.dataset.state === 'done' && s.dataset.elapsedMs;
+  }, null, { timeout: 60000 });
+  branch.push(Number(await page.getAttribute('#branch-status', 'data-elapsed-ms')));
+  await page.waitForTimeout(200);
+}
 await page.evaluate(() => document.dispatchEvent(new Event('hcrg-bench-redraw')));
 await page.waitForFunction(() => document.querySelector('#sweep-status').dataset.benchMs, null, { timeout: 60000 });
 const redraw500k = Number(await page.getAttribute('#sweep-status', 'data-bench-ms'));
@@ -130,6 +148,7 @@ console.log(`| page load → first charts, median (max) | ${f(median(loadTimes))
 console.log(`| Fig. 4 sweep (1400 Ω, 300 + 100 periods, LLE), ${workers} workers, median of ${fig4.length} (max) | ${(median(fig4) / 1000).toFixed(2)} s (${(Math.max(...fig4) / 1000).toFixed(2)} s) | ≤ 15 s |`);
 console.log(`| Fig. 4 range as a continuation both ways (2 × 1400 Ω, LLE, events), ${workers} workers, median of ${both.length} (max) | ${(median(both) / 1000).toFixed(2)} s (${(Math.max(...both) / 1000).toFixed(2)} s) | ≤ 6 s |`);
 console.log(`| … first columns on screen, median (max) | ${f(median(firstCols))} ms (${f(Math.max(...firstCols))} ms) | ≤ 300 ms |`);
+console.log(`| Continue orbits over Ω 0.85–1.1 (the jump's S-curve), first run (with the worker's start) / median of the next ${branch.length - 1} | ${(branch[0] / 1000).toFixed(2)} s / ${(median(branch.slice(1)) / 1000).toFixed(2)} s | ≤ 2 s |`);
 console.log(`| redraw of a ${benchPoints.toLocaleString('en')}-point bifurcation diagram, median of 10 | ${f(redraw500k)} ms | ≤ 50 ms |`);
 console.log(`| wasm lanes (${lanes.backend}), state only: scalar RK4 step → simd128 f64x2 | ${M(lanes.scalar_rk4_state)} → ${M(simd)} (${(simd / lanes.scalar_rk4_state).toFixed(2)}×; width-1 lanes ${M(lanes.Scalar_state)}; lanes = scalar bit for bit: ${lanes.Simd128_bit_equal}) | ≥ 1.7× |`);
 console.log(`| wasm lanes, with the tangent: scalar RK4 step → simd128 f64x2 | ${M(lanes.scalar_rk4_tangent)} → ${M(simdT)} (${(simdT / lanes.scalar_rk4_tangent).toFixed(2)}×; width-1 lanes ${M(lanes.Scalar_tangent)}) | |`);
@@ -137,7 +156,7 @@ console.log(`| wasm + JS shipped, gzipped | ${(gz / 1024).toFixed(0)} KiB (raw $
 console.log('');
 for (const l of files) console.log(`- ${l}`);
 const ok = median(redraw) <= 50 && median(loadTimes) <= 1000 && gz <= 1024 * 1024 &&
-  median(fig4) <= 15000 && median(firstCols) <= 300 && redraw500k <= 50 &&
+  median(fig4) <= 15000 && median(firstCols) <= 300 && redraw500k <= 50 && Math.max(...branch) <= 2000 &&
   simd / lanes.scalar_rk4_state >= 1.7 && lanes.Simd128_bit_equal === true;
 console.log(`\nbench: ${ok ? 'within' : 'OVER'} budget`);
 process.exit(ok ? 0 : 1);

@@ -296,13 +296,16 @@ try {
       const y = (r.y - cr.y + r.height / 2) * s;
       const d = ctx.getImageData(Math.floor(x), Math.floor(y), 1, 1).data;
       const inside = r.x >= cr.x - 1 && r.right <= cr.right + 1 && r.y >= cr.y - 1 && r.bottom <= cr.bottom + 1;
-      return { kind: m.dataset.kind, title: m.title, rgb: [d[0], d[1], d[2]], inside, w: r.width, h: r.height };
+      return { kind: m.dataset.kind, count: Number(m.dataset.count), title: m.title, rgb: [d[0], d[1], d[2]], inside, w: r.width, h: r.height, x: r.x, right: r.right };
     });
   });
   const up = [31, 78, 153];
   const down = [214, 60, 30];
   const same = (a, b) => a.every((v, i) => Math.abs(v - b[i]) <= 2);
-  check('event markers drawn on the diagram (label in its sweep colour) with a tap target inside the canvas', marks.length === listed.length && marks.every((m) => (same(m.rgb, up) || same(m.rgb, down)) && m.inside && m.w >= 16 && m.h >= 12), marks.map((m) => `${m.kind} ${m.rgb}`).join('; '));
+  const grouped = marks.reduce((n, m) => n + m.count, 0);
+  const apart = marks.every((m, i) => i === 0 || m.x >= marks[i - 1].right - 0.5);
+  check('overlapping labels are grouped in one row, not stacked: every event in one label, no two labels overlap', grouped === listed.length && apart, `${marks.length} labels for ${listed.length} events`);
+  check('event markers drawn on the diagram (label in its sweep colour) with a tap target inside the canvas', marks.length > 0 && marks.every((m) => (same(m.rgb, up) || same(m.rgb, down)) && m.inside && m.w >= 16 && m.h >= 12), marks.map((m) => `${m.kind} ${m.rgb}`).join('; '));
   check('a marker\'s tooltip gives the value and the multipliers', marks.filter((m) => m.kind === 'fold').every((m) => /Ω = 0\.9|Ω = 1\.0/.test(m.title) && /mu = /.test(m.title)) && marks.some((m) => m.kind === 'fold'), marks.map((m) => m.title).slice(0, 2).join(' | '));
   await page.click('#sweep-marks .event-mark');
   check('tapping a marker shows its details', /at Ω = /.test(await page.textContent('#sweep-event-detail')), await page.textContent('#sweep-event-detail'));

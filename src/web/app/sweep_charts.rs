@@ -83,11 +83,19 @@ pub(super) fn render_events(
     if let Some(marks) = by_id("sweep-marks") {
         marks.set_inner_html("");
         for b in boxes {
-            let e = &events[b.event];
+            let Some(e) = b.events.first().map(|&i| &events[i]) else {
+                continue;
+            };
             let t = el("button", "event-mark", None);
             let _ = t.set_attribute("type", "button");
             let _ = t.set_attribute("data-kind", e.kind.name());
-            let text = event_text(e, param);
+            let _ = t.set_attribute("data-count", &b.events.len().to_string());
+            let text = b
+                .events
+                .iter()
+                .map(|&i| event_text(&events[i], param))
+                .collect::<Vec<_>>()
+                .join("; ");
             let _ = t.set_attribute("title", &text);
             let _ = t.set_attribute("aria-label", &text);
             let _ = t.set_attribute(

@@ -13,7 +13,7 @@ use web_sys::{HtmlCanvasElement, ImageData};
 use crate::analysis::events::Event;
 use crate::analysis::sweep::Direction;
 use crate::protocol::Column;
-use crate::ui::sweep::{event_label, MotionClass};
+use crate::ui::sweep::MotionClass;
 pub use crate::ui::units::SweepAxes;
 
 use super::{area, ctx2d, err, extent, frame, tick, Area, Chart, Metrics, REF};
@@ -38,11 +38,14 @@ pub struct Marks<'a> {
     pub coexistence: &'a [[f64; 2]],
 }
 
-/// Where an event's label lands on the canvas (canvas px), for the page's tap targets.
-#[derive(Debug, Clone, Copy, PartialEq)]
+/// Where a label of events lands on the canvas (canvas px), for the page's tap targets: one
+/// label per group of events that would overlap ([`crate::ui::sweep::group_labels`]).
+#[derive(Debug, Clone, PartialEq)]
 pub struct LabelBox {
-    /// Index of the event.
-    pub event: usize,
+    /// Indices of the events it labels, in x order (the first gives its colour).
+    pub events: Vec<usize>,
+    /// Its text ("SN", "CH ×5").
+    pub text: String,
     /// Left edge.
     pub x: f64,
     /// Top edge.
@@ -53,44 +56,40 @@ pub struct LabelBox {
     pub h: f64,
 }
 
-/// Label boxes of the events in view: one row under the top of the plot area, a label moved
-/// down a row (up to [`LABEL_ROWS`]) when it would overlap one to its left.
+/// Label boxes of the events in view, in one row under the top of the plot area: events
+/// whose labels would overlap share one ("CH ×5"), and a box that would still touch the one
+/// to its left moves right.
 pub fn label_boxes(g: &Geom, m: &Metrics, events: &[Event]) -> Vec<LabelBox> {
-    let (w, h) = (m.px(24.0) as f64, m.px(16.0) as f64);
-    let mut ends = [f64::NEG_INFINITY; LABEL_ROWS];
-    let mut order: Vec<usize> = (0..events.len())
-        .filter(|&i| events[i].value >= g.x.0 && events[i].value <= g.x.1)
+    let (one, h, gap) = (m.px(24.0) as f64, m.px(16.0) as f64, m.px(2.0) as f64);
+    let marks: Vec<(f64, crate::analysis::events::EventKind)> = events
+        .iter()
+        .map(|e| {
+            let x = if e.value >= g.x.0 && e.value <= g.x.1 {
+                g.to_px(e.value, g.y.1).0
+            } else {
+                f64::NAN
+            };
+            (x, e.kind)
+        })
         .collect();
-    order.sort_by(|&a, &b| events[a].value.total_cmp(&events[b].value));
-    let mut out = Vec::new();
-    for i in order {
-        let (cx, _) = g.to_px(events[i].value, g.y.1);
-        let x = (cx - w / 2.0)
-            .max(g.left as f64)
-            .min((g.left + g.width) as f64 - w);
-        let row = ends
-            .iter()
-            .position(|e| *e + m.px(2.0) as f64 <= x)
-            .unwrap_or_else(|| {
-                // every row is taken here: the row that ends first
-                (0..LABEL_ROWS)
-                    .min_by(|a, b| ends[*a].total_cmp(&ends[*b]))
-                    .unwrap_or(0)
-            });
-        ends[row] = x + w;
+    let (lo, hi) = (g.left as f64, (g.left + g.width) as f64);
+    let mut out: Vec<LabelBox> = Vec::new();
+    for group in crate::ui::sweep::group_labels(&marks, one + gap) {
+        let chars = group.text.chars().count() as f64;
+        let w = one.max(m.px(7.0) as f64 * chars + m.px(8.0) as f64);
+        let after = out.last().map_or(lo, |b| b.x + b.w + gap);
+        let x = (group.x - w / 2.0).max(after).min(hi - w).max(lo);
         out.push(LabelBox {
-            event: i,
+            events: group.members,
+            text: group.text,
             x,
-            y: g.top as f64 + m.px(2.0) as f64 + row as f64 * (h + m.px(2.0) as f64),
+            y: g.top as f64 + gap,
             w,
             h,
         });
     }
     out
 }
-
-/// Rows of event labels at the top of the diagram.
-pub const LABEL_ROWS: usize = 3;
 
 /// Colour of a motion class in the band.
 pub fn band_colour(c: MotionClass) -> [u8; 3] {
@@ -260,23 +259,30 @@ fn draw_events(
     let ctx = ctx2d(canvas)?;
     let band_top = g.top as f64 + g.height as f64 * (1.0 - BAND_FRACTION);
     let dash = js_sys::Array::of2(&(m.px(4.0) as f64).into(), &(m.px(3.0) as f64).into());
-    for b in boxes {
-        let e = &events[b.event];
+    let colour_of = |e: &Event| {
         let rgb = if e.direction == Direction::Up {
             UP
         } else {
             DOWN
         };
-        let colour = format!("rgb({},{},{})", rgb[0], rgb[1], rgb[2]);
-        let (x, _) = g.to_px(e.value, g.y.1);
+        format!("rgb({},{},{})", rgb[0], rgb[1], rgb[2])
+    };
+    for b in boxes {
+        let Some(first) = b.events.first().map(|&i| &events[i]) else {
+            continue;
+        };
+        let colour = colour_of(first);
         ctx.save();
         let _ = ctx.set_line_dash(&dash);
         ctx.set_line_width(m.px(1.25) as f64);
-        ctx.set_stroke_style_str(&colour);
-        ctx.begin_path();
-        ctx.move_to(x.round() + 0.5, b.y + b.h);
-        ctx.line_to(x.round() + 0.5, band_top);
-        ctx.stroke();
+        for e in b.events.iter().map(|&i| &events[i]) {
+            let (x, _) = g.to_px(e.value, g.y.1);
+            ctx.set_stroke_style_str(&colour_of(e));
+            ctx.begin_path();
+            ctx.move_to(x.round() + 0.5, b.y + b.h);
+            ctx.line_to(x.round() + 0.5, band_top);
+            ctx.stroke();
+        }
         let _ = ctx.set_line_dash(&js_sys::Array::new());
         ctx.set_fill_style_str(&colour);
         ctx.fill_rect(b.x, b.y, b.w, b.h);
@@ -284,7 +290,7 @@ fn draw_events(
         ctx.set_font(&format!("700 {}px {}", m.font(11.0), super::FONT));
         ctx.set_text_align("center");
         ctx.set_text_baseline("middle");
-        let _ = ctx.fill_text(event_label(e.kind), b.x + b.w / 2.0, b.y + b.h / 2.0 + 0.5);
+        let _ = ctx.fill_text(&b.text, b.x + b.w / 2.0, b.y + b.h / 2.0 + 0.5);
         ctx.restore();
     }
     Ok(())
