@@ -410,3 +410,23 @@ fn overlapping_labels_are_grouped_not_stacked() {
         assert!(marks[w[1].members[0]].0 - marks[w[0].members[0]].0 >= 30.0);
     }
 }
+
+#[test]
+fn a_new_pair_runs_the_same_continuation_again() {
+    let (mut p, _) = done_panel();
+    let w = Window::default();
+    let fx = p.update(Msg::PairChanged, &w, 0.0);
+    let id = posted_id(&fx).expect("the run again");
+    assert!(fx.contains(&Effect::Redraw));
+    assert!(!fx.contains(&Effect::StopWorker), "nothing was running");
+    assert!(p.shown().is_none());
+    assert_eq!(p.phase(), Phase::Running);
+    assert!(p.hash().contains("bf=0.85&bt=1.1"));
+    // While running: the worker stops and the run starts once more.
+    let fx = p.update(Msg::PairChanged, &w, 1.0);
+    assert!(fx.contains(&Effect::StopWorker));
+    assert!(posted_id(&fx).is_some_and(|n| n > id));
+    // With nothing shown or running, nothing happens.
+    let mut idle = BranchPanel::new(0);
+    assert!(idle.update(Msg::PairChanged, &w, 0.0).is_empty());
+}

@@ -209,6 +209,9 @@ pub enum Msg {
     },
     /// The live controls changed: an orbit drawn for other controls is dropped.
     LiveControls(Controls),
+    /// The pair changed (mesh stiffness or load): the branches shown, or being computed, are
+    /// another pair's; the same run starts again for the new pair.
+    PairChanged,
 }
 
 /// What the page does for the panel. (Effects are built and carried out one at a time, so
@@ -426,6 +429,23 @@ impl BranchPanel {
                 }
             }
             Msg::Pick { row } => self.pick(row, window, &mut fx),
+            Msg::PairChanged => {
+                // The run shown (or running) is the old pair's: run it again for the new one.
+                let again = match (&self.in_flight, &self.shown) {
+                    (Some((_, spec, base, _)), _) => Some((spec.clone(), *base)),
+                    (None, Some(s)) => Some((s.spec.clone(), s.base)),
+                    (None, None) => None,
+                };
+                if let Some((spec, base)) = again {
+                    let had_orbit = self.picked.take().is_some_and(|p| p.orbit.is_some());
+                    self.shown = None;
+                    if had_orbit {
+                        fx.push(Effect::Ghost);
+                    }
+                    fx.push(Effect::Redraw);
+                    fx.extend(self.update(Msg::Run { spec, base }, window, now_ms));
+                }
+            }
             Msg::LiveControls(c) => {
                 if self.picked.as_ref().is_some_and(|p| p.controls != c) {
                     let had_orbit = self.picked.take().is_some_and(|p| p.orbit.is_some());

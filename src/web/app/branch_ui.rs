@@ -125,6 +125,7 @@ impl App {
         if let Some(c) = self.br.client.as_mut() {
             c.set_preamble(preamble, true);
         }
+        self.branch_msg(Msg::PairChanged);
     }
 
     fn on_branch_worker(&mut self, event: WorkerEvent) {
