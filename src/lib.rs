@@ -42,6 +42,7 @@
 #![warn(missing_docs)]
 
 pub mod analysis;
+pub mod basins_csv;
 pub mod export;
 pub mod gear;
 pub mod integrate;

@@ -163,10 +163,12 @@ pub fn write_in(settings: &MapSettings, shard: Shard, rows: &[Vec<Pixel>], units
 pub enum MergeError {
     /// Nothing to merge.
     NoFiles,
-    /// Not a map shard written by [`write`](fn@write).
+    /// Not a shard of the format (a map shard written by [`write`](fn@write), ...).
     Foreign {
         /// The file.
         file: String,
+        /// What it should have held ("map", "basins").
+        kind: &'static str,
         /// Why it was not read as a shard.
         reason: String,
     },
@@ -226,8 +228,8 @@ impl std::fmt::Display for MergeError {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
         match self {
             MergeError::NoFiles => f.write_str("no shard files to merge"),
-            MergeError::Foreign { file, reason } => {
-                write!(f, "{file}: not a map shard ({reason})")
+            MergeError::Foreign { file, kind, reason } => {
+                write!(f, "{file}: not a {kind} shard ({reason})")
             }
             MergeError::UnitsDiffer {
                 file,
@@ -236,12 +238,12 @@ impl std::fmt::Display for MergeError {
                 first_units,
             } => write!(
                 f,
-                "{file}: map in {} units, but {first} is in {} units (--units)",
+                "{file}: in {} units, but {first} is in {} units (--units)",
                 units.key(),
                 first_units.key()
             ),
             MergeError::SettingsDiffer { file, first } => {
-                write!(f, "{file}: map settings differ from {first}'s")
+                write!(f, "{file}: settings differ from {first}'s")
             }
             MergeError::ShardCountsDiffer {
                 file,
@@ -269,6 +271,48 @@ impl std::fmt::Display for MergeError {
 
 impl std::error::Error for MergeError {}
 
+/// A sharded CSV format: what [`join`] needs to read and check its shard files. The map's
+/// is [`MAP_FORMAT`]; `basins_csv` has its own.
+pub struct ShardFormat {
+    /// What the file holds, for messages ("map", "basins").
+    pub kind: &'static str,
+    /// Its first line.
+    pub magic: &'static str,
+    /// The column header its settings lines call for.
+    pub header: fn(&str) -> Option<String>,
+    /// (data lines per row, rows) its settings lines call for.
+    pub shape: fn(&str) -> Option<(usize, usize)>,
+    /// Columns per data line.
+    pub columns: usize,
+    /// Prefixes of `#` lines computed from the rows (not settings: they differ between shards
+    /// and are recomputed after a join).
+    pub derived: &'static [&'static str],
+}
+
+/// The map's shard format.
+pub const MAP_FORMAT: ShardFormat = ShardFormat {
+    kind: "map",
+    magic: MAGIC,
+    header: map_header,
+    shape: map_shape,
+    columns: COLUMNS,
+    derived: &[],
+};
+
+fn map_header(settings: &str) -> Option<String> {
+    let units = settings_units(settings)?;
+    let x = axis_param(settings, "# x: ")?;
+    let y = axis_param(settings, "# y: ")?;
+    Some(header(x, y, units))
+}
+
+fn map_shape(settings: &str) -> Option<(usize, usize)> {
+    Some((
+        axis_count(settings, "# x: ")?,
+        axis_count(settings, "# y: ")?,
+    ))
+}
+
 /// A shard file split into its parts.
 struct ShardFile<'a> {
     settings: String,
@@ -277,11 +321,12 @@ struct ShardFile<'a> {
     header: String,
     nx: usize,
     ny: usize,
+    derived: Vec<&'a str>,
     lines: Vec<&'a str>,
 }
 
 /// The count at the end of a `# x: ... nx N` settings line.
-fn axis_count(settings: &str, prefix: &str) -> Option<usize> {
+pub fn axis_count(settings: &str, prefix: &str) -> Option<usize> {
     settings
         .lines()
         .find(|l| l.starts_with(prefix))?
@@ -292,7 +337,7 @@ fn axis_count(settings: &str, prefix: &str) -> Option<usize> {
 }
 
 /// The units a file's settings name (its [`units_line`]; none: dimensionless).
-fn settings_units(settings: &str) -> Option<Units> {
+pub fn settings_units(settings: &str) -> Option<Units> {
     match settings.lines().find_map(|l| l.strip_prefix(UNITS_PREFIX)) {
         None => Some(Units::Dimensionless),
         Some(rest) => Units::from_key(rest.split(' ').next()?),
@@ -305,21 +350,32 @@ fn axis_param(settings: &str, prefix: &str) -> Option<SweepParam> {
     SweepParam::parse(line.split(' ').next()?)
 }
 
-fn parse_shard<'a>(name: &str, text: &'a str) -> Result<ShardFile<'a>, MergeError> {
+fn parse_shard<'a>(
+    name: &str,
+    text: &'a str,
+    format: &ShardFormat,
+) -> Result<ShardFile<'a>, MergeError> {
     let foreign = |reason: &str| MergeError::Foreign {
         file: name.to_string(),
+        kind: format.kind,
         reason: reason.to_string(),
     };
-    if text.lines().next() != Some(MAGIC) {
-        return Err(foreign("its first line is not `# hcrg map`"));
+    if text.lines().next() != Some(format.magic) {
+        return Err(foreign(&format!(
+            "its first line is not `{}`",
+            format.magic
+        )));
     }
     let mut settings = String::new();
     let mut shard = None;
     let mut header_line = None;
+    let mut derived = Vec::new();
     let mut lines = text.lines();
     for line in lines.by_ref() {
         if let Some(s) = line.strip_prefix(SHARD_PREFIX) {
             shard = Some(Shard::parse(s).map_err(|_| foreign("a malformed `# shard:` line"))?);
+        } else if format.derived.iter().any(|p| line.starts_with(p)) {
+            derived.push(line);
         } else if line.starts_with('#') {
             settings.push_str(line);
             settings.push('\n');
@@ -329,19 +385,17 @@ fn parse_shard<'a>(name: &str, text: &'a str) -> Result<ShardFile<'a>, MergeErro
         }
     }
     let units = settings_units(&settings).ok_or_else(|| foreign("unknown `# units` line"))?;
-    let x = axis_param(&settings, "# x: ").ok_or_else(|| foreign("no `# x:` parameter"))?;
-    let y = axis_param(&settings, "# y: ").ok_or_else(|| foreign("no `# y:` parameter"))?;
-    let header = header(x, y, units);
+    let header = (format.header)(&settings).ok_or_else(|| foreign("incomplete settings"))?;
     if header_line != Some(header.as_str()) {
         return Err(foreign("no column header"));
     }
-    let shard = shard.ok_or_else(|| foreign("no `# shard: i/K` line, an unsharded map?"))?;
-    let nx = axis_count(&settings, "# x: ").ok_or_else(|| foreign("no `# x:` line"))?;
-    let ny = axis_count(&settings, "# y: ").ok_or_else(|| foreign("no `# y:` line"))?;
+    let shard = shard.ok_or_else(|| foreign("no `# shard: i/K` line, an unsharded file?"))?;
+    let (nx, ny) = (format.shape)(&settings).ok_or_else(|| foreign("no size in the settings"))?;
     let lines: Vec<&str> = lines.collect();
-    if let Some(bad) = lines.iter().find(|l| l.split(',').count() != COLUMNS) {
+    let columns = format.columns;
+    if let Some(bad) = lines.iter().find(|l| l.split(',').count() != columns) {
         return Err(foreign(&format!(
-            "a line without {COLUMNS} columns: {bad:?}"
+            "a line without {columns} columns: {bad:?}"
         )));
     }
     let expected = shard.rows(ny).count() * nx;
@@ -359,17 +413,31 @@ fn parse_shard<'a>(name: &str, text: &'a str) -> Result<ShardFile<'a>, MergeErro
         header,
         nx,
         ny,
+        derived,
         lines,
     })
 }
 
-/// Join shard files `(name, contents)` into the CSV an unsharded run writes (the same
-/// settings lines, header and data lines, byte for byte). Refuses files that are not map
-/// shards, shards of different settings or shard counts, a duplicated or a missing shard.
-pub fn merge(files: &[(&str, &str)]) -> Result<String, MergeError> {
+/// Shard files read, checked and put back in row order ([`join`]).
+#[derive(Debug, Clone, PartialEq)]
+pub struct Joined<'a> {
+    /// The settings lines the shards share.
+    pub settings: String,
+    /// The column header.
+    pub header: String,
+    /// Every data line in the unsharded file's order, with the index of the file it came from.
+    pub rows: Vec<(usize, &'a str)>,
+    /// Each file's lines of the format's derived prefixes, in file order.
+    pub derived: Vec<Vec<&'a str>>,
+}
+
+/// Read shard files `(name, contents)` of `format`, check they are the shards of one run
+/// (the same settings, units and shard count, each shard once, every line present) and put
+/// their data lines back in the unsharded file's order.
+pub fn join<'a>(files: &[(&str, &'a str)], format: &ShardFormat) -> Result<Joined<'a>, MergeError> {
     let parsed = files
         .iter()
-        .map(|(name, text)| parse_shard(name, text))
+        .map(|(name, text)| parse_shard(name, text, format))
         .collect::<Result<Vec<_>, _>>()?;
     let first = parsed.first().ok_or(MergeError::NoFiles)?;
     let count = first.shard.count;
@@ -416,16 +484,31 @@ pub fn merge(files: &[(&str, &str)]) -> Result<String, MergeError> {
         });
     }
     let (nx, ny) = (first.nx, first.ny);
-    let mut out = first.settings.clone();
-    out.push_str(&first.header);
-    out.push('\n');
+    let mut rows = Vec::with_capacity(nx * ny);
     for row in 0..ny {
-        let f = &parsed[by_index[Shard::of_row(row, count) - 1].unwrap_or(0)];
+        let i = by_index[Shard::of_row(row, count) - 1].unwrap_or(0);
         let at = row / count * nx;
-        for line in &f.lines[at..at + nx] {
-            out.push_str(line);
-            out.push('\n');
-        }
+        rows.extend(parsed[i].lines[at..at + nx].iter().map(|l| (i, *l)));
+    }
+    Ok(Joined {
+        settings: first.settings.clone(),
+        header: first.header.clone(),
+        rows,
+        derived: parsed.iter().map(|f| f.derived.clone()).collect(),
+    })
+}
+
+/// Join map shard files `(name, contents)` into the CSV an unsharded run writes (the same
+/// settings lines, header and data lines, byte for byte). Refuses files that are not map
+/// shards, shards of different settings or shard counts, a duplicated or a missing shard.
+pub fn merge(files: &[(&str, &str)]) -> Result<String, MergeError> {
+    let joined = join(files, &MAP_FORMAT)?;
+    let mut out = joined.settings;
+    out.push_str(&joined.header);
+    out.push('\n');
+    for (_, line) in joined.rows {
+        out.push_str(line);
+        out.push('\n');
     }
     Ok(out)
 }

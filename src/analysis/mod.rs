@@ -2,6 +2,7 @@
 //! Poincaré section, spectrum, Lyapunov exponents, classification, shooting, sweeps, orbit
 //! branches by pseudo-arclength continuation.
 
+pub mod basins;
 pub mod branch;
 pub mod campbell;
 pub mod classify;

@@ -17,6 +17,9 @@ macro_rules! say {
 #[path = "hcrg/args.rs"]
 mod args;
 #[cfg(not(target_arch = "wasm32"))]
+#[path = "hcrg/basins.rs"]
+mod basins;
+#[cfg(not(target_arch = "wasm32"))]
 #[path = "hcrg/campbell.rs"]
 mod campbell;
 #[cfg(not(target_arch = "wasm32"))]

@@ -202,6 +202,11 @@ impl PhysicalScales {
         du * self.natural_frequency_rad_s * self.nominal_dimension_m * MM_PER_M
     }
 
+    /// δ̇ in m/s from u': `u' ω_n b_c` (a kick's velocity, `hcrg basins`).
+    pub fn velocity_m_s(&self, du: f64) -> f64 {
+        self.velocity_mm_s(du) / MM_PER_M
+    }
+
     /// u' from δ̇ in mm/s.
     pub fn velocity_from_mm_s(&self, mm_s: f64) -> f64 {
         mm_s / (self.natural_frequency_rad_s * self.nominal_dimension_m * MM_PER_M)

@@ -94,8 +94,12 @@ pub enum Command {
     },
     /// Regime map: the motion over a grid of two controls (rows continued in x), whole or one shard.
     Map(crate::map::MapArgs),
-    /// Join `hcrg map --shard i/K` files into exactly the unsharded map.
+    /// Join `hcrg map --shard i/K` (or `hcrg basins --shard i/K`) files into exactly the
+    /// unsharded file.
     Merge(crate::map::MergeArgs),
+    /// Basins of attraction in the plane of starts (u0, u0') with the bearings at rest, whole
+    /// or one shard; or the basin fractions along a parameter (--param … --fractions FILE).
+    Basins(crate::basins::BasinsArgs),
     /// Time series over the sampled window: tau,y1,y2,u,dy1,dy2,du at every step.
     Simulate {
         #[command(flatten)]

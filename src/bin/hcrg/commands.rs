@@ -802,6 +802,7 @@ pub fn dispatch(cli: Cli) -> Result<()> {
         Command::Design(a) => crate::design::run(&a),
         Command::Map(a) => crate::map::run(&a),
         Command::Merge(a) => crate::map::merge(&a),
+        Command::Basins(a) => crate::basins::run(&a),
         Command::Simulate {
             model,
             csv,

@@ -90,10 +90,11 @@ fn colour_parser() -> impl clap::builder::TypedValueParser<Value = Colour> {
 /// `hcrg merge`'s flags.
 #[derive(Args, Clone)]
 pub struct MergeArgs {
-    /// Output CSV: exactly the file an unsharded `hcrg map` writes.
+    /// Output CSV: exactly the file an unsharded `hcrg map` (or `hcrg basins`) writes.
     #[arg(long)]
     pub csv: PathBuf,
-    /// The shard files (`hcrg map --shard i/K --csv ...`), in any order.
+    /// The shard files (`hcrg map --shard i/K --csv ...` or `hcrg basins --shard i/K --csv
+    /// ...`), in any order.
     #[arg(required = true)]
     pub files: Vec<PathBuf>,
 }
@@ -199,7 +200,15 @@ pub fn merge(a: &MergeArgs) -> Result<()> {
         .iter()
         .map(|(n, t)| (n.as_str(), t.as_str()))
         .collect();
-    let merged = map_csv::merge(&files).map_err(user)?;
+    let basins = files
+        .first()
+        .is_some_and(|(_, t)| t.lines().next() == Some(hcrg::basins_csv::MAGIC));
+    let merged = if basins {
+        hcrg::basins_csv::merge(&files)
+    } else {
+        map_csv::merge(&files)
+    }
+    .map_err(user)?;
     std::fs::write(&a.csv, merged).map_err(|e| UserError(format!("{}: {e}", a.csv.display())))
 }
 

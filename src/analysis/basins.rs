@@ -1,0 +1,1151 @@
+//! Basins of attraction in the plane of starts (u0, u0') at τ = 0 with the bearings at rest
+//! (y = y' = 0), so (0, 0) is the rest start; basin fractions along a parameter; and how big a
+//! kick an orbit survives.
+//!
+//! **Method** (in the spirit of Attractors.jl's recurrence test). A *catalogue* of attractors
+//! is found first from a fixed set of seed starts ([`seed_starts`]: the rest start and a
+//! coarse grid of the box), each run through the full transient and the product's
+//! classification ([`point::analyse`](super::point::analyse), the exponent of non-periodic
+//! motion converged as `hcrg classify` does). Every other start is integrated period by period
+//! (several starts at once on SIMD lanes, refilled as starts finish) and stops as soon as its
+//! section points at τ = 0 mod T land within a tolerance ([`recognition_tolerance`]) of one
+//! catalogue attractor's section points for [`RECURRENCE_HITS`] consecutive periods (more for
+//! longer orbits). A start not recognised within the window's transient is run again from its
+//! start through the full transient and classification ([`classify_start`]) and matched to
+//! the catalogue ([`same_attractor`]); an attractor no seed found is kept as found.
+//!
+//! Every start's outcome depends on that start alone (the catalogue is the same for every
+//! row), so the plane is the same for any number of threads or shards.
+
+use serde::{Deserialize, Serialize};
+
+use crate::integrate::lanes::{Backend, LaneSet};
+use crate::model::{Controls, GearPairParams, GearSystem, State, REST};
+
+use super::classify::Motion;
+use super::continuation::orbit_profile;
+use super::lyapunov::SINGLE_POINT;
+use super::point::{analyse, converge_exponent, PointAnalysis};
+use super::shooting::newton_orbit;
+use super::steady::sane;
+use super::sweep::{grid, SweepParam};
+use super::Window;
+
+/// Most starts one plane (or one fractions value) may have: 4 million, as a map's pixels.
+pub const MAX_STARTS: usize = 4_000_000;
+
+/// Largest |u0| or |u0'| of a start: far beyond any orbit of the model (u is in units of b_c).
+pub const MAX_START: f64 = 1e3;
+
+/// Seed starts per side of the box ([`seed_starts`]): a 5 × 5 grid beside the rest start.
+pub const SEED_GRID: usize = 5;
+
+/// Consecutive section points near one attractor that recognise a start on it (at least;
+/// a period-n orbit needs 2n).
+pub const RECURRENCE_HITS: usize = 10;
+
+/// A section point is near a periodic attractor when it lies within this fraction of
+/// (1 + the attractor's largest coordinate) of one of its section points in every coordinate,
+/// and within a tenth of the distance to every other known orbit ([`recognition_tolerance`]).
+pub const PERIODIC_TOLERANCE: f64 = 1e-3;
+
+/// A section point is near a non-periodic attractor when it lies within this fraction of the
+/// attractor's spread of one of its [`NONPERIODIC_POINTS`] section points.
+pub const NONPERIODIC_TOLERANCE: f64 = 0.02;
+
+/// Section points kept of a non-periodic attractor for recognition.
+pub const NONPERIODIC_POINTS: usize = 400;
+
+/// Starts integrated side by side on lanes (a multiple of every backend's width).
+const LANE_STARTS: usize = 16;
+
+/// Starts per parallel job.
+const CHUNK_STARTS: usize = 64;
+
+/// u ranges of two attractors of the same kind agree within this fraction of
+/// (1 + their spread) when they are the same attractor ([`same_attractor`]): periodic orbits
+/// (the u range of the converged orbit).
+const SAME_PERIODIC: f64 = 1e-3;
+
+/// The same for non-periodic attractors (u ranges over finite windows).
+const SAME_NONPERIODIC: f64 = 0.05;
+
+/// Directions in the (Δu, Δu') plane that a kick is searched along ([`kick`]).
+pub const KICK_DIRECTIONS: usize = 32;
+
+/// Largest kick |Δu, Δu'| searched.
+pub const KICK_MAX: f64 = 20.0;
+
+/// Radii scanned per direction, geometric from `KICK_MAX / 2^(KICK_SCAN - 1)` to `KICK_MAX`.
+const KICK_SCAN: usize = 14;
+
+/// Bisections of the first bracket found per direction (a radius to 2^-8 of its bracket).
+const KICK_BISECTIONS: usize = 8;
+
+/// The span above the basin's value over which the orbit branch is continued to find the
+/// saddle ([`saddle`]).
+pub const SADDLE_SPAN: f64 = 0.25;
+
+/// An input of a basins run, named in messages by its CLI flag ([`BasinField::flag`]).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum BasinField {
+    /// The box's first u0 (`--u-from`).
+    UFrom,
+    /// The box's last u0 (`--u-to`).
+    UTo,
+    /// Starts along u0 (`--nu`).
+    Nu,
+    /// The box's first u0' (`--du-from`).
+    DuFrom,
+    /// The box's last u0' (`--du-to`).
+    DuTo,
+    /// Starts along u0' (`--ndu`).
+    Ndu,
+    /// The parameter of a fractions run (`--param`).
+    Param,
+    /// Its first value (`--from`).
+    From,
+    /// Its last value (`--to`).
+    To,
+    /// Its number of values (`--points`).
+    Points,
+    /// Seeded starts per value (`--samples`).
+    Samples,
+}
+
+impl BasinField {
+    /// The CLI flag that sets it.
+    pub fn flag(self) -> &'static str {
+        match self {
+            BasinField::UFrom => "--u-from",
+            BasinField::UTo => "--u-to",
+            BasinField::Nu => "--nu",
+            BasinField::DuFrom => "--du-from",
+            BasinField::DuTo => "--du-to",
+            BasinField::Ndu => "--ndu",
+            BasinField::Param => "--param",
+            BasinField::From => "--from",
+            BasinField::To => "--to",
+            BasinField::Points => "--points",
+            BasinField::Samples => "--samples",
+        }
+    }
+}
+
+/// A basins input out of range, shown as `--flag: message`.
+#[derive(Debug, Clone, PartialEq)]
+pub struct BasinError {
+    /// The input to change.
+    pub field: BasinField,
+    /// What is wrong with it.
+    pub message: String,
+}
+
+impl std::fmt::Display for BasinError {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        write!(f, "{}: {}", self.field.flag(), self.message)
+    }
+}
+
+impl std::error::Error for BasinError {}
+
+fn error<T>(field: BasinField, message: String) -> Result<T, BasinError> {
+    Err(BasinError { field, message })
+}
+
+/// `count` equally spaced values over [from, to].
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct Span {
+    /// First value.
+    pub from: f64,
+    /// Last value.
+    pub to: f64,
+    /// Number of values.
+    pub count: usize,
+}
+
+impl Span {
+    /// The values, ascending ([`grid`]).
+    pub fn values(&self) -> Vec<f64> {
+        grid(self.from, self.to, self.count)
+    }
+}
+
+/// The box of starts: u0 along x, u0' along y (one row per u0').
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct Plane {
+    /// u0 values.
+    pub u: Span,
+    /// u0' values (rows).
+    pub du: Span,
+}
+
+fn check_span(span: &Span, fields: [BasinField; 3], bound: f64) -> Result<(), BasinError> {
+    let [from, to, count] = fields;
+    if span.count == 0 {
+        return error(count, "must be at least 1, got 0".into());
+    }
+    for (field, v) in [(from, span.from), (to, span.to)] {
+        if !v.is_finite() {
+            return error(field, format!("must be a finite number, got {v}"));
+        }
+        if v.abs() > bound {
+            return error(field, format!("must be within ±{bound}, got {v}"));
+        }
+    }
+    if span.from >= span.to {
+        return error(
+            from,
+            format!(
+                "need {} < {}, got {} and {}",
+                from.flag(),
+                to.flag(),
+                span.from,
+                span.to
+            ),
+        );
+    }
+    Ok(())
+}
+
+impl Plane {
+    /// Check both spans (counts ≥ 1, finite ends in order within ±[`MAX_START`]) and the
+    /// number of starts (at most [`MAX_STARTS`]).
+    pub fn validate(&self) -> Result<(), BasinError> {
+        use BasinField::*;
+        check_span(&self.u, [UFrom, UTo, Nu], MAX_START)?;
+        check_span(&self.du, [DuFrom, DuTo, Ndu], MAX_START)?;
+        let n = self.u.count.saturating_mul(self.du.count);
+        if n > MAX_STARTS {
+            return error(
+                Nu,
+                format!(
+                    "--nu {} x --ndu {} = {n} starts, more than {MAX_STARTS}",
+                    self.u.count, self.du.count
+                ),
+            );
+        }
+        Ok(())
+    }
+
+    /// The start of row `row` (u0' index), column `col` (u0 index).
+    pub fn start(&self, row: usize, col: usize) -> [f64; 2] {
+        [self.u.values()[col], self.du.values()[row]]
+    }
+}
+
+/// The state of the start (u0, u0') at τ = 0: the bearings at rest, y = y' = 0.
+pub fn start_state(u0: f64, du0: f64) -> State {
+    let mut x = REST;
+    x[2] = u0;
+    x[5] = du0;
+    x
+}
+
+/// The seed starts of a box: the rest start first, then a `SEED_GRID` × `SEED_GRID` grid of
+/// the box (rows of u0', each in ascending u0).
+pub fn seed_starts(plane: &Plane, per_side: usize) -> Vec<State> {
+    let us = grid(plane.u.from, plane.u.to, per_side);
+    let dus = grid(plane.du.from, plane.du.to, per_side);
+    let mut out = vec![REST];
+    for du in &dus {
+        out.extend(us.iter().map(|u| start_state(*u, *du)));
+    }
+    out
+}
+
+/// How a kick that sends an orbit to another attractor was found: the smallest one over the
+/// directions searched, and the smallest velocity kick (Δu = 0).
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct Kick {
+    /// Smallest |Δu, Δu'| found (`None`: none up to [`KICK_MAX`]).
+    pub radius: Option<f64>,
+    /// Its Δu.
+    pub du_shift: f64,
+    /// Its Δu'.
+    pub ddu_shift: f64,
+    /// Smallest |Δu'| with Δu = 0 (`None`: none up to [`KICK_MAX`]).
+    pub velocity: Option<f64>,
+}
+
+/// One attractor of a basins run.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct Attractor {
+    /// Its motion, as the product classifies it.
+    pub motion: Motion,
+    /// Least u: over the orbit for a confirmed periodic orbit, over the sampled window
+    /// otherwise (NaN when diverged).
+    pub u_min: f64,
+    /// Greatest u (as `u_min`).
+    pub u_max: f64,
+    /// Its section points used for recognition (an orbit's n points; a non-periodic
+    /// attractor's [`NONPERIODIC_POINTS`]).
+    pub section: Vec<State>,
+    /// A point of the orbit on the section when the orbit is confirmed by shooting.
+    pub orbit: Option<State>,
+    /// The smallest kick that sends it to another attractor (periodic attractors of a run
+    /// with more than one attractor).
+    pub kick: Option<Kick>,
+}
+
+impl Attractor {
+    /// The attractor a full analysis `a` of `sys` reached.
+    pub fn of_analysis(sys: &GearSystem, a: &PointAnalysis) -> Self {
+        let (u_min, u_max) = (a.run.u_min, a.run.u_max);
+        match (a.motion, &a.orbit) {
+            (Motion::Diverged, _) => Attractor {
+                motion: Motion::Diverged,
+                u_min: f64::NAN,
+                u_max: f64::NAN,
+                section: Vec::new(),
+                orbit: None,
+                kick: None,
+            },
+            (Motion::Periodic(n), Some(o)) => {
+                let p = orbit_profile(sys, &o.state, n as usize);
+                Attractor {
+                    motion: a.motion,
+                    u_min: p.extrema.min[2],
+                    u_max: p.extrema.max[2],
+                    section: p.points,
+                    orbit: Some(o.state),
+                    kick: None,
+                }
+            }
+            (Motion::Periodic(n), None) => {
+                let k = a.run.poincare.len().saturating_sub(n as usize);
+                Attractor {
+                    motion: a.motion,
+                    u_min,
+                    u_max,
+                    section: a.run.poincare[k..].to_vec(),
+                    orbit: None,
+                    kick: None,
+                }
+            }
+            _ => {
+                let mut section = a.run.poincare.clone();
+                let mut x = a.final_state;
+                let mut map = super::steady::PeriodMap::new(sys, super::steady::Integrator::Rk4);
+                while section.len() < NONPERIODIC_POINTS && sane(&x) {
+                    let _ =
+                        map.advance(&mut x, None, super::steady::Sampling::PeriodEnd, |_, _| {});
+                    section.push(x);
+                }
+                Attractor {
+                    motion: a.motion,
+                    u_min,
+                    u_max,
+                    section,
+                    orbit: None,
+                    kick: None,
+                }
+            }
+        }
+    }
+
+    /// The (u, u') of its first section point (NaN when diverged).
+    pub fn section_point(&self) -> [f64; 2] {
+        self.section.first().map_or([f64::NAN; 2], |p| [p[2], p[5]])
+    }
+}
+
+/// Kinds that may be one attractor: the same period, both non-periodic, or both diverged.
+fn same_kind(a: Motion, b: Motion) -> bool {
+    match (a, b) {
+        (Motion::Periodic(m), Motion::Periodic(n)) => m == n,
+        (Motion::Diverged, Motion::Diverged) => true,
+        (Motion::Periodic(_), _) | (_, Motion::Periodic(_)) => false,
+        (Motion::Diverged, _) | (_, Motion::Diverged) => false,
+        _ => true,
+    }
+}
+
+/// Whether two attractors, described by their motion and u range, are one: the same kind
+/// (the same period; quasi-periodic and chaotic count as one kind, as the exponent of a
+/// finite window may name the same set either way) and u ranges within `SAME_PERIODIC` (orbits)
+/// or `SAME_NONPERIODIC` (other motion) of (1 + their spread). This is the rule the
+/// catalogue, the found attractors and the merge of shards all use.
+pub fn same_attractor(a: (Motion, f64, f64), b: (Motion, f64, f64)) -> bool {
+    if !same_kind(a.0, b.0) {
+        return false;
+    }
+    if a.0 == Motion::Diverged {
+        return true;
+    }
+    let rel = if a.0.period().is_some() {
+        SAME_PERIODIC
+    } else {
+        SAME_NONPERIODIC
+    };
+    let spread = (a.2 - a.1).abs().max((b.2 - b.1).abs());
+    let tol = rel * (1.0 + spread);
+    (a.1 - b.1).abs() <= tol && (a.2 - b.2).abs() <= tol
+}
+
+fn key(a: &Attractor) -> (Motion, f64, f64) {
+    (a.motion, a.u_min, a.u_max)
+}
+
+fn sup_distance(a: &State, b: &State) -> f64 {
+    (0..6).map(|d| (a[d] - b[d]).abs()).fold(0.0, f64::max)
+}
+
+fn nearest(section: &[State], x: &State) -> f64 {
+    section
+        .iter()
+        .map(|p| sup_distance(p, x))
+        .fold(f64::INFINITY, f64::min)
+}
+
+/// The recognition tolerance of `catalogue[i]` (∞-norm on the section): for a periodic
+/// attractor [`PERIODIC_TOLERANCE`] × (1 + its largest coordinate), at most a tenth of the
+/// distance from its points to every other attractor's points and to `others` (e.g. the
+/// saddle's); for a non-periodic one [`NONPERIODIC_TOLERANCE`] × its spread; 0 (never
+/// recognised) when diverged.
+pub fn recognition_tolerance(catalogue: &[Attractor], i: usize, others: &[State]) -> f64 {
+    let a = &catalogue[i];
+    if a.section.is_empty() {
+        return 0.0;
+    }
+    let scale = a
+        .section
+        .iter()
+        .flat_map(|p| p.iter())
+        .fold(0.0f64, |m, v| m.max(v.abs()));
+    let mut tol = if a.motion.period().is_some() {
+        PERIODIC_TOLERANCE * (1.0 + scale)
+    } else {
+        let spread = (0..6)
+            .map(|d| {
+                let (lo, hi) = a
+                    .section
+                    .iter()
+                    .fold((f64::INFINITY, f64::NEG_INFINITY), |r, p| {
+                        (r.0.min(p[d]), r.1.max(p[d]))
+                    });
+                hi - lo
+            })
+            .fold(0.0, f64::max);
+        NONPERIODIC_TOLERANCE * spread + PERIODIC_TOLERANCE * (1.0 + scale)
+    };
+    let other_points = catalogue
+        .iter()
+        .enumerate()
+        .filter(|(j, _)| *j != i)
+        .flat_map(|(_, b)| b.section.iter())
+        .chain(others);
+    for q in other_points {
+        tol = tol.min(0.1 * nearest(&a.section, q));
+    }
+    tol
+}
+
+/// What recognition needs of a catalogue: each attractor's section, tolerance and the
+/// consecutive hits that recognise it.
+#[derive(Debug, Clone)]
+pub struct Recogniser {
+    /// The attractors.
+    pub catalogue: Vec<Attractor>,
+    tolerances: Vec<f64>,
+    hits: Vec<usize>,
+    /// Periods a start may run before it is given the full transient instead.
+    pub max_periods: usize,
+}
+
+impl Recogniser {
+    /// The recogniser of `catalogue`, other known orbit points `others` (the saddle's)
+    /// narrowing the tolerances, a start running at most `max_periods` periods.
+    pub fn new(catalogue: Vec<Attractor>, others: &[State], max_periods: usize) -> Self {
+        let tolerances = (0..catalogue.len())
+            .map(|i| recognition_tolerance(&catalogue, i, others))
+            .collect();
+        let hits = catalogue
+            .iter()
+            .map(|a| match a.motion {
+                Motion::Periodic(n) => RECURRENCE_HITS.max(2 * n as usize),
+                _ => 3 * RECURRENCE_HITS,
+            })
+            .collect();
+        Self {
+            catalogue,
+            tolerances,
+            hits,
+            max_periods,
+        }
+    }
+
+    /// The attractor whose section `x` lies near, if any (the nearest, relative to its
+    /// tolerance).
+    pub fn near(&self, x: &State) -> Option<usize> {
+        let mut best: Option<(usize, f64)> = None;
+        for (i, a) in self.catalogue.iter().enumerate() {
+            let tol = self.tolerances[i];
+            if tol <= 0.0 {
+                continue;
+            }
+            let d = nearest(&a.section, x) / tol;
+            if d <= 1.0 && best.is_none_or(|(_, b)| d < b) {
+                best = Some((i, d));
+            }
+        }
+        best.map(|(i, _)| i)
+    }
+}
+
+/// Where a start ended.
+#[derive(Debug, Clone, PartialEq)]
+pub enum Outcome {
+    /// On catalogue attractor `i`.
+    Known(usize),
+    /// On an attractor no seed found (its own full analysis).
+    Found(Attractor),
+}
+
+/// A recurrence run's progress for one start.
+#[derive(Debug, Clone, Copy)]
+struct Track {
+    periods: usize,
+    candidate: usize,
+    hits: usize,
+}
+
+/// Recognise `starts` by recurrence on lanes: `Some(i)` for a start recognised on catalogue
+/// attractor `i`, `None` for one that was not within `max_periods` (or left every sane bound).
+pub fn recognise(sys: &GearSystem, rec: &Recogniser, starts: &[State]) -> Vec<Option<usize>> {
+    let mut out = vec![None; starts.len()];
+    if starts.is_empty() {
+        return out;
+    }
+    let lanes = LANE_STARTS.min(starts.len().next_multiple_of(Backend::best().width()));
+    let members = vec![sys; lanes];
+    let Ok(set) = LaneSet::new(&members) else {
+        return out;
+    };
+    let mut xs = vec![REST; lanes];
+    let mut slot: Vec<Option<(usize, Track)>> = vec![None; lanes];
+    let mut next = 0;
+    let fresh = Track {
+        periods: 0,
+        candidate: usize::MAX,
+        hits: 0,
+    };
+    for l in 0..lanes {
+        if next < starts.len() {
+            xs[l] = starts[next];
+            slot[l] = Some((next, fresh));
+            next += 1;
+        }
+    }
+    while slot.iter().any(Option::is_some) {
+        if set.period(&mut xs, None).is_err() {
+            return out;
+        }
+        for l in 0..lanes {
+            let Some((i, mut t)) = slot[l] else { continue };
+            t.periods += 1;
+            let done = if !sane(&xs[l]) {
+                true
+            } else {
+                match rec.near(&xs[l]) {
+                    Some(j) if j == t.candidate => t.hits += 1,
+                    Some(j) => {
+                        t.candidate = j;
+                        t.hits = 1;
+                    }
+                    None => t.hits = 0,
+                }
+                if t.hits > 0 && t.hits >= rec.hits[t.candidate] {
+                    out[i] = Some(t.candidate);
+                    true
+                } else {
+                    t.periods >= rec.max_periods
+                }
+            };
+            if done {
+                if next < starts.len() {
+                    xs[l] = starts[next];
+                    slot[l] = Some((next, fresh));
+                    next += 1;
+                } else {
+                    slot[l] = None;
+                    xs[l] = REST;
+                }
+            } else {
+                slot[l] = Some((i, t));
+            }
+        }
+    }
+    out
+}
+
+/// The full analysis from `start` (the transient and classification `hcrg classify` runs,
+/// the exponent of non-periodic motion converged) as an attractor.
+pub fn analyse_start(sys: &GearSystem, window: &Window, start: &State) -> Attractor {
+    let mut a = analyse(sys, *start, window, false);
+    converge_exponent(sys, &mut a, &SINGLE_POINT);
+    Attractor::of_analysis(sys, &a)
+}
+
+/// The outcome of `start` by the full transient alone: its [`analyse_start`] attractor,
+/// matched to the catalogue ([`same_attractor`]).
+pub fn classify_start(
+    sys: &GearSystem,
+    window: &Window,
+    catalogue: &[Attractor],
+    start: &State,
+) -> Outcome {
+    let found = analyse_start(sys, window, start);
+    match catalogue
+        .iter()
+        .position(|c| same_attractor(key(c), key(&found)))
+    {
+        Some(i) => Outcome::Known(i),
+        None => Outcome::Found(found),
+    }
+}
+
+/// Map `f` over `items` on all cores natively (rayon) and in order on wasm32, in chunks of
+/// `chunk`; the results in order.
+fn par_chunks<T: Sync, R: Send>(
+    items: &[T],
+    chunk: usize,
+    f: impl Fn(&[T]) -> Vec<R> + Sync,
+) -> Vec<R> {
+    #[cfg(not(target_arch = "wasm32"))]
+    let parts: Vec<Vec<R>> = {
+        use rayon::prelude::*;
+        items.par_chunks(chunk.max(1)).map(&f).collect()
+    };
+    #[cfg(target_arch = "wasm32")]
+    let parts: Vec<Vec<R>> = items.chunks(chunk.max(1)).map(&f).collect();
+    parts.into_iter().flatten().collect()
+}
+
+/// The outcomes of `starts`: recurrence on lanes ([`recognise`]), else the full transient
+/// ([`classify_start`]); on all cores natively.
+pub fn label_starts(
+    sys: &GearSystem,
+    window: &Window,
+    rec: &Recogniser,
+    starts: &[State],
+) -> Vec<Outcome> {
+    par_chunks(starts, CHUNK_STARTS, |chunk| {
+        recognise(sys, rec, chunk)
+            .into_iter()
+            .zip(chunk)
+            .map(|(r, s)| match r {
+                Some(i) => Outcome::Known(i),
+                None => classify_start(sys, window, &rec.catalogue, s),
+            })
+            .collect()
+    })
+}
+
+/// The catalogue of `seeds`: each seed's [`analyse_start`] attractor, kept when no earlier
+/// one is the same ([`same_attractor`]); in seed order, so the rest start's attractor is
+/// first when the rest start is the first seed.
+pub fn catalogue(sys: &GearSystem, window: &Window, seeds: &[State]) -> Vec<Attractor> {
+    let found = par_chunks(seeds, 1, |s| vec![analyse_start(sys, window, &s[0])]);
+    let mut out: Vec<Attractor> = Vec::new();
+    for a in found {
+        if !out.iter().any(|c| same_attractor(key(c), key(&a))) {
+            out.push(a);
+        }
+    }
+    out
+}
+
+/// Whether an outcome is on catalogue attractor `i`.
+fn is(outcome: &Outcome, i: usize) -> bool {
+    matches!(outcome, Outcome::Known(j) if *j == i)
+}
+
+/// The smallest kick in the plane of (u, u') that sends catalogue orbit `i` to another
+/// attractor: its section point (y, y' of the orbit kept) moved by r (cos θ, sin θ) over
+/// [`KICK_DIRECTIONS`] directions θ (Δu = 0 among them), each scanned over `KICK_SCAN`
+/// geometric radii up to [`KICK_MAX`] and the first bracket where the outcome changes
+/// bisected `KICK_BISECTIONS` times. `None` for an attractor that is not a confirmed orbit.
+pub fn kick(sys: &GearSystem, window: &Window, rec: &Recogniser, i: usize) -> Option<Kick> {
+    let x0 = rec.catalogue[i].orbit?;
+    let dirs: Vec<[f64; 2]> = (0..KICK_DIRECTIONS)
+        .map(|j| {
+            let t = std::f64::consts::TAU * j as f64 / KICK_DIRECTIONS as f64;
+            [libm::cos(t), libm::sin(t)]
+        })
+        .collect();
+    let kicked = |d: [f64; 2], r: f64| {
+        let mut x = x0;
+        x[2] += r * d[0];
+        x[5] += r * d[1];
+        x
+    };
+    let radii: Vec<f64> = (0..KICK_SCAN)
+        .map(|k| KICK_MAX * 0.5f64.powi((KICK_SCAN - 1 - k) as i32))
+        .collect();
+    // [lo, hi]: lo stays on orbit i, hi leaves it
+    let mut bracket: Vec<Option<[f64; 2]>> = vec![None; dirs.len()];
+    let mut open: Vec<usize> = (0..dirs.len()).collect();
+    let mut below = vec![0.0; dirs.len()];
+    for r in &radii {
+        if open.is_empty() {
+            break;
+        }
+        let starts: Vec<State> = open.iter().map(|j| kicked(dirs[*j], *r)).collect();
+        let outcomes = label_starts(sys, window, rec, &starts);
+        let mut still = Vec::new();
+        for (j, o) in open.iter().zip(&outcomes) {
+            if is(o, i) {
+                below[*j] = *r;
+                still.push(*j);
+            } else {
+                bracket[*j] = Some([below[*j], *r]);
+            }
+        }
+        open = still;
+    }
+    for _ in 0..KICK_BISECTIONS {
+        let live: Vec<usize> = (0..dirs.len()).filter(|j| bracket[*j].is_some()).collect();
+        let starts: Vec<State> = live
+            .iter()
+            .map(|j| {
+                let [lo, hi] = bracket[*j].unwrap_or([0.0, 0.0]);
+                kicked(dirs[*j], 0.5 * (lo + hi))
+            })
+            .collect();
+        let outcomes = label_starts(sys, window, rec, &starts);
+        for (j, o) in live.iter().zip(&outcomes) {
+            if let Some([lo, hi]) = bracket[*j] {
+                let mid = 0.5 * (lo + hi);
+                bracket[*j] = Some(if is(o, i) { [mid, hi] } else { [lo, mid] });
+            }
+        }
+    }
+    let radius_of = |j: usize| bracket[j].map(|b| b[1]);
+    let best = (0..dirs.len())
+        .filter_map(|j| radius_of(j).map(|r| (j, r)))
+        .min_by(|a, b| a.1.total_cmp(&b.1));
+    let velocity = [KICK_DIRECTIONS / 4, 3 * KICK_DIRECTIONS / 4]
+        .iter()
+        .filter_map(|j| radius_of(*j))
+        .min_by(f64::total_cmp);
+    Some(Kick {
+        radius: best.map(|b| b.1),
+        du_shift: best.map_or(0.0, |(j, r)| r * dirs[j][0]),
+        ddu_shift: best.map_or(0.0, |(j, r)| r * dirs[j][1]),
+        velocity,
+    })
+}
+
+/// The unstable period-n orbit between two coexisting orbits at Ω = `value` (a saddle), from
+/// the orbit branch ([`super::gear_branch::orbit_branches`]) continued from each confirmed
+/// orbit of `catalogue` over [value, value + [`SADDLE_SPAN`]] (through its fold back to
+/// `value`): the unstable branch point nearest `value`, corrected at `value` by Newton.
+/// `None` when no branch comes back unstable (one attractor, or a fold outside the span).
+pub fn saddle(
+    params: &GearPairParams,
+    base: &Controls,
+    window: &Window,
+    catalogue: &[Attractor],
+) -> Option<(State, usize)> {
+    use super::gear_branch::{orbit_branches, BranchSpec};
+    let sys = GearSystem::from_controls(params, base, window.steps_per_period as usize).ok()?;
+    let value = base.omega;
+    let to = (value + SADDLE_SPAN).min(crate::model::Control::Omega.range().high);
+    if to <= value {
+        return None;
+    }
+    for a in catalogue {
+        let (Some(x0), Some(n)) = (a.orbit, a.motion.period()) else {
+            continue;
+        };
+        let spec = BranchSpec {
+            x0: Some(x0),
+            ..BranchSpec::new(SweepParam::Omega, value, to)
+        };
+        let Ok(r) = orbit_branches(params, base, window, &spec) else {
+            continue;
+        };
+        let near = r
+            .rows
+            .iter()
+            .filter(|row| !row.stable && row.period == n as usize && row.branch == 1)
+            .min_by(|a, b| (a.value - value).abs().total_cmp(&(b.value - value).abs()));
+        if let Some(row) = near {
+            if let Some(o) = newton_orbit(&sys, &row.state, n as usize, 20) {
+                if !o.is_stable() {
+                    return Some((o.state, n as usize));
+                }
+            }
+        }
+    }
+    None
+}
+
+/// A splitmix64 generator: the seeded starts of a fractions run, the same on every platform.
+#[derive(Debug, Clone)]
+pub struct SplitMix64(u64);
+
+impl SplitMix64 {
+    /// The generator seeded with `seed`.
+    pub fn new(seed: u64) -> Self {
+        Self(seed)
+    }
+
+    /// The next 64 random bits.
+    pub fn next_u64(&mut self) -> u64 {
+        self.0 = self.0.wrapping_add(0x9E37_79B9_7F4A_7C15);
+        let mut z = self.0;
+        z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
+        z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
+        z ^ (z >> 31)
+    }
+
+    /// A uniform number in [0, 1).
+    pub fn unit(&mut self) -> f64 {
+        (self.next_u64() >> 11) as f64 * (1.0 / (1u64 << 53) as f64)
+    }
+}
+
+/// `count` starts drawn uniformly from the box of `plane` (its counts unused) with `seed`.
+pub fn sample_starts(plane: &Plane, count: usize, seed: u64) -> Vec<State> {
+    let mut g = SplitMix64::new(seed);
+    (0..count)
+        .map(|_| {
+            let u = plane.u.from + (plane.u.to - plane.u.from) * g.unit();
+            let du = plane.du.from + (plane.du.to - plane.du.from) * g.unit();
+            start_state(u, du)
+        })
+        .collect()
+}
+
+/// A row's attractor by its motion and u range (what a CSV row says), and whether it is the
+/// catalogue's attractor `i`.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct RowAttractor {
+    /// The catalogue attractor, if the row is on one.
+    pub catalogue: Option<usize>,
+    /// Its motion.
+    pub motion: Motion,
+    /// Its least u.
+    pub u_min: f64,
+    /// Its greatest u.
+    pub u_max: f64,
+}
+
+impl RowAttractor {
+    /// The row attractor of an outcome.
+    pub fn of(outcome: &Outcome, catalogue: &[Attractor]) -> Self {
+        match outcome {
+            Outcome::Known(i) => {
+                let a = &catalogue[*i];
+                RowAttractor {
+                    catalogue: Some(*i),
+                    motion: a.motion,
+                    u_min: a.u_min,
+                    u_max: a.u_max,
+                }
+            }
+            Outcome::Found(a) => RowAttractor {
+                catalogue: None,
+                motion: a.motion,
+                u_min: a.u_min,
+                u_max: a.u_max,
+            },
+        }
+    }
+}
+
+/// One numbered attractor of a set of rows.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Numbered {
+    /// Its row attractor (a found one: its first row's).
+    pub attractor: RowAttractor,
+    /// Rows on it.
+    pub count: usize,
+}
+
+/// Number the attractors of `rows` (in row order): catalogue attractor i is number i + 1
+/// (all `catalogue_len` of them, whether any row is on it or not), then the found attractors
+/// in the order of their first row, a found row joining the first earlier found attractor it
+/// is the same as ([`same_attractor`]). Returns each row's number and the attractors with
+/// their counts. The whole file and the merge of its shards number alike.
+pub fn number_attractors(
+    catalogue: &[RowAttractor],
+    rows: &[RowAttractor],
+) -> (Vec<usize>, Vec<Numbered>) {
+    let mut list: Vec<Numbered> = catalogue
+        .iter()
+        .map(|a| Numbered {
+            attractor: *a,
+            count: 0,
+        })
+        .collect();
+    let numbers = rows
+        .iter()
+        .map(|r| {
+            let i = match r.catalogue {
+                Some(i) => i,
+                None => {
+                    let k = (catalogue.len()..list.len()).find(|k| {
+                        let a = list[*k].attractor;
+                        same_attractor((a.motion, a.u_min, a.u_max), (r.motion, r.u_min, r.u_max))
+                    });
+                    k.unwrap_or_else(|| {
+                        list.push(Numbered {
+                            attractor: *r,
+                            count: 0,
+                        });
+                        list.len() - 1
+                    })
+                }
+            };
+            list[i].count += 1;
+            i + 1
+        })
+        .collect();
+    (numbers, list)
+}
+
+/// A whole basins plane (or the rows of one shard of it).
+#[derive(Debug, Clone, PartialEq)]
+pub struct PlaneResult {
+    /// The catalogue (with kicks when more than one attractor coexists).
+    pub catalogue: Vec<Attractor>,
+    /// Seed starts the catalogue came from.
+    pub seeds: usize,
+    /// The saddle orbit's section state and period, when found.
+    pub saddle: Option<(State, usize)>,
+    /// The rows asked for (u0' indices, ascending), each in ascending u0.
+    pub rows: Vec<usize>,
+    /// Each start's attractor, rows after rows.
+    pub starts: Vec<RowAttractor>,
+}
+
+/// The catalogue, saddle and recogniser of a plane at `base` (shared by every shard).
+pub fn prepare(
+    params: &GearPairParams,
+    base: &Controls,
+    window: &Window,
+    plane: &Plane,
+) -> Result<(GearSystem, Recogniser, Option<(State, usize)>, usize), String> {
+    window.validate().map_err(|e| format!("window: {e}"))?;
+    base.validate().map_err(|e| e.message())?;
+    let sys = GearSystem::from_controls(params, base, window.steps_per_period as usize)
+        .map_err(|e| e.to_string())?;
+    let seeds = seed_starts(plane, SEED_GRID);
+    let cat = catalogue(&sys, window, &seeds);
+    let saddle = if cat.len() > 1 {
+        saddle(params, base, window, &cat)
+    } else {
+        None
+    };
+    let others: Vec<State> = saddle.iter().map(|s| s.0).collect();
+    let mut rec = Recogniser::new(cat, &others, window.transient_periods as usize);
+    if rec.catalogue.len() > 1 {
+        let kicks: Vec<Option<Kick>> = (0..rec.catalogue.len())
+            .map(|i| kick(&sys, window, &rec, i))
+            .collect();
+        for (a, k) in rec.catalogue.iter_mut().zip(kicks) {
+            a.kick = k;
+        }
+    }
+    Ok((sys, rec, saddle, seeds.len()))
+}
+
+/// Solve the rows `rows` (u0' indices) of a basins plane: the catalogue from the seeds, the
+/// saddle and the kicks ([`prepare`]), then every start's outcome ([`label_starts`]).
+pub fn solve_plane(
+    params: &GearPairParams,
+    base: &Controls,
+    window: &Window,
+    plane: &Plane,
+    rows: &[usize],
+) -> Result<PlaneResult, String> {
+    plane.validate().map_err(|e| e.to_string())?;
+    let (sys, rec, saddle, seeds) = prepare(params, base, window, plane)?;
+    let us = plane.u.values();
+    let dus = plane.du.values();
+    let mut starts = Vec::with_capacity(rows.len() * us.len());
+    for r in rows {
+        let du = *dus
+            .get(*r)
+            .ok_or_else(|| format!("row {r} is outside the plane's {} rows", dus.len()))?;
+        starts.extend(us.iter().map(|u| start_state(*u, du)));
+    }
+    let outcomes = label_starts(&sys, window, &rec, &starts);
+    Ok(PlaneResult {
+        starts: outcomes
+            .iter()
+            .map(|o| RowAttractor::of(o, &rec.catalogue))
+            .collect(),
+        catalogue: rec.catalogue,
+        seeds,
+        saddle,
+        rows: rows.to_vec(),
+    })
+}
+
+/// Basin fractions at one value of a parameter.
+#[derive(Debug, Clone, PartialEq)]
+pub struct ValueFractions {
+    /// The parameter's value.
+    pub value: f64,
+    /// The attractors met (catalogue first), with their start counts.
+    pub attractors: Vec<Numbered>,
+    /// Samples (the fractions' denominator).
+    pub samples: usize,
+    /// Index into `attractors` of the rest start's attractor.
+    pub rest: usize,
+}
+
+/// Seeds per side of the box in a fractions run (beside the rest start).
+pub const FRACTION_SEED_GRID: usize = 3;
+
+/// What a fractions run asks for.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct FractionSpec {
+    /// The varied control.
+    pub param: SweepParam,
+    /// Its values.
+    pub values: Span,
+    /// The box the samples are drawn from.
+    pub plane: Plane,
+    /// Seeded starts per value.
+    pub samples: usize,
+    /// The seed.
+    pub seed: u64,
+}
+
+impl FractionSpec {
+    /// Check the values (in the control's range, from < to, points ≥ 1), the box and the
+    /// sample count (1 to [`MAX_STARTS`]).
+    pub fn validate(&self, base: &Controls) -> Result<(), BasinError> {
+        use BasinField::*;
+        let v = self.values;
+        if v.count == 0 {
+            return error(Points, "must be at least 1, got 0".into());
+        }
+        for (field, x) in [(From, v.from), (To, v.to)] {
+            if !x.is_finite() {
+                return error(field, format!("must be a finite number, got {x}"));
+            }
+            if let Err(e) = self.param.apply(base, x).validate() {
+                return error(field, e.message());
+            }
+        }
+        if v.from >= v.to {
+            return error(
+                From,
+                format!("need --from < --to, got {} and {}", v.from, v.to),
+            );
+        }
+        if v.count > MAX_STARTS {
+            return error(Points, format!("at most {MAX_STARTS}, got {}", v.count));
+        }
+        if self.samples == 0 || self.samples > MAX_STARTS {
+            return error(
+                Samples,
+                format!("must be in [1, {MAX_STARTS}], got {}", self.samples),
+            );
+        }
+        let box_only = Plane {
+            u: Span {
+                count: 1,
+                ..self.plane.u
+            },
+            du: Span {
+                count: 1,
+                ..self.plane.du
+            },
+        };
+        box_only.validate()
+    }
+}
+
+/// The fractions at every value of `spec` (values on all cores natively): at each value the
+/// catalogue from the rest start and a `FRACTION_SEED_GRID` grid of the box, then the same
+/// seeded samples ([`sample_starts`]) labelled by recurrence.
+pub fn fractions(
+    params: &GearPairParams,
+    base: &Controls,
+    window: &Window,
+    spec: &FractionSpec,
+    progress: impl Fn(usize) + Sync,
+) -> Result<Vec<ValueFractions>, String> {
+    spec.validate(base).map_err(|e| e.to_string())?;
+    window.validate().map_err(|e| format!("window: {e}"))?;
+    let samples = sample_starts(&spec.plane, spec.samples, spec.seed);
+    let seeds = seed_starts(&spec.plane, FRACTION_SEED_GRID);
+    let values = spec.values.values();
+    let one = |value: f64| -> Result<ValueFractions, String> {
+        let controls = spec.param.apply(base, value);
+        let sys = GearSystem::from_controls(params, &controls, window.steps_per_period as usize)
+            .map_err(|e| e.to_string())?;
+        let cat = catalogue(&sys, window, &seeds);
+        let rec = Recogniser::new(cat, &[], window.transient_periods as usize);
+        let outcomes = label_starts(&sys, window, &rec, &samples);
+        let listed: Vec<RowAttractor> = (0..rec.catalogue.len())
+            .map(|i| RowAttractor::of(&Outcome::Known(i), &rec.catalogue))
+            .collect();
+        let rows: Vec<RowAttractor> = outcomes
+            .iter()
+            .map(|o| RowAttractor::of(o, &rec.catalogue))
+            .collect();
+        let (_, attractors) = number_attractors(&listed, &rows);
+        progress(1);
+        Ok(ValueFractions {
+            value,
+            attractors,
+            samples: samples.len(),
+            rest: 0,
+        })
+    };
+    let solved = par_chunks(&values, 1, |v| vec![one(v[0])]);
+    solved.into_iter().collect()
+}
+
+/// The attractors of a fractions run matched across values: each value's attractor takes the
+/// number of the attractor of the previous value that is the same kind with the nearest u
+/// range (within a quarter of 1 + its spread), else a new number. Returns, per value, the
+/// global number of each of its attractors (1-based).
+pub fn match_across(values: &[ValueFractions]) -> Vec<Vec<usize>> {
+    let mut out: Vec<Vec<usize>> = Vec::with_capacity(values.len());
+    let mut next = 1;
+    let mut previous: Vec<(usize, RowAttractor)> = Vec::new();
+    for v in values {
+        let mut taken: Vec<usize> = Vec::new();
+        let mut ids = Vec::with_capacity(v.attractors.len());
+        for n in &v.attractors {
+            let a = n.attractor;
+            let best = previous
+                .iter()
+                .filter(|(id, p)| !taken.contains(id) && same_kind(p.motion, a.motion))
+                .map(|(id, p)| {
+                    let spread = (a.u_max - a.u_min).abs().max((p.u_max - p.u_min).abs());
+                    let d =
+                        ((a.u_min - p.u_min).abs() + (a.u_max - p.u_max).abs()) / (1.0 + spread);
+                    (*id, if d.is_nan() { 0.0 } else { d })
+                })
+                .filter(|(_, d)| *d <= 0.25)
+                .min_by(|x, y| x.1.total_cmp(&y.1));
+            let id = match best {
+                Some((id, _)) => id,
+                None => {
+                    next += 1;
+                    next - 1
+                }
+            };
+            taken.push(id);
+            ids.push(id);
+        }
+        previous = ids
+            .iter()
+            .zip(&v.attractors)
+            .map(|(id, n)| (*id, n.attractor))
+            .collect();
+        out.push(ids);
+    }
+    out
+}
