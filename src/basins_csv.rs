@@ -102,8 +102,9 @@ pub fn settings_lines(s: &BasinSettings, r: &PlaneResult) -> String {
 pub fn kick_text(kick: &Kick, scales: &PhysicalScales) -> String {
     let plane = match kick.radius {
         Some(r) => format!(
-            "kick {r:.4} (du {:.4}, ddu {:.4})",
-            kick.du_shift, kick.ddu_shift
+            "kick {r:.4} (du {}, ddu {})",
+            fixed4(kick.du_shift),
+            fixed4(kick.ddu_shift)
         ),
         None => format!("kick none up to {KICK_MAX}"),
     };
@@ -112,6 +113,19 @@ pub fn kick_text(kick: &Kick, scales: &PhysicalScales) -> String {
         None => format!("velocity kick none up to {KICK_MAX}"),
     };
     format!(", {plane}, {velocity}")
+}
+
+/// `v` at 4 decimals, without a sign on a value that rounds to zero.
+fn fixed4(v: f64) -> String {
+    let s = format!("{v:.4}");
+    if s.trim_start_matches('-')
+        .chars()
+        .all(|c| c == '0' || c == '.')
+    {
+        "0.0000".into()
+    } else {
+        s
+    }
 }
 
 /// One `# attractor N = <motion>, u <min>..<max>, fraction <f>` line (and `tail`).

@@ -201,7 +201,7 @@ fn plane_svg(plane: &Plane, r: &PlaneResult, csv: &str) -> String {
     let cell = |n: usize| (400.0 / n as f64).clamp(1.0, 8.0);
     let (cw, ch) = (cell(nu), cell(ndu));
     let (w, h) = (cw * nu as f64, ch * ndu as f64);
-    let (left, top, legend) = (60.0, 20.0, 380.0);
+    let (left, top, legend) = (60.0, 20.0, 470.0);
     let (width, height) = (left + w + 20.0 + legend, top + h + 50.0);
     let sx = |u: f64| left + (u - plane.u.from) / (plane.u.to - plane.u.from) * w;
     let sy = |du: f64| top + h - (du - plane.du.from) / (plane.du.to - plane.du.from) * h;

@@ -1,0 +1,288 @@
+//! Basins of attraction (`analysis::basins`): the recurrence labels equal the full transient's,
+//! two period-1 orbits share the plane inside the jump range and one takes it all outside,
+//! the rest start lands where a plain analysis from rest does, kicks and the saddle, fractions
+//! along Ω, and the numbering that shards and the whole plane share.
+
+use hcrg::analysis::basins::{
+    self, classify_start, label_starts, number_attractors, same_attractor, sample_starts,
+    FractionSpec, Outcome, Plane, Recogniser, RowAttractor, Span,
+};
+use hcrg::analysis::classify::Motion;
+use hcrg::analysis::point::analyse;
+use hcrg::analysis::sweep::SweepParam;
+use hcrg::analysis::Window;
+use hcrg::model::{Controls, GearPairParams, GearSystem, REST};
+
+fn at(omega: f64) -> (GearPairParams, Controls, Window, GearSystem) {
+    let params = GearPairParams::default();
+    let controls = Controls {
+        omega,
+        ..Controls::default()
+    };
+    let window = Window::default();
+    let sys = GearSystem::from_controls(&params, &controls, 256).unwrap();
+    (params, controls, window, sys)
+}
+
+/// The default box of `hcrg basins` at `n` × `n` starts.
+fn plane(n: usize) -> Plane {
+    Plane {
+        u: Span {
+            from: -5.0,
+            to: 15.0,
+            count: n,
+        },
+        du: Span {
+            from: -10.0,
+            to: 10.0,
+            count: n,
+        },
+    }
+}
+
+fn recogniser(sys: &GearSystem, window: &Window) -> Recogniser {
+    let seeds = basins::seed_starts(&plane(2), basins::SEED_GRID);
+    let cat = basins::catalogue(sys, window, &seeds);
+    Recogniser::new(cat, &[], window.transient_periods as usize)
+}
+
+/// 200 random starts of the box at Ω = 0.95 (two coexisting orbits) and 100 at Ω = 0.905
+/// (just above the fold at 0.9027, where the large orbit's basin is thin): each start stopped
+/// by recurrence lands on the attractor its full transient and classification reach.
+#[test]
+fn recurrence_labels_equal_the_full_transient_labels_for_random_starts() {
+    for (omega, count, seed) in [(0.95, 200, 7), (0.905, 100, 11)] {
+        let (_, _, window, sys) = at(omega);
+        let rec = recogniser(&sys, &window);
+        assert_eq!(rec.catalogue.len(), 2, "Ω = {omega}: {:?}", rec.catalogue);
+        let starts = sample_starts(&plane(2), count, seed);
+        let fast = label_starts(&sys, &window, &rec, &starts);
+        let mut seen = [0usize; 2];
+        for (s, f) in starts.iter().zip(&fast) {
+            let full = classify_start(&sys, &window, &rec.catalogue, s);
+            assert_eq!(*f, full, "Ω = {omega}, start u0 = {}, du0 = {}", s[2], s[5]);
+            if let Outcome::Known(i) = f {
+                seen[*i] += 1;
+            }
+        }
+        assert!(seen.iter().all(|n| *n > 0), "Ω = {omega}: {seen:?}");
+    }
+}
+
+/// Inside the jump range (Ω = 0.95, between the folds at 0.9027 and 1.0008) two period-1
+/// orbits coexist, the large tooth-separating one and the small one, both with a share of
+/// the plane; each has a kick that sends it to the other, and the saddle lies between them.
+#[test]
+fn inside_the_jump_range_two_period_1_orbits_share_the_plane() {
+    let (params, base, window, _) = at(0.95);
+    let p = plane(12);
+    let rows: Vec<usize> = (0..12).collect();
+    let r = basins::solve_plane(&params, &base, &window, &p, &rows).unwrap();
+    assert_eq!(r.catalogue.len(), 2);
+    let (numbers, list) = number_attractors(
+        &r.catalogue
+            .iter()
+            .enumerate()
+            .map(|(i, a)| RowAttractor {
+                catalogue: Some(i),
+                motion: a.motion,
+                u_min: a.u_min,
+                u_max: a.u_max,
+            })
+            .collect::<Vec<_>>(),
+        &r.starts,
+    );
+    assert_eq!(numbers.len(), 144);
+    assert_eq!(list.len(), 2, "no attractor beyond the catalogue");
+    for n in &list {
+        assert_eq!(n.attractor.motion, Motion::Periodic(1));
+        assert!(n.count > 0, "{list:?}");
+    }
+    let large = &r.catalogue[0];
+    let small = &r.catalogue[1];
+    assert!((large.u_min - 1.6057).abs() < 1e-3 && (large.u_max - 6.4783).abs() < 1e-3);
+    assert!(small.u_min > 4.0 && small.u_max < 5.2, "{small:?}");
+    for a in &r.catalogue {
+        let k = a.kick.expect("a kick for each coexisting orbit");
+        let radius = k.radius.expect("some kick leaves each orbit");
+        assert!(radius > 0.0 && radius < 5.0, "{k:?}");
+        assert!((k.du_shift.hypot(k.ddu_shift) - radius).abs() < 1e-9);
+        assert!(k.velocity.unwrap() >= radius);
+    }
+    let (saddle, n) = r.saddle.expect("the saddle between the orbits");
+    assert_eq!(n, 1);
+    let (_, _, _, sys) = at(0.95);
+    let o = hcrg::analysis::shooting::newton_orbit(&sys, &saddle, 1, 10).unwrap();
+    assert!(o.floquet_moduli[0] > 1.0, "{:?}", o.floquet_moduli);
+}
+
+/// Outside the jump range (Ω = 0.85) one attractor takes every start, with no kick and no
+/// saddle.
+#[test]
+fn outside_the_jump_range_one_attractor_takes_every_start() {
+    let (params, base, window, _) = at(0.85);
+    let p = plane(10);
+    let rows: Vec<usize> = (0..10).collect();
+    let r = basins::solve_plane(&params, &base, &window, &p, &rows).unwrap();
+    assert_eq!(r.catalogue.len(), 1);
+    assert!(r.starts.iter().all(|a| a.catalogue == Some(0)));
+    assert_eq!(r.catalogue[0].motion, Motion::Periodic(1));
+    assert!(r.catalogue[0].kick.is_none() && r.saddle.is_none());
+}
+
+/// The rest start is the catalogue's first seed, so its attractor is the one a plain analysis
+/// from rest reaches (the large orbit above Ω ≈ 0.906, the small one below).
+#[test]
+fn the_rest_start_lands_where_the_analysis_from_rest_does() {
+    for omega in [0.9, 0.95] {
+        let (_, _, window, sys) = at(omega);
+        let rec = recogniser(&sys, &window);
+        let a = analyse(&sys, REST, &window, false);
+        let first = &rec.catalogue[0];
+        assert_eq!(first.motion, a.motion);
+        assert!((first.u_max - a.run.u_max).abs() < 1e-3, "Ω = {omega}");
+        let out = label_starts(&sys, &window, &rec, &[REST]);
+        assert_eq!(out, vec![Outcome::Known(0)]);
+    }
+}
+
+/// Fractions along Ω: one attractor (fraction 1) below the lower fold, two between the folds
+/// with fractions summing to 1, the small orbit matched across values, and the rest start
+/// changing basin between 0.90 and 0.92.
+#[test]
+fn fractions_along_omega_match_attractors_across_values() {
+    let (params, base, window, _) = at(0.9);
+    let spec = FractionSpec {
+        param: SweepParam::Omega,
+        values: Span {
+            from: 0.88,
+            to: 0.96,
+            count: 5,
+        },
+        plane: plane(1),
+        samples: 200,
+        seed: 1,
+    };
+    let v = basins::fractions(&params, &base, &window, &spec, |_| {}).unwrap();
+    let ids = basins::match_across(&v);
+    assert_eq!(v.len(), 5);
+    assert_eq!(v[0].attractors.len(), 1);
+    assert_eq!(v[0].attractors[0].count, 200);
+    for k in 2..5 {
+        assert_eq!(v[k].attractors.len(), 2, "{}", v[k].value);
+        let total: usize = v[k].attractors.iter().map(|n| n.count).sum();
+        assert_eq!(total, 200);
+        assert!(v[k].attractors.iter().all(|n| n.count > 0));
+    }
+    // the small orbit keeps its number from 0.88 on
+    let small_at = |k: usize| {
+        let i = v[k]
+            .attractors
+            .iter()
+            .position(|n| n.attractor.u_max - n.attractor.u_min < 1.5)
+            .unwrap();
+        ids[k][i]
+    };
+    assert!((0..5).all(|k| small_at(k) == small_at(0)), "{ids:?}");
+    let changes = hcrg::basins_csv::rest_changes(&v, &ids);
+    assert_eq!(changes.len(), 1, "{changes:?}");
+    assert_eq!(changes[0].0, 0.9);
+    assert!((changes[0].1 - 0.92).abs() < 1e-12, "{changes:?}");
+}
+
+fn row(catalogue: Option<usize>, u_min: f64, u_max: f64) -> RowAttractor {
+    RowAttractor {
+        catalogue,
+        motion: Motion::Periodic(1),
+        u_min,
+        u_max,
+    }
+}
+
+/// Numbering: catalogue attractors first (listed with no rows), then found attractors in the
+/// order of their first row, a found row joining the same earlier found attractor.
+#[test]
+fn attractors_are_numbered_catalogue_first_then_found_in_row_order() {
+    let cat = [row(Some(0), 1.0, 2.0), row(Some(1), 3.0, 4.0)];
+    let rows = [
+        row(None, 7.0, 9.0),
+        row(Some(1), 3.0, 4.0),
+        row(None, 5.0, 6.0),
+        row(None, 7.0 + 1e-6, 9.0),
+    ];
+    let (numbers, list) = number_attractors(&cat, &rows);
+    assert_eq!(numbers, vec![3, 2, 4, 3]);
+    assert_eq!(
+        list.iter().map(|n| n.count).collect::<Vec<_>>(),
+        vec![0, 1, 2, 1]
+    );
+    assert!(same_attractor(
+        (Motion::Periodic(1), 7.0, 9.0),
+        (Motion::Periodic(1), 7.0 + 1e-6, 9.0)
+    ));
+    assert!(!same_attractor(
+        (Motion::Periodic(1), 7.0, 9.0),
+        (Motion::Periodic(2), 7.0, 9.0)
+    ));
+    assert!(same_attractor(
+        (Motion::Chaotic, 1.0, 9.0),
+        (Motion::QuasiPeriodic, 1.1, 9.2)
+    ));
+}
+
+/// Bad boxes and fractions runs are refused naming their flag, never a panic or NaN.
+#[test]
+fn bad_boxes_name_their_flag() {
+    let mut p = plane(0);
+    assert!(p.validate().unwrap_err().to_string().starts_with("--nu: "));
+    p = plane(3);
+    p.du.to = p.du.from;
+    assert!(p
+        .validate()
+        .unwrap_err()
+        .to_string()
+        .starts_with("--du-from: "));
+    p = plane(3);
+    p.u.to = f64::NAN;
+    assert!(p
+        .validate()
+        .unwrap_err()
+        .to_string()
+        .starts_with("--u-to: "));
+    p = plane(3000);
+    assert!(p
+        .validate()
+        .unwrap_err()
+        .to_string()
+        .contains("more than 4000000"));
+    let spec = FractionSpec {
+        param: SweepParam::Omega,
+        values: Span {
+            from: 0.9,
+            to: 0.9,
+            count: 3,
+        },
+        plane: plane(1),
+        samples: 10,
+        seed: 1,
+    };
+    let base = Controls::default();
+    assert!(spec
+        .validate(&base)
+        .unwrap_err()
+        .to_string()
+        .starts_with("--from: "));
+    let spec = FractionSpec {
+        samples: 0,
+        values: Span {
+            to: 1.0,
+            ..spec.values
+        },
+        ..spec
+    };
+    assert!(spec
+        .validate(&base)
+        .unwrap_err()
+        .to_string()
+        .starts_with("--samples: "));
+}
