@@ -76,7 +76,10 @@ fn number(v: f64) -> String {
 /// The settings lines (without a shard line), each ending in a newline.
 pub fn settings_lines(s: &BasinSettings, r: &PlaneResult) -> String {
     let saddle = match &r.saddle {
-        Some((x, n)) => format!("u0 = {}, du0 = {} (period-{n})", x[2], x[5]),
+        Some(sd) => format!(
+            "u0 = {}, du0 = {} (period-{})",
+            sd.state[2], sd.state[5], sd.period
+        ),
         None => "none".into(),
     };
     format!(
@@ -398,7 +401,9 @@ pub fn write_fractions(
     out.push_str(FRACTIONS_HEADER);
     out.push('\n');
     for (v, id) in values.iter().zip(ids) {
-        for (n, g) in v.attractors.iter().zip(id) {
+        let mut listed: Vec<(&Numbered, &usize)> = v.attractors.iter().zip(id).collect();
+        listed.sort_by_key(|(_, g)| **g);
+        for (n, g) in listed {
             let a = n.attractor;
             let period = a.motion.period().map(|n| n.to_string()).unwrap_or_default();
             out.push_str(&format!(

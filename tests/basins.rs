@@ -109,10 +109,10 @@ fn inside_the_jump_range_two_period_1_orbits_share_the_plane() {
         assert!((k.du_shift.hypot(k.ddu_shift) - radius).abs() < 1e-9);
         assert!(k.velocity.unwrap() >= radius);
     }
-    let (saddle, n) = r.saddle.expect("the saddle between the orbits");
-    assert_eq!(n, 1);
+    let saddle = r.saddle.expect("the saddle between the orbits");
+    assert_eq!(saddle.period, 1);
     let (_, _, _, sys) = at(0.95);
-    let o = hcrg::analysis::shooting::newton_orbit(&sys, &saddle, 1, 10).unwrap();
+    let o = hcrg::analysis::shooting::newton_orbit(&sys, &saddle.state, 1, 10).unwrap();
     assert!(o.floquet_moduli[0] > 1.0, "{:?}", o.floquet_moduli);
 }
 
@@ -168,11 +168,11 @@ fn fractions_along_omega_match_attractors_across_values() {
     assert_eq!(v.len(), 5);
     assert_eq!(v[0].attractors.len(), 1);
     assert_eq!(v[0].attractors[0].count, 200);
-    for k in 2..5 {
-        assert_eq!(v[k].attractors.len(), 2, "{}", v[k].value);
-        let total: usize = v[k].attractors.iter().map(|n| n.count).sum();
+    for value in &v[2..] {
+        assert_eq!(value.attractors.len(), 2, "{}", value.value);
+        let total: usize = value.attractors.iter().map(|n| n.count).sum();
         assert_eq!(total, 200);
-        assert!(v[k].attractors.iter().all(|n| n.count > 0));
+        assert!(value.attractors.iter().all(|n| n.count > 0));
     }
     // the small orbit keeps its number from 0.88 on
     let small_at = |k: usize| {

@@ -748,7 +748,7 @@ pub fn saddle(
     base: &Controls,
     window: &Window,
     catalogue: &[Attractor],
-) -> Option<(State, usize)> {
+) -> Option<Saddle> {
     use super::gear_branch::{orbit_branches, BranchSpec};
     let sys = GearSystem::from_controls(params, base, window.steps_per_period as usize).ok()?;
     let value = base.omega;
@@ -775,12 +775,24 @@ pub fn saddle(
         if let Some(row) = near {
             if let Some(o) = newton_orbit(&sys, &row.state, n as usize, 20) {
                 if !o.is_stable() {
-                    return Some((o.state, n as usize));
+                    return Some(Saddle {
+                        state: o.state,
+                        period: n as usize,
+                    });
                 }
             }
         }
     }
     None
+}
+
+/// The unstable orbit between two coexisting orbits ([`saddle`]).
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct Saddle {
+    /// Its state on the section τ = 0 mod T.
+    pub state: State,
+    /// Its period in mesh periods.
+    pub period: usize,
 }
 
 /// A splitmix64 generator: the seeded starts of a fractions run, the same on every platform.
@@ -915,21 +927,34 @@ pub struct PlaneResult {
     pub catalogue: Vec<Attractor>,
     /// Seed starts the catalogue came from.
     pub seeds: usize,
-    /// The saddle orbit's section state and period, when found.
-    pub saddle: Option<(State, usize)>,
+    /// The saddle orbit, when found.
+    pub saddle: Option<Saddle>,
     /// The rows asked for (u0' indices, ascending), each in ascending u0.
     pub rows: Vec<usize>,
     /// Each start's attractor, rows after rows.
     pub starts: Vec<RowAttractor>,
 }
 
-/// The catalogue, saddle and recogniser of a plane at `base` (shared by every shard).
+/// What every start of a plane is labelled against (the same in every shard).
+#[derive(Debug, Clone)]
+pub struct Prepared {
+    /// The system at the plane's controls.
+    pub sys: GearSystem,
+    /// The catalogue (with kicks) and its tolerances.
+    pub recogniser: Recogniser,
+    /// The saddle orbit, when found.
+    pub saddle: Option<Saddle>,
+    /// Seed starts the catalogue came from.
+    pub seeds: usize,
+}
+
+/// The catalogue, saddle, kicks and recogniser of a plane at `base` (shared by every shard).
 pub fn prepare(
     params: &GearPairParams,
     base: &Controls,
     window: &Window,
     plane: &Plane,
-) -> Result<(GearSystem, Recogniser, Option<(State, usize)>, usize), String> {
+) -> Result<Prepared, String> {
     window.validate().map_err(|e| format!("window: {e}"))?;
     base.validate().map_err(|e| e.message())?;
     let sys = GearSystem::from_controls(params, base, window.steps_per_period as usize)
@@ -941,7 +966,7 @@ pub fn prepare(
     } else {
         None
     };
-    let others: Vec<State> = saddle.iter().map(|s| s.0).collect();
+    let others: Vec<State> = saddle.iter().map(|s| s.state).collect();
     let mut rec = Recogniser::new(cat, &others, window.transient_periods as usize);
     if rec.catalogue.len() > 1 {
         let kicks: Vec<Option<Kick>> = (0..rec.catalogue.len())
@@ -951,7 +976,12 @@ pub fn prepare(
             a.kick = k;
         }
     }
-    Ok((sys, rec, saddle, seeds.len()))
+    Ok(Prepared {
+        sys,
+        recogniser: rec,
+        saddle,
+        seeds: seeds.len(),
+    })
 }
 
 /// Solve the rows `rows` (u0' indices) of a basins plane: the catalogue from the seeds, the
@@ -964,7 +994,12 @@ pub fn solve_plane(
     rows: &[usize],
 ) -> Result<PlaneResult, String> {
     plane.validate().map_err(|e| e.to_string())?;
-    let (sys, rec, saddle, seeds) = prepare(params, base, window, plane)?;
+    let Prepared {
+        sys,
+        recogniser: rec,
+        saddle,
+        seeds,
+    } = prepare(params, base, window, plane)?;
     let us = plane.u.values();
     let dus = plane.du.values();
     let mut starts = Vec::with_capacity(rows.len() * us.len());

@@ -252,7 +252,8 @@ fn plane_svg(plane: &Plane, r: &PlaneResult, csv: &str) -> String {
             sy(0.0)
         );
     }
-    if let Some((x, _)) = &r.saddle {
+    if let Some(sd) = &r.saddle {
+        let x = &sd.state;
         if inside(x[2], x[5]) {
             let (cx, cy) = (sx(x[2]), sy(x[5]));
             let _ = write!(
