@@ -84,7 +84,7 @@ pub fn settings_lines(s: &BasinSettings, r: &PlaneResult) -> String {
     };
     format!(
         "{MAGIC}\n# u0: from {} to {} nu {}\n# du0: from {} to {} ndu {}\n# window: {}\n\
-         # controls: {}\n# params: {}\n{CATALOGUE_PREFIX}{} attractors from {} seed starts\n\
+         # controls: {}\n# params: {}\n{CATALOGUE_PREFIX}{} attractor{} from {} seed starts\n\
          # saddle: {saddle}\n",
         s.plane.u.from,
         s.plane.u.to,
@@ -96,6 +96,7 @@ pub fn settings_lines(s: &BasinSettings, r: &PlaneResult) -> String {
         json(&s.base),
         json(&s.params),
         r.catalogue.len(),
+        if r.catalogue.len() == 1 { "" } else { "s" },
         r.seeds,
     )
 }
@@ -149,10 +150,11 @@ fn number_or_none(v: f64) -> String {
     }
 }
 
-fn row_line(u0: f64, du0: f64, n: usize, a: &RowAttractor) -> String {
+/// A row after its u0 and du0: `attractor,motion,period,u_min,u_max` and the newline.
+fn row_tail(n: usize, a: &RowAttractor) -> String {
     let period = a.motion.period().map(|n| n.to_string()).unwrap_or_default();
     format!(
-        "{u0},{du0},{n},{},{period},{},{}\n",
+        "{n},{},{period},{},{}\n",
         a.motion.label(),
         number(a.u_min),
         number(a.u_max)
@@ -216,7 +218,11 @@ pub fn write(settings: &BasinSettings, shard: Shard, r: &PlaneResult) -> String 
     let mut k = 0;
     for row in &r.rows {
         for u in &us {
-            out.push_str(&row_line(*u, dus[*row], numbers[k], &r.starts[k]));
+            out.push_str(&format!(
+                "{u},{},{}",
+                dus[*row],
+                row_tail(numbers[k], &r.starts[k])
+            ));
             k += 1;
         }
     }
@@ -330,10 +336,8 @@ pub fn merge(files: &[(&str, &str)]) -> Result<String, MergeError> {
     out.push_str(&joined.header);
     out.push('\n');
     for ((head, n), a) in heads.iter().zip(&numbers).zip(&rows) {
-        let line = row_line(0.0, 0.0, *n, a);
         // the row's own u0, du0 text, then the renumbered rest
-        let rest = line.splitn(3, ',').nth(2).unwrap_or("");
-        out.push_str(&format!("{},{},{rest}", head.0, head.1));
+        out.push_str(&format!("{},{},{}", head.0, head.1, row_tail(*n, a)));
     }
     Ok(out)
 }

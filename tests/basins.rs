@@ -286,3 +286,82 @@ fn bad_boxes_name_their_flag() {
         .to_string()
         .starts_with("--samples: "));
 }
+
+/// Shards whose rows hold attractors no seed found (numbered differently in each shard)
+/// merge into exactly the whole plane's file: the rows renumbered, the attractor lines and
+/// fractions recomputed, the catalogue's kick kept.
+#[test]
+fn merged_shards_renumber_found_attractors_as_the_whole_plane_does() {
+    use hcrg::analysis::basins::{Attractor, Kick, PlaneResult};
+    use hcrg::analysis::map::Shard;
+    use hcrg::basins_csv::{merge, write, BasinSettings};
+    let settings = BasinSettings {
+        params: GearPairParams::default(),
+        base: Controls::default(),
+        plane: Plane {
+            u: Span {
+                from: 0.0,
+                to: 1.0,
+                count: 2,
+            },
+            du: Span {
+                from: 0.0,
+                to: 3.0,
+                count: 4,
+            },
+        },
+        window: Window::default(),
+    };
+    let known = Attractor {
+        motion: Motion::Periodic(1),
+        u_min: 1.0,
+        u_max: 2.0,
+        section: vec![REST],
+        orbit: Some(REST),
+        kick: Some(Kick {
+            radius: Some(0.5),
+            du_shift: 0.3,
+            ddu_shift: 0.4,
+            velocity: Some(0.6),
+        }),
+    };
+    let found = |u_min: f64, u_max: f64| RowAttractor {
+        catalogue: None,
+        motion: Motion::Periodic(2),
+        u_min,
+        u_max,
+    };
+    let k = row(Some(0), 1.0, 2.0);
+    let starts = [
+        [k, found(7.0, 9.0)],
+        [found(3.0, 4.0), found(7.0 + 1e-6, 9.0)],
+        [k, found(3.0 + 1e-6, 4.0)],
+        [found(5.0, 6.0), k],
+    ];
+    let result = |rows: Vec<usize>| PlaneResult {
+        catalogue: vec![known.clone()],
+        seeds: 26,
+        saddle: None,
+        starts: rows.iter().flat_map(|r| starts[*r]).collect(),
+        rows,
+    };
+    let whole = write(&settings, Shard::WHOLE, &result(vec![0, 1, 2, 3]));
+    assert!(whole.contains("# attractor 1 = period-1, u 1..2, fraction 0.375, kick 0.5000"));
+    assert!(whole.contains("# attractor 2 = period-2, u 7..9, fraction 0.25\n"));
+    assert!(whole.contains("# attractor 3 = period-2, u 3..4, fraction 0.25\n"));
+    assert!(whole.contains("# attractor 4 = period-2, u 5..6, fraction 0.125\n"));
+    let shards: Vec<(String, String)> = (1..=3)
+        .map(|i| {
+            let shard = Shard::new(i, 3).unwrap();
+            let text = write(&settings, shard, &result(shard.rows(4).collect()));
+            (format!("part-{i}.csv"), text)
+        })
+        .collect();
+    let files: Vec<(&str, &str)> = shards
+        .iter()
+        .rev()
+        .map(|(n, t)| (n.as_str(), t.as_str()))
+        .collect();
+    assert_eq!(merge(&files).unwrap(), whole);
+    assert!(merge(&files[..2]).is_err());
+}

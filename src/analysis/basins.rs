@@ -228,11 +228,6 @@ impl Plane {
         }
         Ok(())
     }
-
-    /// The start of row `row` (u0' index), column `col` (u0 index).
-    pub fn start(&self, row: usize, col: usize) -> [f64; 2] {
-        [self.u.values()[col], self.du.values()[row]]
-    }
 }
 
 /// The state of the start (u0, u0') at τ = 0: the bearings at rest, y = y' = 0.
