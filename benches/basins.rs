@@ -41,7 +41,8 @@ fn basins(c: &mut Criterion) {
         };
         let rows: Vec<usize> = (0..100).collect();
         b.iter(|| {
-            let r = solve_plane(&params, &base, &window, &plane(100), &rows).expect("a plane");
+            let r =
+                solve_plane(&params, &base, &window, &plane(100), &rows, |_| {}).expect("a plane");
             black_box(r.starts.len())
         })
     });

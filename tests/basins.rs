@@ -77,7 +77,7 @@ fn inside_the_jump_range_two_period_1_orbits_share_the_plane() {
     let (params, base, window, _) = at(0.95);
     let p = plane(12);
     let rows: Vec<usize> = (0..12).collect();
-    let r = basins::solve_plane(&params, &base, &window, &p, &rows).unwrap();
+    let r = basins::solve_plane(&params, &base, &window, &p, &rows, |_| {}).unwrap();
     assert_eq!(r.catalogue.len(), 2);
     let (numbers, list) = number_attractors(
         &r.catalogue
@@ -123,7 +123,7 @@ fn outside_the_jump_range_one_attractor_takes_every_start() {
     let (params, base, window, _) = at(0.85);
     let p = plane(10);
     let rows: Vec<usize> = (0..10).collect();
-    let r = basins::solve_plane(&params, &base, &window, &p, &rows).unwrap();
+    let r = basins::solve_plane(&params, &base, &window, &p, &rows, |_| {}).unwrap();
     assert_eq!(r.catalogue.len(), 1);
     assert!(r.starts.iter().all(|a| a.catalogue == Some(0)));
     assert_eq!(r.catalogue[0].motion, Motion::Periodic(1));

@@ -626,15 +626,29 @@ pub fn label_starts(
     rec: &Recogniser,
     starts: &[State],
 ) -> Vec<Outcome> {
+    label_starts_observed(sys, window, rec, starts, &|_| {})
+}
+
+/// [`label_starts`] with `progress(n)` called as each chunk of `n` starts is labelled (from
+/// any thread).
+pub fn label_starts_observed(
+    sys: &GearSystem,
+    window: &Window,
+    rec: &Recogniser,
+    starts: &[State],
+    progress: &(dyn Fn(usize) + Sync),
+) -> Vec<Outcome> {
     par_chunks(starts, CHUNK_STARTS, |chunk| {
-        recognise(sys, rec, chunk)
+        let out = recognise(sys, rec, chunk)
             .into_iter()
             .zip(chunk)
             .map(|(r, s)| match r {
                 Some(i) => Outcome::Known(i),
                 None => classify_start(sys, window, &rec.catalogue, s),
             })
-            .collect()
+            .collect();
+        progress(chunk.len());
+        out
     })
 }
 
@@ -980,13 +994,15 @@ pub fn prepare(
 }
 
 /// Solve the rows `rows` (u0' indices) of a basins plane: the catalogue from the seeds, the
-/// saddle and the kicks ([`prepare`]), then every start's outcome ([`label_starts`]).
+/// saddle and the kicks ([`prepare`]), then every start's outcome ([`label_starts`]);
+/// `progress(n)` is called as each chunk of `n` starts is labelled.
 pub fn solve_plane(
     params: &GearPairParams,
     base: &Controls,
     window: &Window,
     plane: &Plane,
     rows: &[usize],
+    progress: impl Fn(usize) + Sync,
 ) -> Result<PlaneResult, String> {
     plane.validate().map_err(|e| e.to_string())?;
     let Prepared {
@@ -1004,7 +1020,7 @@ pub fn solve_plane(
             .ok_or_else(|| format!("row {r} is outside the plane's {} rows", dus.len()))?;
         starts.extend(us.iter().map(|u| start_state(*u, du)));
     }
-    let outcomes = label_starts(&sys, window, &rec, &starts);
+    let outcomes = label_starts_observed(&sys, window, &rec, &starts, &progress);
     Ok(PlaneResult {
         starts: outcomes
             .iter()
@@ -1096,7 +1112,8 @@ impl FractionSpec {
 
 /// The fractions at every value of `spec` (values on all cores natively): at each value the
 /// catalogue from the rest start and a `FRACTION_SEED_GRID` grid of the box, then the same
-/// seeded samples ([`sample_starts`]) labelled by recurrence.
+/// seeded samples ([`sample_starts`]) labelled by recurrence; `progress(1)` as each value is
+/// done.
 pub fn fractions(
     params: &GearPairParams,
     base: &Controls,

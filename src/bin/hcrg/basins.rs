@@ -5,6 +5,7 @@
 use std::path::PathBuf;
 
 use clap::Args;
+use indicatif::{ProgressBar, ProgressStyle};
 
 use hcrg::analysis::basins::{self, FractionSpec, Plane, PlaneResult, Span};
 use hcrg::analysis::map::Shard;
@@ -126,7 +127,15 @@ fn plane(a: &BasinsArgs) -> Result<()> {
     let window = a.model.window.window()?;
     let params = a.model.params()?;
     let rows: Vec<usize> = shard.rows(plane.du.count).collect();
-    let r = basins::solve_plane(&params, &base, &window, &plane, &rows).map_err(UserError)?;
+    let bar = progress_bar(
+        (rows.len() * plane.u.count) as u64,
+        "basins {bar:40} {pos}/{len} starts, {elapsed} elapsed, ~{eta} left",
+    );
+    let r = basins::solve_plane(&params, &base, &window, &plane, &rows, |n| {
+        bar.inc(n as u64)
+    });
+    bar.finish_and_clear();
+    let r = r.map_err(UserError)?;
     let settings = BasinSettings {
         params,
         base,
@@ -169,12 +178,27 @@ fn fractions(a: &BasinsArgs, param: SweepParam, path: &std::path::Path) -> Resul
         seed: a.seed,
     };
     spec.validate(&base).map_err(user)?;
-    let values = basins::fractions(&params, &base, &window, &spec, |_| {}).map_err(UserError)?;
+    let bar = progress_bar(
+        a.points as u64,
+        "fractions {bar:40} {pos}/{len} values, {elapsed} elapsed, ~{eta} left",
+    );
+    let values = basins::fractions(&params, &base, &window, &spec, |n| bar.inc(n as u64));
+    bar.finish_and_clear();
+    let values = values.map_err(UserError)?;
     let ids = basins::match_across(&values);
     write_file(
         path,
         &basins_csv::write_fractions(&params, &base, &window, &spec, &values, &ids),
     )
+}
+
+/// A progress bar on stderr with `template` (the map's style).
+fn progress_bar(len: u64, template: &str) -> ProgressBar {
+    let bar = ProgressBar::new(len);
+    bar.set_style(
+        ProgressStyle::with_template(template).unwrap_or_else(|_| ProgressStyle::default_bar()),
+    );
+    bar
 }
 
 /// Colours of the basins by attractor number (1-based; cycled).
