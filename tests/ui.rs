@@ -860,7 +860,13 @@ fn the_parameter_selects_offer_the_clis_param_names() {
         .collect();
     let options = param_options();
     let values: Vec<&str> = options.iter().map(|(v, _)| *v).collect();
-    assert_eq!(values, cli);
+    // The page sweeps and maps the controls; the CLI also sweeps the design inputs after them.
+    let design: Vec<&str> = hcrg::analysis::sweep::DESIGN_PARAMS
+        .iter()
+        .map(|p| p.name())
+        .collect();
+    assert_eq!([values.as_slice(), design.as_slice()].concat(), cli);
+    let cli = &cli[..values.len()];
     assert_eq!(options[0].1, "Ω mesh frequency ratio");
     let mut texts: Vec<&str> = options.iter().map(|(_, t)| t.as_str()).collect();
     texts.sort_unstable();
