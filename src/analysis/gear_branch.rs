@@ -35,12 +35,51 @@ use crate::model::{Controls, GearPairParams, GearSystem, State, REST};
 /// more).
 const CACHED_SYSTEMS: usize = 4;
 
+/// The systems of the last few parameter values used, most recent first: a new one is derived
+/// from the most recent ([`GearSystem::at_constants`], its tables re-used), so the many nearby
+/// values of a continuation tabulate the stiffness once.
+pub(crate) struct SystemCache {
+    entries: RefCell<Vec<([u64; 2], Rc<GearSystem>)>>,
+    capacity: usize,
+}
+
+impl SystemCache {
+    /// An empty cache of `capacity` systems.
+    pub(crate) fn new(capacity: usize) -> Self {
+        Self {
+            entries: RefCell::new(Vec::new()),
+            capacity,
+        }
+    }
+
+    /// The system at `key` (from the cache when it was just used), else built by `build` from
+    /// the most recent system (if any); `None` where `build` gives none.
+    pub(crate) fn get(
+        &self,
+        key: [f64; 2],
+        build: impl FnOnce(Option<&GearSystem>) -> Option<GearSystem>,
+    ) -> Option<Rc<GearSystem>> {
+        let key = key.map(f64::to_bits);
+        let mut cache = self.entries.borrow_mut();
+        if let Some(i) = cache.iter().position(|(k, _)| *k == key) {
+            let hit = cache.remove(i);
+            let sys = hit.1.clone();
+            cache.insert(0, hit);
+            return Some(sys);
+        }
+        let sys = Rc::new(build(cache.first().map(|(_, s)| s.as_ref()))?);
+        cache.insert(0, (key, sys.clone()));
+        cache.truncate(self.capacity);
+        Some(sys)
+    }
+}
+
 /// The gear's section map over a [`Family`] of systems (one per value of the swept control):
 /// the first system tabulated, the others derived from the last one used
 /// ([`GearSystem::at_constants`]), and kept for the next calls at the same value.
 pub struct GearSection<'a, F: Family> {
     family: &'a F,
-    cache: RefCell<Vec<(u64, Rc<GearSystem>)>>,
+    cache: SystemCache,
 }
 
 impl<'a, F: Family> GearSection<'a, F> {
@@ -48,28 +87,17 @@ impl<'a, F: Family> GearSection<'a, F> {
     pub fn new(family: &'a F) -> Self {
         Self {
             family,
-            cache: RefCell::new(Vec::new()),
+            cache: SystemCache::new(CACHED_SYSTEMS),
         }
     }
 
     /// The system at λ (from the cache when it was just used), `None` outside the control's
     /// range.
     pub fn system(&self, lambda: f64) -> Option<Rc<GearSystem>> {
-        let key = lambda.to_bits();
-        let mut cache = self.cache.borrow_mut();
-        if let Some(i) = cache.iter().position(|(k, _)| *k == key) {
-            let hit = cache.remove(i);
-            let sys = hit.1.clone();
-            cache.insert(0, hit);
-            return Some(sys);
-        }
-        let sys = Rc::new(match cache.first() {
-            Some((_, near)) => near.at_constants(self.family.constants_at(lambda).ok()?),
-            None => self.family.system_at(lambda).ok()?,
-        });
-        cache.insert(0, (key, sys.clone()));
-        cache.truncate(CACHED_SYSTEMS);
-        Some(sys)
+        self.cache.get([lambda, 0.0], |near| match near {
+            Some(near) => Some(near.at_constants(self.family.constants_at(lambda).ok()?)),
+            None => self.family.system_at(lambda).ok(),
+        })
     }
 }
 
@@ -210,18 +238,60 @@ fn state_of(x: &[f64]) -> Option<State> {
     x.try_into().ok()
 }
 
+/// The boundary-resolved map of `periods` mesh periods from `x` on `sys`.
+pub(crate) fn section_flow(sys: &GearSystem, x: &[f64], periods: usize) -> Option<Vec<f64>> {
+    let mut s = state_of(x)?;
+    for _ in 0..periods {
+        resolved_period(sys, &mut s, None);
+    }
+    sane(&s).then(|| s.to_vec())
+}
+
+/// [`section_flow`] and its monodromy from the tangent system.
+pub(crate) fn section_flow_with_monodromy(
+    sys: &GearSystem,
+    x: &[f64],
+    periods: usize,
+) -> Option<(Vec<f64>, DMatrix<f64>)> {
+    let mut s = state_of(x)?;
+    let mut ws: [State; 6] =
+        std::array::from_fn(|i| std::array::from_fn(|j| f64::from(u8::from(i == j))));
+    for _ in 0..periods {
+        resolved_period(sys, &mut s, Some(&mut ws));
+    }
+    let m = DMatrix::from_fn(6, 6, |r, c| ws[c][r]);
+    (sane(&s) && m.iter().all(|v| v.is_finite())).then(|| (s.to_vec(), m))
+}
+
+/// The grazing monitors of the orbit through `x` on `sys` ([`Boundary::monitor`] over its
+/// refined extremes), in the order of [`Boundary::ALL`].
+pub(crate) fn section_monitors(sys: &GearSystem, x: &[f64], periods: usize) -> Vec<f64> {
+    let Some(s) = state_of(x) else {
+        return Vec::new();
+    };
+    let mut samples: [Vec<f64>; 3] = Default::default();
+    let (_, mut ext) = section_points_observed(sys, &s, periods, |_, x| {
+        for (c, v) in samples.iter_mut().zip(x) {
+            c.push(*v);
+        }
+    });
+    for (c, v) in samples.iter().enumerate() {
+        ext.min[c] = refined_extreme(v, -1.0);
+        ext.max[c] = refined_extreme(v, 1.0);
+    }
+    Boundary::ALL
+        .iter()
+        .map(|b| b.monitor(&sys.constants, &ext))
+        .collect()
+}
+
 impl<F: Family> SectionMap for GearSection<'_, F> {
     fn dim(&self) -> usize {
         6
     }
 
     fn flow(&self, x: &[f64], lambda: f64, periods: usize) -> Option<Vec<f64>> {
-        let sys = self.system(lambda)?;
-        let mut s = state_of(x)?;
-        for _ in 0..periods {
-            resolved_period(&sys, &mut s, None);
-        }
-        sane(&s).then(|| s.to_vec())
+        section_flow(&*self.system(lambda)?, x, periods)
     }
 
     fn flow_with_monodromy(
@@ -230,35 +300,12 @@ impl<F: Family> SectionMap for GearSection<'_, F> {
         lambda: f64,
         periods: usize,
     ) -> Option<(Vec<f64>, DMatrix<f64>)> {
-        let sys = self.system(lambda)?;
-        let mut s = state_of(x)?;
-        let mut ws: [State; 6] =
-            std::array::from_fn(|i| std::array::from_fn(|j| f64::from(u8::from(i == j))));
-        for _ in 0..periods {
-            resolved_period(&sys, &mut s, Some(&mut ws));
-        }
-        let m = DMatrix::from_fn(6, 6, |r, c| ws[c][r]);
-        (sane(&s) && m.iter().all(|v| v.is_finite())).then(|| (s.to_vec(), m))
+        section_flow_with_monodromy(&*self.system(lambda)?, x, periods)
     }
 
     fn monitors(&self, x: &[f64], lambda: f64, periods: usize) -> Vec<f64> {
-        let (Some(sys), Some(s)) = (self.system(lambda), state_of(x)) else {
-            return Vec::new();
-        };
-        let mut samples: [Vec<f64>; 3] = Default::default();
-        let (_, mut ext) = section_points_observed(&sys, &s, periods, |_, x| {
-            for (c, v) in samples.iter_mut().zip(x) {
-                c.push(*v);
-            }
-        });
-        for (c, v) in samples.iter().enumerate() {
-            ext.min[c] = refined_extreme(v, -1.0);
-            ext.max[c] = refined_extreme(v, 1.0);
-        }
-        Boundary::ALL
-            .iter()
-            .map(|b| b.monitor(&sys.constants, &ext))
-            .collect()
+        self.system(lambda)
+            .map_or_else(Vec::new, |sys| section_monitors(&sys, x, periods))
     }
 }
 
@@ -515,6 +562,19 @@ pub fn orbit_branches_in(
     window: &Window,
     spec: &BranchSpec,
 ) -> Result<BranchResult, BranchError> {
+    let (section, branches) = continued_branches_in(f, base, window, spec)?;
+    Ok(result(&section, spec.param, &branches))
+}
+
+/// The branches of [`orbit_branches_in`] as the engine gives them (each bifurcation with its
+/// located orbit), with the section map they were continued on: what the rows are written
+/// from, and where two-parameter curves start.
+pub fn continued_branches_in<'f, F: Family>(
+    f: &'f F,
+    base: &Controls,
+    window: &Window,
+    spec: &BranchSpec,
+) -> Result<(GearSection<'f, F>, Vec<ContinuedBranch>), BranchError> {
     let bad = |field, message: String| Err(BranchError::Spec { field, message });
     if !spec.from.is_finite() {
         return bad(
@@ -570,7 +630,7 @@ pub fn orbit_branches_in(
         value: spec.from,
         motion: Motion::Periodic(orbit.period as u32),
     })?;
-    Ok(result(&section, spec.param, &branches))
+    Ok((section, branches))
 }
 
 /// One orbit of a branch drawn as a phase portrait: u and u′ after every RK4 step of its

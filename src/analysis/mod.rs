@@ -1,15 +1,17 @@
 //! Analyses over the integrated system, each a small function over plain data: steady state,
 //! Poincaré section, spectrum, Lyapunov exponents, classification, shooting, sweeps, orbit
-//! branches by pseudo-arclength continuation.
+//! branches by pseudo-arclength continuation, two-parameter bifurcation curves.
 
 pub mod branch;
 pub mod campbell;
 pub mod classify;
 pub mod continuation;
+pub mod curve;
 pub mod design;
 pub mod engineering;
 pub mod events;
 pub mod gear_branch;
+pub mod gear_curve;
 pub mod impact;
 pub mod live;
 pub mod lyapunov;
