@@ -238,6 +238,8 @@ pub struct CurveRow {
     pub u_max: f64,
     /// The largest |μ|.
     pub floquet_max_modulus: f64,
+    /// The multipliers [re, im], largest modulus first.
+    pub floquet_multipliers: Vec<[f64; 2]>,
     /// The state on the section τ = 0 mod T.
     pub state: State,
 }
@@ -462,6 +464,7 @@ fn rows_of(plane: &GearPlane, id: usize, c: &Curve) -> Vec<CurveRow> {
                 u_min: profile.extrema.min[2],
                 u_max: profile.extrema.max[2],
                 floquet_max_modulus: p.floquet_moduli.first().copied().unwrap_or(f64::NAN),
+                floquet_multipliers: p.floquet_multipliers.clone(),
                 state,
             };
             let numbers = [row.u_min, row.u_max, row.floquet_max_modulus];
