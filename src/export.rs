@@ -2,7 +2,9 @@
 //! starting with `#` record every setting; then one header row and the data.
 
 use crate::analysis::branch::BranchEnd;
+use crate::analysis::curve::CurveEnd;
 use crate::analysis::gear_branch::BranchResult;
+use crate::analysis::gear_curve::{CurveResult, CurveSpec};
 use crate::analysis::sweep::{SweepParam, SweepPoint};
 use crate::analysis::Window;
 use crate::model::units::{column_name, label, PhysicalScales, Quantity, Units};
@@ -316,6 +318,122 @@ pub fn branch_events_rows(r: &BranchResult) -> String {
     let mut s = String::from("branch,kind,value,detail\n");
     for e in &r.events {
         s += &format!("{},{},{},{}\n", e.branch, e.kind.name(), e.value, e.detail);
+    }
+    s
+}
+
+/// The settings lines of a curve run's files (`hcrg curve`).
+pub fn curve_header(spec: &CurveSpec, base: &Controls, window: &Window) -> String {
+    settings_header(
+        "curve",
+        base,
+        window,
+        &[
+            ("kind", spec.kind.name().to_string()),
+            ("param", spec.param.name().to_string()),
+            ("from", spec.from.to_string()),
+            ("to", spec.to.to_string()),
+            ("param2", spec.param2.name().to_string()),
+            ("from2", spec.from2.to_string()),
+            ("to2", spec.to2.to_string()),
+            ("max_points", spec.max_points.to_string()),
+        ],
+    )
+}
+
+/// The header of `hcrg curve`'s CSV: `curve,point,kind,`, the two parameters' names, then
+/// `period,u_min,u_max,floquet_max_modulus` and the state on the section.
+pub fn curve_columns(params: [SweepParam; 2]) -> String {
+    format!(
+        "curve,point,kind,{},{},period,u_min,u_max,floquet_max_modulus,y1,y2,u,dy1,dy2,du",
+        params[0].name(),
+        params[1].name()
+    )
+}
+
+/// A point in the plane as `p=…, q=…` (the codimension-two lines' and the ends' spelling).
+pub fn plane_point(params: [SweepParam; 2], at: [f64; 2]) -> String {
+    format!(
+        "{}={}, {}={}",
+        params[0].name(),
+        at[0],
+        params[1].name(),
+        at[1]
+    )
+}
+
+/// Why one end of a curve ended, as the text of its `# end = …` line.
+pub fn curve_end_text(params: [SweepParam; 2], id: usize, end: &CurveEnd) -> String {
+    let why = match end {
+        CurveEnd::LeftBox { params: at } => format!("left the box at {}", plane_point(params, *at)),
+        CurveEnd::Closed => "closed (back at its first point)".to_string(),
+        CurveEnd::MaxPoints => "max-points reached".to_string(),
+        CurveEnd::StepTooSmall { params: at } => format!(
+            "no point could be corrected beyond {} (the step fell below its minimum)",
+            plane_point(params, *at)
+        ),
+    };
+    format!("curve {id}: {why}")
+}
+
+/// `hcrg curve`'s CSV after the settings: a `# curve N = …` line per curve (its kind, period,
+/// the branch it started from and the one-parameter events it passes through), a `# end = …`
+/// line per end, a `# <kind> = p=…, q=…` line per codimension-two point (`cusp`, `fold-flip`,
+/// `fold-grazing`, `flip-grazing`), the header [`curve_columns`] and one row per point, curve by
+/// curve from one end to the other.
+pub fn curve_rows(r: &CurveResult) -> String {
+    let [p, q] = r.params;
+    let mut s = String::new();
+    for c in &r.curves {
+        let through: Vec<String> = c.events.iter().map(|v| v.to_string()).collect();
+        let boundary = c.boundary.map(|b| format!(" of {b}")).unwrap_or_default();
+        s += &format!(
+            "# curve {} = {}{boundary} of period {} from branch {}, through {} = {} at {} = {}\n",
+            c.id,
+            r.kind.name(),
+            c.period,
+            c.branch,
+            p.name(),
+            through.join(" and "),
+            q.name(),
+            r.base_value2
+        );
+    }
+    for c in &r.curves {
+        for end in &c.ends {
+            s += &format!("# end = {}\n", curve_end_text(r.params, c.id, end));
+        }
+    }
+    for c in &r.codim_two {
+        let boundary = c.boundary.map(|b| format!(" ({b})")).unwrap_or_default();
+        s += &format!(
+            "# {} = {}{boundary}\n",
+            c.kind.name(),
+            plane_point(r.params, c.params)
+        );
+    }
+    s += &curve_columns(r.params);
+    s.push('\n');
+    for row in &r.rows {
+        let x = &row.state;
+        s += &format!(
+            "{},{},{},{},{},{},{},{},{},{},{},{},{},{},{}\n",
+            row.curve,
+            row.point,
+            row.kind.name(),
+            row.params[0],
+            row.params[1],
+            row.period,
+            row.u_min,
+            row.u_max,
+            row.floquet_max_modulus,
+            x[0],
+            x[1],
+            x[2],
+            x[3],
+            x[4],
+            x[5]
+        );
     }
     s
 }

@@ -820,3 +820,99 @@ fn branch_from_chaos_is_one_line() {
     ]);
     assert!(err.contains("--x0"), "{err}");
 }
+
+/// `hcrg curve --kind fold` in (Ω, ζ_m) at the Fig. 4 defaults: the CSV's header begins
+/// `curve,point,kind,omega,zeta,period,u_min,u_max`, one curve through both folds of the branch
+/// ends on ζ_m = 0.04, a `# cusp = omega=…, zeta=…` line gives where the jump ends, no row is
+/// NaN, and `--svg` is a figure.
+#[test]
+fn curve_continues_the_folds_to_their_cusp() {
+    let (csv, svg) = (tmp("curve.csv"), tmp("curve.svg"));
+    stdout(&hcrg(&[
+        "curve",
+        "--kind",
+        "fold",
+        "--param",
+        "omega",
+        "--from",
+        "0.85",
+        "--to",
+        "1.1",
+        "--param2",
+        "zeta",
+        "--from2",
+        "0.04",
+        "--to2",
+        "0.12",
+        "--csv",
+        csv.to_str().unwrap(),
+        "--svg",
+        svg.to_str().unwrap(),
+    ]));
+    let text = std::fs::read_to_string(&csv).unwrap();
+    let rows = data_lines(&text);
+    assert!(
+        rows[0].starts_with("curve,point,kind,omega,zeta,period,u_min,u_max"),
+        "{}",
+        rows[0]
+    );
+    assert!(rows.len() > 50);
+    for r in &rows[1..] {
+        assert!(r.starts_with("1,") && r.contains(",fold,"), "{r}");
+        assert!(!r.contains("NaN") && !r.contains("inf"), "{r}");
+    }
+    let cusp = text
+        .lines()
+        .find_map(|l| l.strip_prefix("# cusp = omega="))
+        .unwrap_or_else(|| panic!("{text}"));
+    let (omega, zeta) = cusp.split_once(", zeta=").unwrap();
+    let (omega, zeta): (f64, f64) = (omega.parse().unwrap(), zeta.parse().unwrap());
+    assert!(
+        (omega - 1.0305).abs() < 1e-3 && (zeta - 0.1006).abs() < 1e-3,
+        "{cusp}"
+    );
+    assert_eq!(
+        text.matches("# end = curve 1: left the box at").count(),
+        2,
+        "{text}"
+    );
+    assert!(text.contains("# curve 1 = fold of period 1 from branch 1, through omega = "));
+    assert!(std::fs::read_to_string(&svg).unwrap().contains("<svg"));
+}
+
+/// Bad input to `hcrg curve` is one line naming the flag, exit 2: an inverted range, a design
+/// input as a parameter, both parameters the same control, the branch's damping outside the
+/// box, and a kind the branch does not have.
+#[test]
+fn curve_bad_input_is_one_line_naming_the_flag() {
+    let curve = |kind: &str, param2: &str, box_: [&str; 4]| {
+        let args = [
+            "curve", "--kind", kind, "--param", "omega", "--from", box_[0], "--to", box_[1],
+            "--param2", param2, "--from2", box_[2], "--to2", box_[3],
+        ];
+        fails(&args)
+    };
+    let err = curve("fold", "zeta", ["1.1", "0.85", "0.04", "0.12"]);
+    assert!(err.starts_with("error: --to: "), "{err}");
+    let err = curve("fold", "zeta", ["0.85", "1.1", "0.12", "0.04"]);
+    assert!(err.starts_with("error: --to2: "), "{err}");
+    let err = curve("fold", "rpm", ["0.85", "1.1", "1000", "2000"]);
+    assert!(
+        err.starts_with("error: --param2: rpm is a design input"),
+        "{err}"
+    );
+    let err = curve("fold", "omega", ["0.85", "1.1", "0.8", "1.2"]);
+    assert!(err.starts_with("error: --param2: "), "{err}");
+    let err = curve("fold", "zeta", ["0.85", "1.1", "0.05", "0.12"]);
+    assert!(
+        err.starts_with("error: --from2: the branch is run at zeta = 0.04"),
+        "{err}"
+    );
+    let err = curve("period-doubling", "zeta", ["0.85", "1.0", "0.04", "0.12"]);
+    assert_eq!(
+        err.trim_end(),
+        "error: --kind: no period-doubling on the branch from Ω = 0.85 to 1 (at ζ_m = 0.04)"
+    );
+    let err = curve("neimark", "zeta", ["0.85", "1.1", "0.04", "0.12"]);
+    assert!(err.contains("--kind"), "{err}");
+}

@@ -303,6 +303,10 @@ struct Border {
     c: DVector<f64>,
 }
 
+/// A codimension-two test function's value at a point: its kind, the monitor it watches (for a
+/// grazing) and the value whose sign change locates it.
+type Test = (CodimTwoKind, Option<usize>, f64);
+
 /// A solved point with what the next step needs.
 #[derive(Clone)]
 struct Solved {
@@ -314,7 +318,7 @@ struct Solved {
     tangent: DVector<f64>,
     iterations: usize,
     /// The codimension-two test functions here (see [`Defining::tests`]).
-    tests: Vec<(CodimTwoKind, Option<usize>, f64)>,
+    tests: Vec<Test>,
     point: CurvePoint,
 }
 
@@ -523,13 +527,7 @@ impl<M: PlaneMap> Defining<'_, M> {
     }
 
     /// The codimension-two test functions at a point of this curve.
-    fn tests(
-        &self,
-        x: &[f64],
-        p: [f64; 2],
-        m: &DMatrix<f64>,
-        quadratic: Option<f64>,
-    ) -> Vec<(CodimTwoKind, Option<usize>, f64)> {
+    fn tests(&self, x: &[f64], p: [f64; 2], m: &DMatrix<f64>, quadratic: Option<f64>) -> Vec<Test> {
         let det = |sigma: f64| shifted(m, sigma).determinant();
         let mut out = Vec::new();
         match self.kind {
@@ -564,11 +562,7 @@ impl<M: PlaneMap> Defining<'_, M> {
         z: &DVector<f64>,
         m: &DMatrix<f64>,
         border: Option<&Border>,
-    ) -> Option<(
-        DMatrix<f64>,
-        Option<Border>,
-        Vec<(CodimTwoKind, Option<usize>, f64)>,
-    )> {
+    ) -> Option<(DMatrix<f64>, Option<Border>, Vec<Test>)> {
         let d = self.dim();
         let (x, p) = self.split(z);
         let mut jac = DMatrix::zeros(d + 1, d + 2);

@@ -4,6 +4,7 @@
 use std::path::PathBuf;
 
 use clap::{Args, Parser, Subcommand, ValueEnum};
+use hcrg::analysis::curve::CurveKind;
 use hcrg::analysis::sweep::SweepParam;
 use hcrg::model::units::Units;
 use hcrg::model::{Control, Controls};
@@ -91,6 +92,23 @@ pub enum Command {
         /// Units of the CSV and the SVG (the header stays; a `# units = physical` line says so).
         #[arg(long, default_value = "dimensionless", value_parser = units_parser())]
         units: Units,
+    },
+    /// Two-parameter bifurcation curves: the folds, period doublings or grazings of the orbit
+    /// branch from --from continued in two controls until they leave the box, with the cusps,
+    /// fold-flips and grazings met on them.
+    Curve {
+        #[command(flatten)]
+        model: ModelArgs,
+        #[command(flatten)]
+        curve: CurveArgs,
+        /// CSV of every point (stdout when no output is given): curve,point,kind,<param>,
+        /// <param2>,period,u_min,u_max,floquet_max_modulus,y1,y2,u,dy1,dy2,du; `# curve N = …`,
+        /// `# end = …` and `# cusp = <param>=…, <param2>=…`-style lines before the header.
+        #[arg(long)]
+        csv: Option<PathBuf>,
+        /// SVG plot of the curves in the (param, param2) box, codimension-two points marked.
+        #[arg(long)]
+        svg: Option<PathBuf>,
     },
     /// Regime map: the motion over a grid of two controls (rows continued in x), whole or one shard.
     Map(crate::map::MapArgs),
@@ -538,4 +556,40 @@ pub struct BranchArgs {
     /// can be given) instead of the attractor reached from rest.
     #[arg(long, value_delimiter = ',', allow_negative_numbers = true)]
     pub x0: Option<Vec<f64>>,
+}
+
+/// `--kind`'s values: the curve kinds' names.
+pub fn curve_kind_parser() -> impl clap::builder::TypedValueParser<Value = CurveKind> {
+    use clap::builder::{PossibleValuesParser, TypedValueParser};
+    PossibleValuesParser::new(CurveKind::ALL.map(|k| k.name()))
+        .map(|name| CurveKind::parse(&name).expect("a possible value"))
+}
+
+#[derive(Args, Clone)]
+pub struct CurveArgs {
+    /// The event continued: a fold (multiplier +1), a period doubling (−1) or a grazing.
+    #[arg(long, value_parser = curve_kind_parser())]
+    pub kind: CurveKind,
+    /// The branch's control p₁ (a control, as `branch` continues).
+    #[arg(long, value_parser = sweep_param_parser())]
+    pub param: SweepParam,
+    /// Start of p₁'s range: the branch starts on the attractor here.
+    #[arg(long, allow_negative_numbers = true)]
+    pub from: f64,
+    /// End of p₁'s range (> --from).
+    #[arg(long, allow_negative_numbers = true)]
+    pub to: f64,
+    /// The second control p₂ (its own flag's value, which must lie in [--from2, --to2], is
+    /// where the branch runs).
+    #[arg(long, value_parser = sweep_param_parser())]
+    pub param2: SweepParam,
+    /// Start of p₂'s range.
+    #[arg(long, allow_negative_numbers = true)]
+    pub from2: f64,
+    /// End of p₂'s range (> --from2); a curve ends where it leaves the box.
+    #[arg(long, allow_negative_numbers = true)]
+    pub to2: f64,
+    /// Points per curve at most.
+    #[arg(long, default_value_t = hcrg::analysis::gear_curve::DEFAULT_CURVE_POINTS)]
+    pub max_points: usize,
 }

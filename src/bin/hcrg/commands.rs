@@ -12,6 +12,7 @@ use hcrg::analysis::design::{DesignFamily, SharedTvms};
 use hcrg::analysis::engineering::{DesignAccumulator, IsoOptions};
 use hcrg::analysis::events;
 use hcrg::analysis::gear_branch::{orbit_branches, orbit_branches_in, BranchError, BranchSpec};
+use hcrg::analysis::gear_curve::{bifurcation_curves, CurveError, CurveSpec};
 use hcrg::analysis::live::Summary;
 use hcrg::analysis::lyapunov;
 use hcrg::analysis::point::analyse;
@@ -797,6 +798,75 @@ pub fn branch_cmd(
     Ok(())
 }
 
+/// `hcrg curve`: the two-parameter curves of one event kind
+/// (`gear_curve::bifurcation_curves`), written as CSV and SVG.
+pub fn curve_cmd(
+    model: &ModelArgs,
+    c: &CurveArgs,
+    csv: &Option<PathBuf>,
+    svg: &Option<PathBuf>,
+) -> Result<()> {
+    if model.integrator == IntegratorArg::Dopri {
+        return fail("--integrator: curves are continued on the RK4 map only");
+    }
+    let window = model.window.window()?;
+    for (flag, p) in [("param", c.param), ("param2", c.param2)] {
+        if p.is_design() {
+            return fail(format!(
+                "--{flag}: {} is a design input; curves are continued in two of the controls \
+                 ({})",
+                p.name(),
+                SweepParam::ALL.map(|p| p.name()).join(", ")
+            ));
+        }
+    }
+    let (base, params) = (model.controls()?, model.params()?);
+    let spec = CurveSpec {
+        kind: c.kind,
+        param: c.param,
+        from: c.from,
+        to: c.to,
+        param2: c.param2,
+        from2: c.from2,
+        to2: c.to2,
+        max_points: c.max_points,
+    };
+    let r = bifurcation_curves(&params, &base, &window, &spec).map_err(|e| match e {
+        CurveError::Spec { field, message } => UserError(format!("--{}: {message}", field.name())),
+        CurveError::Branch(BranchError::NoPeriodicOrbit {
+            param,
+            value,
+            motion,
+        }) => UserError(format!(
+            "--from: no periodic orbit at {} = {value:?} ({}): start where the motion is periodic",
+            param.symbol(),
+            motion.label()
+        )),
+        CurveError::Branch(BranchError::Spec { field, message }) => {
+            UserError(format!("--{}: {message}", field.name()))
+        }
+        CurveError::Branch(BranchError::Run(hcrg::analysis::sweep::SweepRunError::Invalid(
+            why,
+        ))) => UserError(format!("--from: no pair to start from ({why})")),
+        CurveError::Branch(BranchError::Run(e)) => UserError(e.to_string()),
+    })?;
+    let header = hcrg::export::curve_header(&spec, &base, &window);
+    if csv.is_some() || svg.is_none() {
+        output(csv, &(header + &hcrg::export::curve_rows(&r)))?;
+    }
+    if let Some(path) = svg {
+        let title = format!(
+            "{} curves in ({}, {})",
+            c.kind.name(),
+            c.param.symbol(),
+            c.param2.symbol()
+        );
+        let bounds = [[c.from, c.to], [c.from2, c.to2]];
+        write_file(path, &plot::curve_svg(&r, bounds, &title))?;
+    }
+    Ok(())
+}
+
 /// `<csv stem>-summary.csv` beside the CSV.
 fn summary_beside(csv: &Path) -> PathBuf {
     let stem = csv
@@ -967,6 +1037,12 @@ pub fn dispatch(cli: Cli) -> Result<()> {
             svg,
             units,
         } => branch_cmd(&model, &branch, &csv, &events, &svg, units),
+        Command::Curve {
+            model,
+            curve,
+            csv,
+            svg,
+        } => curve_cmd(&model, &curve, &csv, &svg),
         Command::Campbell(a) => crate::campbell::run(&a),
         Command::Design(a) => crate::design::run(&a),
         Command::Map(a) => crate::map::run(&a),

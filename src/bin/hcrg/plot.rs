@@ -9,6 +9,7 @@ use plotters::coord::Shift;
 use plotters::prelude::*;
 
 use hcrg::analysis::gear_branch::BranchResult;
+use hcrg::analysis::gear_curve::CurveResult;
 use hcrg::analysis::point::PointAnalysis;
 use hcrg::analysis::sweep::{Direction, SweepParam, SweepPoint};
 use hcrg::export::{param_title, CsvUnits};
@@ -236,6 +237,56 @@ pub fn branch_svg(r: &BranchResult, axes: &SweepAxes, title: &str) -> String {
                         )));
                     }
                 }
+            }
+        }
+        let _ = root.present();
+    }
+    s
+}
+
+/// Two-parameter curves in their box: one colour per curve, its one-parameter events (where it
+/// started) as crosses, its codimension-two points as labelled circles.
+pub fn curve_svg(r: &CurveResult, bounds: [[f64; 2]; 2], title: &str) -> String {
+    const COLOURS: [RGBColor; 4] = [UP, DOWN, RGBColor(30, 140, 60), RGBColor(130, 40, 160)];
+    let mut s = String::new();
+    {
+        let root = SVGBackend::with_string(&mut s, (1000, 800)).into_drawing_area();
+        let _ = root.fill(&WHITE);
+        let [[x0, x1], [y0, y1]] = bounds;
+        let axes = (
+            param_title(r.params[0], Units::Dimensionless),
+            param_title(r.params[1], Units::Dimensionless),
+        );
+        if let Some(mut chart) = framed(
+            &root,
+            DIAGRAM,
+            Some((title, 24)),
+            (x0..x1, y0..y1),
+            (&axes.0, &axes.1),
+        ) {
+            for c in &r.curves {
+                let colour = COLOURS[(c.id - 1) % COLOURS.len()];
+                let line = r
+                    .rows
+                    .iter()
+                    .filter(|p| p.curve == c.id)
+                    .map(|p| (p.params[0], p.params[1]));
+                let _ = chart.draw_series(LineSeries::new(line, colour.stroke_width(3)));
+                let starts = c
+                    .events
+                    .iter()
+                    .map(|v| Cross::new((*v, r.base_value2), 6, BLACK.stroke_width(2)));
+                let _ = chart.draw_series(starts);
+            }
+            for p in &r.codim_two {
+                let at = (p.params[0], p.params[1]);
+                let _ =
+                    chart.draw_series(std::iter::once(Circle::new(at, 6, BLACK.stroke_width(2))));
+                let _ = chart.draw_series(std::iter::once(Text::new(
+                    p.kind.name(),
+                    at,
+                    ("sans-serif", 18),
+                )));
             }
         }
         let _ = root.present();
