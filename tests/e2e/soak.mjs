@@ -13,7 +13,8 @@
 //    baseline (minute 2 of 10, i.e. 20 % of the run, after a warm-up with the run's largest
 //    sweeps) and the end. Cancel replaces the busy
 //    sweep workers by design, so a worker born after the baseline is compared with the largest
-//    of the ones it replaced, and the number of workers must stay the same.
+//    worker memory seen from the baseline on (of the baseline's workers and of the ones gone by
+//    the end), and the number of workers must stay the same.
 // Prints a table of the samples and a JSON line of the figures (copied into RELIABILITY.md).
 // Usage: node soak.mjs [dist-dir]
 import path from 'node:path';
@@ -35,6 +36,9 @@ const cdp = await browser.context.newCDPSession(page);
 const SLIDERS = ['omega', 'b', 'zeta', 'fe', 'bearing1'];
 let ranges = {};
 const value = (id) => { const [lo, hi] = ranges[id]; return round(between(lo + 0.02 * (hi - lo), hi)); };
+
+// The viewport sizes a resize picks from (CSS px): width and height ranges.
+const RESIZE = { w: [900, 1700], h: [650, 1100] };
 
 // Settled states.
 const liveSettled = (u0, bound) => page.waitForFunction(
@@ -158,8 +162,8 @@ const ACTIONS = {
     return `stiffness geometry z ${z1}/${z2} x1 ${x1}`;
   },
   async resize() {
-    const w = Math.floor(between(900, 1700));
-    const h = Math.floor(between(650, 1100));
+    const w = Math.floor(between(...RESIZE.w));
+    const h = Math.floor(between(...RESIZE.h));
     await page.setViewportSize({ width: w, height: h });
     await page.waitForTimeout(600);
     const ink = [];
@@ -211,6 +215,21 @@ const WARM_UP = [
     what: 'Ω × b map preset (200 × 100)',
     run: () => page.click('[data-preset="map-omega-b"]'),
     done: () => page.waitForFunction(() => document.querySelector('#map-status')?.dataset.state === 'done', null, { timeout: 240000 }),
+  },
+  // The largest window the run's resizes make: every chart, the diagram's and the map's pixel
+  // images included, drawn at their largest size (their buffers live in the page's wasm
+  // memory), then back to the run's first size.
+  {
+    what: `largest window ${RESIZE.w[1]}×${RESIZE.h[1]}`,
+    async run() {
+      await page.setViewportSize({ width: RESIZE.w[1], height: RESIZE.h[1] });
+      await page.waitForTimeout(1500);
+      await page.locator('#map-section').scrollIntoViewIfNeeded();
+      await page.waitForTimeout(800);
+      await page.setViewportSize({ width: 1440, height: 900 });
+      await page.waitForTimeout(800);
+    },
+    done: () => Promise.resolve(),
   },
 ];
 const WEIGHTS = { drag: 22, type: 14, preset: 8, sweep: 10, stiffness: 6, resize: 8, hash: 12, option: 8, restart: 4 };
@@ -300,10 +319,13 @@ try {
   for (const s of samples) console.log(`${s.label.padEnd(22)}  ${mb(s.jsHeapUsed).padStart(10)}  ${mb(s.pageWasm).padStart(12)}  ${s.workers.map((w) => `${w.name}:${w.url}:${mb(w.bytes)}`).join(' ')}`);
   const growth = (a, b) => (a ? (b - a) / a : null);
   // A worker alive at both samples is compared with itself; a worker started after the
-  // baseline (a sweep worker replaced by Cancel) with the largest of the baseline's workers
-  // that are gone at the end (the ones it replaced).
-  const gone = baseline.workers.filter((b) => !last.workers.some((w) => w.name === b.name));
-  const largest = Math.max(...(gone.length ? gone : baseline.workers).map((w) => w.bytes || 0));
+  // baseline (a sweep worker replaced by Cancel: it runs the same wasm on the same kinds of
+  // chunk) with the largest worker memory seen from the baseline on, of the baseline's workers
+  // and of every worker gone by the end: a fresh worker reaching the high-water mark another
+  // worker already had is no leak, one growing past it is.
+  const since = samples.slice(samples.indexOf(baseline));
+  const seen = [...baseline.workers, ...since.flatMap((s) => s.workers.filter((w) => !last.workers.some((l) => l.name === w.name)))];
+  const largest = Math.max(...seen.map((w) => w.bytes || 0));
   const workerGrowth = last.workers.map((w) => {
     const before = baseline.workers.find((b) => b.name === w.name);
     return { name: w.name, same: !!before, growth: w.bytes == null ? null : growth(before ? before.bytes : largest, w.bytes) };
