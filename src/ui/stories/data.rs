@@ -26,8 +26,19 @@ pub(super) fn all() -> &'static [Story] {
 /// Stories from their JSON text (the format of `stories.json`): unknown fields and unknown
 /// control keys are errors, not silently dropped. (The derived readers take `'static` text,
 /// as the tables they build are kept.)
-fn parse(json: &'static str) -> Result<Vec<Story>, serde_json::Error> {
-    serde_json::from_str(json)
+#[cfg(not(target_arch = "wasm32"))]
+fn parse(json: &'static str) -> Result<Vec<Story>, String> {
+    serde_json::from_str(json).map_err(|e| e.to_string())
+}
+
+/// [`parse`] on the page: the browser's own JSON parser, then the same derived readers through
+/// serde-wasm-bindgen (which the page links for its worker messages anyway), so the page
+/// carries no JSON parser of its own.
+#[cfg(target_arch = "wasm32")]
+fn parse(json: &'static str) -> Result<Vec<Story>, String> {
+    let value = js_sys::JSON::parse(json).map_err(|e| format!("{e:?}"))?;
+    Vec::<Story>::deserialize(serde_wasm_bindgen::Deserializer::from(value))
+        .map_err(|e| e.to_string())
 }
 
 /// A string of the data, kept for the program's life (the tables are parsed once).
