@@ -13,8 +13,8 @@
 //    baseline (minute 2 of 10, i.e. 20 % of the run, after a warm-up with the run's largest
 //    sweeps) and the end. Cancel replaces the busy
 //    sweep workers by design, so a worker born after the baseline is compared with the largest
-//    worker memory seen from the baseline on (of the baseline's workers and of the ones gone by
-//    the end), and the number of workers must stay the same.
+//    memory the workers it replaced (those gone by the end) had from the baseline on, and the
+//    number of workers must stay the same.
 // Prints a table of the samples and a JSON line of the figures (copied into RELIABILITY.md).
 // Usage: node soak.mjs [dist-dir]
 import path from 'node:path';
@@ -320,12 +320,14 @@ try {
   const growth = (a, b) => (a ? (b - a) / a : null);
   // A worker alive at both samples is compared with itself; a worker started after the
   // baseline (a sweep worker replaced by Cancel: it runs the same wasm on the same kinds of
-  // chunk) with the largest worker memory seen from the baseline on, of the baseline's workers
-  // and of every worker gone by the end: a fresh worker reaching the high-water mark another
-  // worker already had is no leak, one growing past it is.
+  // chunk) with the largest memory that the workers gone by the end (the replaced ones) had at
+  // any sample from the baseline on: a fresh worker reaching the mark its predecessors reached
+  // is no leak, one growing past it is. (The live worker, which is never replaced, is not a
+  // yardstick: its working set is larger.)
   const since = samples.slice(samples.indexOf(baseline));
-  const seen = [...baseline.workers, ...since.flatMap((s) => s.workers.filter((w) => !last.workers.some((l) => l.name === w.name)))];
-  const largest = Math.max(...seen.map((w) => w.bytes || 0));
+  const alive = (w) => last.workers.some((l) => l.name === w.name);
+  const gone = since.flatMap((s) => s.workers.filter((w) => !alive(w)));
+  const largest = Math.max(...(gone.length ? gone : baseline.workers).map((w) => w.bytes || 0));
   const workerGrowth = last.workers.map((w) => {
     const before = baseline.workers.find((b) => b.name === w.name);
     return { name: w.name, same: !!before, growth: w.bytes == null ? null : growth(before ? before.bytes : largest, w.bytes) };
