@@ -34,14 +34,7 @@ fn jump_result() -> BranchResult {
 fn done_panel() -> (BranchPanel, BranchResult) {
     let mut p = BranchPanel::new(100);
     let w = Window::default();
-    let fx = p.update(
-        Msg::Run {
-            spec: jump_spec(),
-            base: Controls::default(),
-        },
-        &w,
-        0.0,
-    );
+    let fx = run_jump(&mut p, 0.0);
     let id = posted_id(&fx).expect("a branch request");
     let r = jump_result();
     p.update(
@@ -53,6 +46,15 @@ fn done_panel() -> (BranchPanel, BranchResult) {
         400.0,
     );
     (p, r)
+}
+
+/// The panel's effects of running the jump range at `now_ms`.
+fn run_jump(p: &mut BranchPanel, now_ms: f64) -> Vec<Effect> {
+    let msg = Msg::Run {
+        spec: jump_spec(),
+        base: Controls::default(),
+    };
+    p.update(msg, &Window::default(), now_ms)
 }
 
 fn posted_id(fx: &[Effect]) -> Option<u64> {
@@ -68,14 +70,7 @@ fn a_run_posts_one_request_and_shows_only_its_own_answer() {
     let w = Window::default();
     assert_eq!(p.phase(), Phase::Idle);
     assert_eq!(p.status(0.0).state, "idle");
-    let fx = p.update(
-        Msg::Run {
-            spec: jump_spec(),
-            base: Controls::default(),
-        },
-        &w,
-        0.0,
-    );
+    let fx = run_jump(&mut p, 0.0);
     let id = posted_id(&fx).unwrap();
     assert!(id > 7);
     assert!(fx.contains(&Effect::WriteHash));
@@ -113,14 +108,7 @@ fn a_run_posts_one_request_and_shows_only_its_own_answer() {
 fn cancel_stops_the_worker_and_a_late_answer_is_dropped() {
     let mut p = BranchPanel::new(0);
     let w = Window::default();
-    let fx = p.update(
-        Msg::Run {
-            spec: jump_spec(),
-            base: Controls::default(),
-        },
-        &w,
-        0.0,
-    );
+    let fx = run_jump(&mut p, 0.0);
     let id = posted_id(&fx).unwrap();
     let fx = p.update(Msg::Cancel, &w, 10.0);
     assert!(fx.contains(&Effect::StopWorker));

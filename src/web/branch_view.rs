@@ -180,20 +180,7 @@ impl BranchView {
         match branch::draw(&self.canvas, &plot) {
             Ok(g) => {
                 if let Some(g) = &g {
-                    // The plot area in CSS px and its data range, for tests and tools.
-                    let s = g.scale;
-                    for (k, v) in [
-                        ("data-left", g.left as f64 / s),
-                        ("data-top", g.top as f64 / s),
-                        ("data-width", g.width as f64 / s),
-                        ("data-height", g.height as f64 / s),
-                        ("data-x0", g.x.0),
-                        ("data-x1", g.x.1),
-                        ("data-y0", g.y.0),
-                        ("data-y1", g.y.1),
-                    ] {
-                        put_attr(&self.canvas, k, &v.to_string());
-                    }
+                    g.write_attrs(&self.canvas);
                 }
                 self.geom = g
             }

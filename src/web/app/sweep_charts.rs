@@ -181,19 +181,7 @@ impl App {
                             g.scale,
                         );
                     }
-                    let s = g.scale;
-                    for (k, v) in [
-                        ("data-left", g.left as f64 / s),
-                        ("data-top", g.top as f64 / s),
-                        ("data-width", g.width as f64 / s),
-                        ("data-height", g.height as f64 / s),
-                        ("data-x0", g.x.0),
-                        ("data-x1", g.x.1),
-                        ("data-y0", g.y.0),
-                        ("data-y1", g.y.1),
-                    ] {
-                        let _ = c.set_attribute(k, &v.to_string());
-                    }
+                    g.write_attrs(&c);
                     let _ = c.set_attribute("data-drawn-columns", &n.to_string());
                     self.sw.geom = Some(g);
                     self.draw_cursor(&c, &g);

@@ -148,6 +148,24 @@ impl Geom {
             scale: m.scale,
         }
     }
+    /// Record the plot area on `canvas` for tests and tools: `data-left`, `-top`, `-width`,
+    /// `-height` in CSS px and the data range `data-x0`, `-x1`, `-y0`, `-y1`.
+    pub fn write_attrs(&self, canvas: &web_sys::Element) {
+        let s = self.scale;
+        for (k, v) in [
+            ("data-left", self.left as f64 / s),
+            ("data-top", self.top as f64 / s),
+            ("data-width", self.width as f64 / s),
+            ("data-height", self.height as f64 / s),
+            ("data-x0", self.x.0),
+            ("data-x1", self.x.1),
+            ("data-y0", self.y.0),
+            ("data-y1", self.y.1),
+        ] {
+            let _ = canvas.set_attribute(k, &v.to_string());
+        }
+    }
+
     /// Canvas pixel of a data point.
     pub fn to_px(&self, x: f64, y: f64) -> (f64, f64) {
         (
