@@ -156,7 +156,8 @@ console.log(`| wasm + JS shipped, gzipped | ${(gz / 1024).toFixed(0)} KiB (raw $
 console.log('');
 for (const l of files) console.log(`- ${l}`);
 const ok = median(redraw) <= 50 && median(loadTimes) <= 1000 && gz <= 1024 * 1024 &&
-  median(fig4) <= 15000 && median(firstCols) <= 300 && redraw500k <= 50 && Math.max(...branch) <= 2000 &&
+  median(fig4) <= 15000 && median(both) <= 6000 && median(firstCols) <= 300 && redraw500k <= 50 &&
+  Math.max(...branch) <= 2000 &&
   simd / lanes.scalar_rk4_state >= 1.7 && lanes.Simd128_bit_equal === true;
 console.log(`\nbench: ${ok ? 'within' : 'OVER'} budget`);
 process.exit(ok ? 0 : 1);
