@@ -559,8 +559,17 @@ fn chaos_events(
             };
             trial.map_or(true, |b| !chaotic(b.point.motion))
         };
-        let (before, after) = (converged(family, p)?, converged(family, q)?);
-        if !(before[0] + before[1] < 0.0 && after[0] - after[1] > 0.0) {
+        // The chaotic side first: in weak chaos most flips of the window's exponent are inside
+        // the converged one's error bar, and then the regular side's exponent is not needed.
+        // (A NaN exponent, a diverged side, is neither above nor below zero.)
+        let after = converged(family, q)?;
+        let positive = after[0] - after[1] > 0.0;
+        if !positive {
+            return Ok(None);
+        }
+        let before = converged(family, p)?;
+        let negative = before[0] + before[1] < 0.0;
+        if !negative {
             return Ok(None);
         }
         let (_, value) = bisect(vp, vq, regular);
