@@ -20,6 +20,9 @@ mod args;
 #[path = "hcrg/basins.rs"]
 mod basins;
 #[cfg(not(target_arch = "wasm32"))]
+#[path = "hcrg/branch.rs"]
+mod branch;
+#[cfg(not(target_arch = "wasm32"))]
 #[path = "hcrg/campbell.rs"]
 mod campbell;
 #[cfg(not(target_arch = "wasm32"))]

@@ -11,8 +11,6 @@ use hcrg::analysis::continuation::{Branch, Route};
 use hcrg::analysis::design::{DesignFamily, SharedTvms};
 use hcrg::analysis::engineering::{DesignAccumulator, IsoOptions};
 use hcrg::analysis::events;
-use hcrg::analysis::gear_branch::{orbit_branches, orbit_branches_in, BranchError, BranchSpec};
-use hcrg::analysis::gear_curve::{bifurcation_curves, CurveError, CurveSpec};
 use hcrg::analysis::live::Summary;
 use hcrg::analysis::lyapunov;
 use hcrg::analysis::point::analyse;
@@ -21,12 +19,8 @@ use hcrg::analysis::steady::{run, run_observed, Record, SampleObserver};
 use hcrg::analysis::sweep::{family, Direction, SweepParam, SweepPoint, SweepSpec};
 use hcrg::analysis::Motion;
 use hcrg::analysis::Window;
-use hcrg::export::{
-    bifurcation_rows_in, branch_events_rows, branch_rows, settings_header, summary_rows_over,
-    tvms_rows, CsvUnits,
-};
+use hcrg::export::{bifurcation_rows_in, settings_header, summary_rows_over, tvms_rows, CsvUnits};
 use hcrg::gear::iso6336::{DynamicFactor, KvLimit};
-use hcrg::gear::GeometryField;
 use hcrg::model::limits::CLI_FIGURE_DENSITY;
 use hcrg::model::units::{column_name, units_line, PhysicalScales, Quantity, Units};
 use hcrg::model::{Controls, GearPairParams, GearSystem, REST};
@@ -691,182 +685,6 @@ fn sweep_and_write(
     Ok(())
 }
 
-/// `hcrg branch`: the orbit branches of one control over [--from, --to]
-/// (`gear_branch::orbit_branches`), written as CSV, events and SVG.
-pub fn branch_cmd(
-    model: &ModelArgs,
-    b: &BranchArgs,
-    csv: &Option<PathBuf>,
-    events_path: &Option<PathBuf>,
-    svg: &Option<PathBuf>,
-    units: Units,
-) -> Result<()> {
-    if model.integrator == IntegratorArg::Dopri {
-        return fail("--integrator: branches are continued on the RK4 map only");
-    }
-    let window = model.window.window()?;
-    let design = b.param.is_design();
-    if design && units == Units::Physical {
-        return fail(format!(
-            "--units: a branch over {} is written in its own unit with dimensionless results; \
-             drop --units physical",
-            b.param.name()
-        ));
-    }
-    if let SweepParam::Geometry(GeometryField::Teeth(_)) = b.param {
-        return fail(format!(
-            "--param: {} is a whole number of teeth; orbits are continued over a parameter \
-             that varies continuously (sweep teeth with `hcrg bifurcation`)",
-            b.param.name()
-        ));
-    }
-    let pair = if design {
-        Some(model.design_pair(&[b.param])?)
-    } else {
-        None
-    };
-    let (base, params) = match &pair {
-        Some(p) => (p.controls, p.params.clone()),
-        None => (model.controls()?, model.params()?),
-    };
-    let x0 = match &b.x0 {
-        None => None,
-        Some(v) => match <[f64; 6]>::try_from(v.as_slice()) {
-            Ok(x) => Some(x),
-            Err(_) => {
-                return fail(format!(
-                    "--x0: six numbers y1,y2,u,dy1,dy2,du, got {}",
-                    v.len()
-                ))
-            }
-        },
-    };
-    let spec = BranchSpec {
-        param: b.param,
-        from: b.from,
-        to: b.to,
-        max_points: b.max_points,
-        x0,
-    };
-    let tvms = SharedTvms::new();
-    let r = match pair {
-        Some(pair) => {
-            let f = DesignFamily::new(pair, b.param, window.steps_per_period, &tvms);
-            orbit_branches_in(&f, &base, &window, &spec)
-        }
-        None => orbit_branches(&params, &base, &window, &spec),
-    };
-    let r = r.map_err(|e| match e {
-        BranchError::NoPeriodicOrbit {
-            param,
-            value,
-            motion,
-        } => UserError(format!(
-            "no periodic orbit at {} = {value:?} ({}): start where the motion is periodic, or \
-             give --x0",
-            param.symbol(),
-            motion.label()
-        )),
-        BranchError::Spec { field, message } => UserError(format!("--{}: {message}", field.name())),
-        BranchError::Run(hcrg::analysis::sweep::SweepRunError::Invalid(why)) => {
-            UserError(format!("--from: no pair to start from ({why})"))
-        }
-        BranchError::Run(e) => UserError(e.to_string()),
-    })?;
-    let p = b.param;
-    let header = hcrg::export::branch_header(&spec, &base, &window);
-    let in_units = CsvUnits {
-        units,
-        scales: PhysicalScales::of(&params),
-    };
-    if csv.is_some() || (events_path.is_none() && svg.is_none()) {
-        output(csv, &(header.clone() + &branch_rows(&r, &in_units)))?;
-    }
-    if let Some(path) = events_path {
-        write_file(path, &(header + &branch_events_rows(&r)))?;
-    }
-    if let Some(path) = svg {
-        let title = format!(
-            "periodic orbits over {} ∈ [{}, {}]",
-            p.symbol(),
-            b.from,
-            b.to
-        );
-        let axes = plot::sweep_axes(p, &in_units);
-        write_file(path, &plot::branch_svg(&r, &axes, &title))?;
-    }
-    Ok(())
-}
-
-/// `hcrg curve`: the two-parameter curves of one event kind
-/// (`gear_curve::bifurcation_curves`), written as CSV and SVG.
-pub fn curve_cmd(
-    model: &ModelArgs,
-    c: &CurveArgs,
-    csv: &Option<PathBuf>,
-    svg: &Option<PathBuf>,
-) -> Result<()> {
-    if model.integrator == IntegratorArg::Dopri {
-        return fail("--integrator: curves are continued on the RK4 map only");
-    }
-    let window = model.window.window()?;
-    for (flag, p) in [("param", c.param), ("param2", c.param2)] {
-        if p.is_design() {
-            return fail(format!(
-                "--{flag}: {} is a design input; curves are continued in two of the controls \
-                 ({})",
-                p.name(),
-                SweepParam::ALL.map(|p| p.name()).join(", ")
-            ));
-        }
-    }
-    let (base, params) = (model.controls()?, model.params()?);
-    let spec = CurveSpec {
-        kind: c.kind,
-        param: c.param,
-        from: c.from,
-        to: c.to,
-        param2: c.param2,
-        from2: c.from2,
-        to2: c.to2,
-        max_points: c.max_points,
-    };
-    let r = bifurcation_curves(&params, &base, &window, &spec).map_err(|e| match e {
-        CurveError::Spec { field, message } => UserError(format!("--{}: {message}", field.name())),
-        CurveError::Branch(BranchError::NoPeriodicOrbit {
-            param,
-            value,
-            motion,
-        }) => UserError(format!(
-            "--from: no periodic orbit at {} = {value:?} ({}): start where the motion is periodic",
-            param.symbol(),
-            motion.label()
-        )),
-        CurveError::Branch(BranchError::Spec { field, message }) => {
-            UserError(format!("--{}: {message}", field.name()))
-        }
-        CurveError::Branch(BranchError::Run(hcrg::analysis::sweep::SweepRunError::Invalid(
-            why,
-        ))) => UserError(format!("--from: no pair to start from ({why})")),
-        CurveError::Branch(BranchError::Run(e)) => UserError(e.to_string()),
-    })?;
-    let header = hcrg::export::curve_header(&spec, &base, &window);
-    if csv.is_some() || svg.is_none() {
-        output(csv, &(header + &hcrg::export::curve_rows(&r)))?;
-    }
-    if let Some(path) = svg {
-        let title = format!(
-            "{} curves in ({}, {})",
-            c.kind.name(),
-            c.param.symbol(),
-            c.param2.symbol()
-        );
-        let bounds = [[c.from, c.to], [c.from2, c.to2]];
-        write_file(path, &plot::curve_svg(&r, bounds, &title))?;
-    }
-    Ok(())
-}
-
 /// `<csv stem>-summary.csv` beside the CSV.
 fn summary_beside(csv: &Path) -> PathBuf {
     let stem = csv
@@ -1036,13 +854,13 @@ pub fn dispatch(cli: Cli) -> Result<()> {
             events,
             svg,
             units,
-        } => branch_cmd(&model, &branch, &csv, &events, &svg, units),
+        } => crate::branch::branch_cmd(&model, &branch, &csv, &events, &svg, units),
         Command::Curve {
             model,
             curve,
             csv,
             svg,
-        } => curve_cmd(&model, &curve, &csv, &svg),
+        } => crate::branch::curve_cmd(&model, &curve, &csv, &svg),
         Command::Campbell(a) => crate::campbell::run(&a),
         Command::Design(a) => crate::design::run(&a),
         Command::Map(a) => crate::map::run(&a),
