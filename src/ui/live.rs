@@ -430,17 +430,11 @@ impl LivePanel {
                 controls,
                 from_rest,
             } => {
-                self.state.controls = controls;
-                self.state.apart = controls.bearing1 != controls.bearing2;
-                self.drafts.clear();
-                fx.push(Effect::SyncAll);
+                self.take_controls(controls, &mut fx);
                 self.post(from_rest, &mut fx);
             }
             Msg::StartOnOrbit { controls, state } => {
-                self.state.controls = controls;
-                self.state.apart = controls.bearing1 != controls.bearing2;
-                self.drafts.clear();
-                fx.push(Effect::SyncAll);
+                self.take_controls(controls, &mut fx);
                 fx.push(Effect::Status(Status::Restarting));
                 self.post_from(true, Some(state), &mut fx);
             }
@@ -557,6 +551,15 @@ impl LivePanel {
             }
         }
         fx.push(Effect::WriteHash);
+    }
+
+    /// Controls set from elsewhere: the bearings apart where they differ, drafts dropped, every
+    /// input written.
+    fn take_controls(&mut self, controls: Controls, fx: &mut Vec<Effect>) {
+        self.state.controls = controls;
+        self.state.apart = controls.bearing1 != controls.bearing2;
+        self.drafts.clear();
+        fx.push(Effect::SyncAll);
     }
 
     /// Post a live request, the status line saying so now.
