@@ -73,7 +73,7 @@ pub enum Request {
         #[serde(default)]
         start: Option<Carry>,
     },
-    /// The bifurcation events (`analysis::events::events_at`) between the neighbouring values
+    /// The bifurcation events (`analysis::events::events_in`) between the neighbouring values
     /// `pairs[0]..pairs[1]` of `points`, a stretch of one finished branch. Answered by
     /// [`Response::SweepEvents`].
     SweepEvents {
@@ -802,12 +802,6 @@ pub fn stretch_events(
         points: points.to_vec(),
         accepted_chunks: 0,
     };
-    let mut out = Vec::new();
-    for i in pairs[0]..pairs[1] {
-        out.extend(
-            crate::analysis::events::events_at(&family, &branch, window, i)
-                .map_err(|e| e.to_string())?,
-        );
-    }
-    Ok(out)
+    crate::analysis::events::events_in(&family, &branch, window, pairs[0]..pairs[1])
+        .map_err(|e| e.to_string())
 }

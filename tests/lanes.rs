@@ -313,3 +313,57 @@ fn the_dead_zone_by_comparisons_is_the_max_min_clamp_for_every_number() {
         assert!(dead_zone(f64::NAN, c).is_nan());
     }
 }
+
+/// Converged exponents run together on lanes, each lane refilled as its exponent converges, are
+/// the exponents run one at a time, bit for bit: chaotic, quasi-periodic and periodic motions at
+/// different Ω (different step sizes), more of them than one vector holds, so lanes are
+/// refilled mid-run.
+#[test]
+fn converged_exponents_on_lanes_are_the_one_at_a_time_exponents_bit_for_bit() {
+    use hcrg::analysis::lyapunov::{Convergence, ExponentSum};
+    use hcrg::analysis::point::{converged_exponent_from, converged_exponents_from};
+    let params = GearPairParams::paper();
+    // short caps keep the test quick; the lanes still converge at different batches
+    let target = Convergence {
+        rel_error: 0.05,
+        abs_floor: 1e-4,
+        max_periods: 3000,
+    };
+    let omegas = [1.2, 1.27, 0.95, 1.5, 2.35, 1.18, 0.6, 2.0, 1.1, 1.3, 2.6];
+    let systems: Vec<GearSystem> = omegas
+        .iter()
+        .map(|&omega| {
+            let c = Controls {
+                omega,
+                ..Controls::default()
+            };
+            GearSystem::from_controls(&params, &c, 256).unwrap()
+        })
+        .collect();
+    let mut rng = Rng(17);
+    let starts: Vec<State> = systems
+        .iter()
+        .enumerate()
+        .map(|(i, s)| random_state(&mut rng, s, i))
+        .collect();
+    let jobs: Vec<(&GearSystem, State)> = systems.iter().zip(starts.iter().copied()).collect();
+    let together = converged_exponents_from(&jobs, &target);
+    assert_eq!(together.len(), jobs.len());
+    let mut periods = std::collections::BTreeSet::new();
+    for ((sys, x0), lanes) in jobs.iter().zip(&together) {
+        let alone = converged_exponent_from(sys, *x0, ExponentSum::EMPTY, &target);
+        assert_eq!(
+            lanes.rate.to_bits(),
+            alone.rate.to_bits(),
+            "rate at Ω = {}",
+            sys.constants.omega
+        );
+        assert_eq!(lanes.error.to_bits(), alone.error.to_bits());
+        assert_eq!(lanes.sum, alone.sum);
+        periods.insert(alone.sum.periods);
+    }
+    assert!(
+        periods.len() > 1,
+        "the lanes finished at different lengths: {periods:?}"
+    );
+}

@@ -30,7 +30,7 @@ use super::continuation::{
 };
 use super::gear_branch::GearSection;
 use super::lyapunov::{ExponentSum, SINGLE_POINT};
-use super::point::converged_exponent_from;
+use super::point::{converged_exponent_from, converged_exponents_from};
 use super::shooting::{multipliers_of, PeriodicOrbit};
 use super::sweep::{Direction, SweepRunError};
 use super::Window;
@@ -322,25 +322,39 @@ fn crossing(o: &PeriodicOrbit) -> EventKind {
 }
 
 /// The events between each pair of neighbouring values of a branch, refined, in sweep order.
-/// Natively the pairs are refined in parallel (rayon); the result does not depend on it.
 pub fn detect(
     family: &impl Family,
     branch: &Branch,
     window: &Window,
 ) -> Result<Vec<Event>, SweepRunError> {
-    let pairs = branch.points.len().saturating_sub(1);
+    events_in(
+        family,
+        branch,
+        window,
+        0..branch.points.len().saturating_sub(1),
+    )
+}
+
+/// The events between values i and i + 1 of a branch, for each i in `pairs`, refined, in sweep
+/// order; none for a pair where either value, or a value the refinement meets between them,
+/// gives no pair to solve ([`Motion::Invalid`]). The converged exponents the chaos onsets need
+/// are computed first, together on SIMD lanes ([`onset_exponents`]); natively the pairs are
+/// then refined in parallel (rayon). The result depends on neither.
+pub fn events_in(
+    family: &impl Family,
+    branch: &Branch,
+    window: &Window,
+    pairs: std::ops::Range<usize>,
+) -> Result<Vec<Event>, SweepRunError> {
+    let known = onset_exponents(family, branch, pairs.clone());
+    let at = |i: usize| events_known(family, branch, window, i, &known);
     #[cfg(not(target_arch = "wasm32"))]
     let per_pair: Vec<Result<Vec<Event>, SweepRunError>> = {
         use rayon::prelude::*;
-        (0..pairs)
-            .into_par_iter()
-            .map(|i| events_at(family, branch, window, i))
-            .collect()
+        pairs.into_par_iter().map(at).collect()
     };
     #[cfg(target_arch = "wasm32")]
-    let per_pair: Vec<Result<Vec<Event>, SweepRunError>> = (0..pairs)
-        .map(|i| events_at(family, branch, window, i))
-        .collect();
+    let per_pair: Vec<Result<Vec<Event>, SweepRunError>> = pairs.map(at).collect();
     let mut out = Vec::new();
     for e in per_pair {
         out.extend(e?);
@@ -348,13 +362,24 @@ pub fn detect(
     Ok(out)
 }
 
-/// The events between values i and i + 1 of a branch; none where either value, or a value
-/// the refinement meets between them, gives no pair to solve ([`Motion::Invalid`]).
+/// The events between values i and i + 1 of a branch ([`events_in`] for one pair).
 pub fn events_at(
     family: &impl Family,
     branch: &Branch,
     window: &Window,
     i: usize,
+) -> Result<Vec<Event>, SweepRunError> {
+    events_in(family, branch, window, i..i + 1)
+}
+
+/// [`events_at`] with the converged exponents already known (`known[j]` for value j, where
+/// computed).
+fn events_known(
+    family: &impl Family,
+    branch: &Branch,
+    window: &Window,
+    i: usize,
+    known: &[Option<[f64; 2]>],
 ) -> Result<Vec<Event>, SweepRunError> {
     let pts = &branch.points;
     if [&pts[i], &pts[i + 1]]
@@ -363,10 +388,61 @@ pub fn events_at(
     {
         return Ok(Vec::new());
     }
-    match events_between(family, branch, window, i) {
+    match events_between(family, branch, window, i, known) {
         Err(SweepRunError::Invalid(_)) => Ok(Vec::new()),
         r => r,
     }
+}
+
+/// Whether the pair (p, q) is a regular value followed by a chaotic one, the pairs a chaos onset
+/// is looked for in.
+fn onset_pair(p: &BranchPoint, q: &BranchPoint) -> bool {
+    p.point.motion != Motion::Chaotic && q.point.motion == Motion::Chaotic
+}
+
+/// The converged exponents ([`converged`]) the chaos onsets of `pairs` ask for, by value index:
+/// the chaotic side of every regular → chaotic pair, then the regular side of those whose
+/// chaotic side came out positive (the order [`chaos_events`] asks in), each batch on lanes
+/// ([`converged_exponents_from`]), so each equals the one computed alone.
+fn onset_exponents(
+    family: &impl Family,
+    branch: &Branch,
+    pairs: std::ops::Range<usize>,
+) -> Vec<Option<[f64; 2]>> {
+    let pts = &branch.points;
+    let mut known = vec![None; pts.len()];
+    let valid = |p: &BranchPoint| p.point.motion != Motion::Invalid;
+    let candidates: Vec<usize> = pairs
+        .filter(|&i| valid(&pts[i]) && valid(&pts[i + 1]) && onset_pair(&pts[i], &pts[i + 1]))
+        .collect();
+    let run = |known: &mut Vec<Option<[f64; 2]>>, values: Vec<usize>| {
+        let systems: Vec<(usize, GearSystem)> = values
+            .into_iter()
+            .filter(|&j| known[j].is_none())
+            .filter_map(|j| {
+                let p = &pts[j];
+                match p.point.motion {
+                    Motion::Periodic(_) | Motion::Diverged | Motion::Invalid => None,
+                    _ => family.system_at(p.point.value).ok().map(|s| (j, s)),
+                }
+            })
+            .collect();
+        let jobs: Vec<(&GearSystem, crate::model::State)> = systems
+            .iter()
+            .map(|(j, s)| (s, pts[*j].exit.state))
+            .collect();
+        let found = converged_exponents_from(&jobs, &SINGLE_POINT);
+        for ((j, _), est) in systems.iter().zip(found) {
+            known[*j] = Some([est.rate, est.error]);
+        }
+    };
+    run(&mut known, candidates.iter().map(|&i| i + 1).collect());
+    let positive: Vec<usize> = candidates
+        .into_iter()
+        .filter(|&i| matches!(known[i + 1], Some(a) if a[0] - a[1] > 0.0))
+        .collect();
+    run(&mut known, positive);
+    known
 }
 
 /// [`events_at`] between two values that both give a pair.
@@ -375,6 +451,7 @@ fn events_between(
     branch: &Branch,
     window: &Window,
     i: usize,
+    known: &[Option<[f64; 2]>],
 ) -> Result<Vec<Event>, SweepRunError> {
     let mut out = Vec::new();
     let pts = &branch.points;
@@ -390,8 +467,11 @@ fn events_between(
         window,
         p,
         q,
-        persistent,
-        end,
+        Known {
+            size_jumps: persistent,
+            end,
+            exponents: [known[i], known[i + 1]],
+        },
     )?);
     Ok(out)
 }
@@ -510,8 +590,15 @@ fn orbit_events(
 
 /// A value's exponent per τ as `classify` reports it, [rate, error]: exact for a periodic
 /// motion (error 0), else run on from its final state until converged
-/// ([`converged_exponent_from`] to [`SINGLE_POINT`]).
-fn converged(family: &impl Family, p: &BranchPoint) -> Result<[f64; 2], SweepRunError> {
+/// ([`converged_exponent_from`] to [`SINGLE_POINT`]), unless already `known`.
+fn converged(
+    family: &impl Family,
+    p: &BranchPoint,
+    known: Option<[f64; 2]>,
+) -> Result<[f64; 2], SweepRunError> {
+    if let Some(k) = known {
+        return Ok(k);
+    }
     match p.point.motion {
         Motion::Periodic(_) => Ok([p.point.lle, 0.0]),
         Motion::Diverged | Motion::Invalid => Ok([f64::NAN, f64::NAN]),
@@ -524,22 +611,36 @@ fn converged(family: &impl Family, p: &BranchPoint) -> Result<[f64; 2], SweepRun
     }
 }
 
+/// What is known of a pair before its chaos tests: whether the chaotic attractor's size jumps
+/// there for good ([`persistent_jump`]), where the orbit events found the first value's orbit
+/// to end, and the two values' converged exponents where [`onset_exponents`] computed them.
+#[derive(Debug, Clone, Copy, Default)]
+struct Known {
+    size_jumps: bool,
+    end: Option<OrbitEnd>,
+    exponents: [Option<[f64; 2]>; 2],
+}
+
 fn chaos_events(
     family: &impl Family,
     direction: Direction,
     window: &Window,
     p: &BranchPoint,
     q: &BranchPoint,
-    size_jumps: bool,
-    end: Option<OrbitEnd>,
+    known: Known,
 ) -> Result<Option<Event>, SweepRunError> {
+    let Known {
+        size_jumps,
+        end,
+        exponents,
+    } = known;
     let (vp, vq) = (p.point.value, q.point.value);
     let at = |v: f64, carry: &Carry| -> Result<BranchPoint, SweepRunError> {
         let sys = family.system_at(v)?;
         Ok(solve_value(&sys, v, direction, window, carry))
     };
     let chaotic = |m: Motion| m == Motion::Chaotic;
-    if !chaotic(p.point.motion) && chaotic(q.point.motion) {
+    if onset_pair(p, q) {
         // Where the orbit events found p's orbit's end, a trial on its stable side is periodic
         // and one past its end needs no second continuation: it is found from p's state by
         // integration alone, as `solve_value` does once Newton fails there.
@@ -562,12 +663,12 @@ fn chaos_events(
         // The chaotic side first: in weak chaos most flips of the window's exponent are inside
         // the converged one's error bar, and then the regular side's exponent is not needed.
         // (A NaN exponent, a diverged side, is neither above nor below zero.)
-        let after = converged(family, q)?;
+        let after = converged(family, q, exponents[1])?;
         let positive = after[0] - after[1] > 0.0;
         if !positive {
             return Ok(None);
         }
-        let before = converged(family, p)?;
+        let before = converged(family, p, exponents[0])?;
         let negative = before[0] + before[1] < 0.0;
         if !negative {
             return Ok(None);
@@ -738,8 +839,12 @@ mod tests {
             if end.is_none() || q.point.motion != Motion::Chaotic {
                 continue;
             }
-            let with = chaos_events(&f, b.direction, &w, p, q, false, end).unwrap();
-            let without = chaos_events(&f, b.direction, &w, p, q, false, None).unwrap();
+            let with = Known {
+                end,
+                ..Known::default()
+            };
+            let with = chaos_events(&f, b.direction, &w, p, q, with).unwrap();
+            let without = chaos_events(&f, b.direction, &w, p, q, Known::default()).unwrap();
             assert_eq!(with.as_ref().map(|e| e.kind), Some(EventKind::ChaosOnset));
             assert_eq!(with, without);
             compared += 1;

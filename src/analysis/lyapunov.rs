@@ -164,29 +164,59 @@ pub fn converged_exponent<const D: usize>(
     prior: ExponentSum,
     target: &Convergence,
 ) -> ExponentEstimate {
-    let mut batches: Vec<f64> = Vec::new();
-    let mut total = prior;
-    let mut fresh = 0usize;
+    let mut acc = ExponentBatches::new(prior, period);
     loop {
         let mut batch = ExponentSum::EMPTY;
         for _ in 0..EXPONENT_BATCH {
             advance(x, w);
             batch.add(renormalise(w));
         }
-        fresh += EXPONENT_BATCH;
-        total = total.merge(&batch);
-        batches.push(batch.rate(period));
-        let rate = total.rate(period);
-        let error = batch_error(&batches);
-        let done = batches.len() >= MIN_BATCHES
+        if let Some(est) = acc.add(batch, target) {
+            return est;
+        }
+    }
+}
+
+/// The batch-means bookkeeping of [`converged_exponent`]: batches of [`EXPONENT_BATCH`] periods
+/// added one at a time until the estimate meets its [`Convergence`] target. Whoever drives the
+/// tangent flow (one orbit at a time, or many on SIMD lanes) reaches the same estimate.
+#[derive(Debug, Clone, PartialEq)]
+pub struct ExponentBatches {
+    batches: Vec<f64>,
+    total: ExponentSum,
+    fresh: usize,
+    period: f64,
+}
+
+impl ExponentBatches {
+    /// Nothing added yet; `prior` (an earlier window's growth) counts in the mean, not in the
+    /// spread; periods of length `period`.
+    pub fn new(prior: ExponentSum, period: f64) -> Self {
+        Self {
+            batches: Vec::new(),
+            total: prior,
+            fresh: 0,
+            period,
+        }
+    }
+
+    /// Add one batch of [`EXPONENT_BATCH`] periods' growth; the estimate once it meets
+    /// `target` (or `target.max_periods` is reached, or the rate is not finite), else `None`.
+    pub fn add(&mut self, batch: ExponentSum, target: &Convergence) -> Option<ExponentEstimate> {
+        self.fresh += EXPONENT_BATCH;
+        self.total = self.total.merge(&batch);
+        self.batches.push(batch.rate(self.period));
+        let rate = self.total.rate(self.period);
+        let error = batch_error(&self.batches);
+        let done = self.batches.len() >= MIN_BATCHES
             && (error <= target.rel_error * rate.abs() || error <= target.abs_floor);
-        if done || fresh + EXPONENT_BATCH > target.max_periods || !rate.is_finite() {
-            return ExponentEstimate {
+        (done || self.fresh + EXPONENT_BATCH > target.max_periods || !rate.is_finite()).then_some(
+            ExponentEstimate {
                 rate,
                 error,
-                sum: total,
-            };
-        }
+                sum: self.total,
+            },
+        )
     }
 }
 

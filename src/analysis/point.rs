@@ -242,3 +242,137 @@ pub fn converged_exponent_from(
         target,
     )
 }
+
+/// [`converged_exponent_from`] for many (system, state) pairs at once (no prior window), each
+/// estimate bit for bit the one that function gives: the tangent flows run on SIMD lanes
+/// ([`LaneSet`], whose periods equal the scalar RK4 periods), and a lane whose exponent has
+/// converged takes the next pair. Natively the pairs are shared among rayon's threads.
+pub fn converged_exponents_from(
+    jobs: &[(&GearSystem, State)],
+    target: &Convergence,
+) -> Vec<super::lyapunov::ExponentEstimate> {
+    #[cfg(not(target_arch = "wasm32"))]
+    {
+        use rayon::prelude::*;
+        let threads = rayon::current_num_threads().clamp(1, jobs.len().max(1));
+        let parts: Vec<Vec<(usize, super::lyapunov::ExponentEstimate)>> = (0..threads)
+            .into_par_iter()
+            .map(|t| {
+                let mine: Vec<usize> = (t..jobs.len()).step_by(threads).collect();
+                let part: Vec<(&GearSystem, State)> = mine.iter().map(|&j| jobs[j]).collect();
+                mine.into_iter()
+                    .zip(exponents_on_lanes(&part, target))
+                    .collect()
+            })
+            .collect();
+        let mut out: Vec<Option<super::lyapunov::ExponentEstimate>> = vec![None; jobs.len()];
+        for (j, est) in parts.into_iter().flatten() {
+            out[j] = Some(est);
+        }
+        out.into_iter()
+            .map(|e| e.expect("every pair run"))
+            .collect()
+    }
+    #[cfg(target_arch = "wasm32")]
+    exponents_on_lanes(jobs, target)
+}
+
+/// One lane's converging exponent in [`exponents_on_lanes`].
+struct LaneExponent {
+    job: usize,
+    aligned: usize,
+    in_batch: usize,
+    batch: ExponentSum,
+    batches: super::lyapunov::ExponentBatches,
+}
+
+/// [`converged_exponents_from`] on one thread: as many lanes as the backend's vector holds,
+/// refilled from `jobs` as their exponents converge.
+fn exponents_on_lanes(
+    jobs: &[(&GearSystem, State)],
+    target: &Convergence,
+) -> Vec<super::lyapunov::ExponentEstimate> {
+    use super::lyapunov::{renormalise, ExponentBatches, EXPONENT_BATCH};
+    use crate::integrate::lanes::{Backend, LaneSet};
+    let width = Backend::best().width();
+    let mut out = vec![None; jobs.len()];
+    let (mut lanes, mut x, mut w) = (Vec::new(), Vec::new(), Vec::new());
+    let mut next = 0;
+    let mut set: Option<LaneSet> = None;
+    loop {
+        while lanes.len() < width && next < jobs.len() {
+            let (sys, start) = jobs[next];
+            lanes.push(LaneExponent {
+                job: next,
+                aligned: 0,
+                in_batch: 0,
+                batch: ExponentSum::EMPTY,
+                batches: ExponentBatches::new(ExponentSum::EMPTY, sys.constants.mesh_period()),
+            });
+            x.push(start);
+            w.push(initial_tangent());
+            next += 1;
+            set = None;
+        }
+        if lanes.is_empty() {
+            break;
+        }
+        if set.is_none() {
+            let systems: Vec<&GearSystem> = lanes.iter().map(|l| jobs[l.job].0).collect();
+            match LaneSet::new(&systems) {
+                Ok(s) => set = Some(s),
+                Err(_) => {
+                    // no lanes for these systems: each one on its own
+                    for l in lanes.drain(..) {
+                        let (sys, start) = jobs[l.job];
+                        out[l.job] = Some(converged_exponent_from(
+                            sys,
+                            start,
+                            ExponentSum::EMPTY,
+                            target,
+                        ));
+                    }
+                    x.clear();
+                    w.clear();
+                    continue;
+                }
+            }
+        }
+        let lane_set = set.as_ref().expect("built above");
+        lane_set
+            .period_with_tangent(&mut x, &mut w, None)
+            .expect("one state and tangent per lane");
+        let mut l = 0;
+        while l < lanes.len() {
+            let growth = renormalise(&mut w[l]);
+            let lane = &mut lanes[l];
+            let done = if lane.aligned < ALIGN_PERIODS {
+                lane.aligned += 1;
+                None
+            } else {
+                lane.batch.add(growth);
+                lane.in_batch += 1;
+                if lane.in_batch == EXPONENT_BATCH {
+                    lane.in_batch = 0;
+                    let batch = std::mem::replace(&mut lane.batch, ExponentSum::EMPTY);
+                    lane.batches.add(batch, target)
+                } else {
+                    None
+                }
+            };
+            match done {
+                Some(est) => {
+                    out[lane.job] = Some(est);
+                    lanes.swap_remove(l);
+                    x.swap_remove(l);
+                    w.swap_remove(l);
+                    set = None;
+                }
+                None => l += 1,
+            }
+        }
+    }
+    out.into_iter()
+        .map(|e| e.expect("every pair run"))
+        .collect()
+}
