@@ -245,6 +245,14 @@ pub fn branch_header(
     )
 }
 
+/// The settings lines of a design study's file (`hcrg design` and the page's export): the
+/// varied input's key, its range and the pinion speed.
+pub fn design_header(field: &str, from: f64, to: f64, points: usize, rpm: f64) -> String {
+    format!(
+        "# hcrg design\n# vary = {field}\n# from = {from}\n# to = {to}\n# points = {points}\n# rpm = {rpm}\n"
+    )
+}
+
 /// The header of `hcrg branch`'s CSV.
 pub const BRANCH_COLUMNS: &str =
     "branch,point,value,period,stable,floquet_max_modulus,u_min,u_max,dynamic_factor,y1,y2,u,dy1,dy2,du";

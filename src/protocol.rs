@@ -6,6 +6,9 @@
 
 use serde::{Deserialize, Serialize};
 
+pub mod study;
+pub use study::StudyRequest;
+
 pub use crate::analysis::classify::Motion;
 pub use crate::analysis::continuation::{BranchPoint, Carry, Extrema, Route};
 pub use crate::analysis::events::{Event, EventKind};
@@ -136,6 +139,26 @@ pub enum Request {
         window: Window,
         /// Indices into the y axis of the rows to solve.
         rows: Vec<usize>,
+    },
+    /// Vary one geometry input at the live operating point (`analysis::design::design_study`,
+    /// what `hcrg design` runs); answered by [`Response::DesignStudy`].
+    DesignStudy {
+        /// Request id, echoed by the answer.
+        id: u64,
+        /// The study.
+        study: StudyRequest,
+    },
+    /// The Campbell diagram of the pair in use (`analysis::campbell::campbell`, what `hcrg
+    /// campbell` runs); answered by [`Response::Campbell`].
+    Campbell {
+        /// Request id, echoed by the answer.
+        id: u64,
+        /// Lowest pinion speed, rpm.
+        rpm_from: f64,
+        /// Highest pinion speed, rpm.
+        rpm_to: f64,
+        /// Speeds, ends included.
+        points: usize,
     },
 }
 
@@ -532,6 +555,20 @@ pub enum Response {
         /// The rows.
         rows: Vec<(usize, Vec<MapPixel>)>,
     },
+    /// The rows of a [`Request::DesignStudy`], as `hcrg design` writes them.
+    DesignStudy {
+        /// Request id, echoed by the answer.
+        id: u64,
+        /// The study.
+        study: crate::analysis::design::DesignStudy,
+    },
+    /// The diagram of a [`Request::Campbell`].
+    Campbell {
+        /// Request id, echoed by the answer.
+        id: u64,
+        /// Natural frequencies, mesh orders and their crossings.
+        campbell: crate::analysis::campbell::Campbell,
+    },
 }
 
 /// The input a refused request is about ([`Response::Error`]'s `field`); the page shows the
@@ -549,6 +586,8 @@ pub enum ErrorField {
     Power,
     /// An input of a [`Request::Branch`] or [`Request::Orbit`].
     Branch(BranchField),
+    /// A range input of a [`Request::DesignStudy`].
+    Study(crate::analysis::design::StudyField),
 }
 
 impl LiveResult {
@@ -724,6 +763,13 @@ pub fn serve(live: &mut crate::analysis::live::LiveSolver, request: &Request) ->
             Ok((u, du)) => Response::Orbit { id: *id, u, du },
             Err(e) => branch_error(*id, e),
         },
+        Request::DesignStudy { id, study } => study::serve_study(&live.params, *id, study),
+        Request::Campbell {
+            id,
+            rpm_from,
+            rpm_to,
+            points,
+        } => study::serve_campbell(&live.params, *id, *rpm_from, *rpm_to, *points),
     }
 }
 

@@ -378,6 +378,83 @@ pub fn design_study(input: &DesignStudyInput) -> DesignStudy {
     design_study_cached(input, &mut TvmsCache::new())
 }
 
+/// An input of a study's range, named where it is refused (the CLI's `--from`, `--to`,
+/// `--points`; the page's range boxes).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum StudyField {
+    /// First value.
+    From,
+    /// Last value.
+    To,
+    /// Number of values.
+    Points,
+}
+
+impl StudyField {
+    /// The CLI flag's name (without `--`).
+    pub fn flag(self) -> &'static str {
+        match self {
+            StudyField::From => "from",
+            StudyField::To => "to",
+            StudyField::Points => "points",
+        }
+    }
+}
+
+/// The values of a study from `from` to `to` in `points` steps ([`linspace`]), with the range
+/// checked: both ends finite, `to ≥ from`, `points` in `limit` (the CLI's
+/// [`CLI_DESIGN_POINTS`](crate::model::limits::CLI_DESIGN_POINTS), the page's
+/// [`PAGE_DESIGN_POINTS`](crate::model::limits::PAGE_DESIGN_POINTS)). Err: the input at
+/// fault and why, in words that fit beside either.
+pub fn study_values(
+    from: f64,
+    to: f64,
+    points: usize,
+    limit: crate::model::Range,
+) -> Result<Vec<f64>, (StudyField, String)> {
+    for (field, v) in [(StudyField::From, from), (StudyField::To, to)] {
+        if !v.is_finite() {
+            return Err((field, format!("must be a finite number, got {v}")));
+        }
+    }
+    if to < from {
+        return Err((StudyField::To, format!("must be ≥ from ({from}), got {to}")));
+    }
+    if limit.check_count(points).is_err() {
+        return Err((
+            StudyField::Points,
+            format!("must be a whole number in {limit}, got {points}"),
+        ));
+    }
+    Ok(linspace(from, to, points))
+}
+
+/// Why a study as a whole answers nothing: every value invalid.
+#[derive(Debug, Clone, PartialEq)]
+pub enum Refusal {
+    /// The speed is outside Ω's range (for every geometry): the speed is at fault.
+    Speed(String),
+    /// No value of the range gives a pair: the range is at fault (the first value's reason).
+    Range(String),
+}
+
+/// `None` when some value of `study` was solved; else why none was.
+pub fn refusal(study: &DesignStudy) -> Option<Refusal> {
+    let invalid: Vec<&Invalid> = study
+        .rows
+        .iter()
+        .map(|r| r.outcome.as_ref().err())
+        .collect::<Option<Vec<_>>>()?;
+    let first = invalid.first()?;
+    Some(
+        match invalid.iter().find(|i| matches!(i, Invalid::Speed { .. })) {
+            Some(speed) => Refusal::Speed(speed.reason(study.pinion_rpm)),
+            None => Refusal::Range(first.reason(study.pinion_rpm)),
+        },
+    )
+}
+
 /// `points` values from `from` to `to`, ends included (one point: `from`), each rounded to
 /// 12 significant digits so that a typed grid gives its decimal values (1.4, not
 /// 1.4000000000000001) and a whole-number grid of teeth whole numbers.

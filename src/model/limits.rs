@@ -64,6 +64,10 @@ pub const CLI_TVMS_ORDER: Range = Range::counts(1, 64);
 /// (`hcrg campbell --points`).
 pub const CLI_DESIGN_POINTS: Range = Range::counts(1, 10_000);
 
+/// Values of the page's design study (`#study-points`): each is a TVMS and a steady state in
+/// the panel's worker (about 60 ms in wasm), so 201 values take some seconds.
+pub const PAGE_DESIGN_POINTS: Range = Range::counts(2, 201);
+
 /// Input power P of the page's kW box, its `kw=` link key, the worker's `SetLoad` and the
 /// CLI's `--power-kw` (and the power a `--torque-nm` or a typed torque comes to): 0.01 kW to
 /// 20000 kW, 1/20000 to 100 times the paper's 200 kW. Below 10 W the mean mesh force of the

@@ -100,30 +100,8 @@ impl BranchQuantity {
     }
 }
 
-/// Where the panel is (`#branch-status[data-state]`).
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub enum Phase {
-    /// Nothing run yet.
-    Idle,
-    /// A run in flight.
-    Running,
-    /// The last run's branches are shown.
-    Done,
-    /// The last run was cancelled.
-    Cancelled,
-}
-
-impl Phase {
-    /// The `data-state` value.
-    pub fn name(self) -> &'static str {
-        match self {
-            Phase::Idle => "idle",
-            Phase::Running => "running",
-            Phase::Done => "done",
-            Phase::Cancelled => "cancelled",
-        }
-    }
-}
+/// Where the panel is (`#branch-status[data-state]`): never [`Phase::Error`].
+pub use crate::ui::pool::Phase;
 
 /// A finished run: what was asked and what came back.
 #[derive(Debug, Clone, PartialEq)]
@@ -328,12 +306,11 @@ impl BranchPanel {
 
     /// Where the panel is.
     pub fn phase(&self) -> Phase {
-        match (&self.in_flight, &self.shown, self.cancelled) {
-            (Some(_), _, _) => Phase::Running,
-            (None, _, true) => Phase::Cancelled,
-            (None, Some(_), false) => Phase::Done,
-            (None, None, false) => Phase::Idle,
-        }
+        Phase::of_one_run(
+            self.in_flight.is_some(),
+            self.cancelled,
+            self.shown.is_some(),
+        )
     }
 
     /// What the link records: the shown (or running) run's parameter, range and quantity.

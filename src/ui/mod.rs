@@ -38,6 +38,7 @@ pub mod pool;
 pub mod queue;
 pub mod stiffness;
 pub mod stories;
+pub mod study_panel;
 pub mod summary;
 pub mod sweep;
 pub mod sweep_keys;
@@ -57,5 +58,6 @@ pub fn input_id(field: &ErrorField) -> Option<&'static str> {
         ErrorField::Map(field) => map_panel::field_input(*field),
         ErrorField::Power => Some(oppoint::POWER_INPUT),
         ErrorField::Branch(field) => branch_panel::field_input(*field),
+        ErrorField::Study(field) => Some(study_panel::field_input(*field)),
     }
 }

@@ -86,6 +86,18 @@ impl Phase {
             Phase::Error => "error",
         }
     }
+
+    /// The phase of a panel with one run at a time on a worker of its own (the orbit
+    /// continuation, the design study): running while a run is in flight, else cancelled after
+    /// a Cancel, done once a result is shown, else idle.
+    pub fn of_one_run(in_flight: bool, cancelled: bool, shown: bool) -> Self {
+        match (in_flight, cancelled, shown) {
+            (true, _, _) => Phase::Running,
+            (false, true, _) => Phase::Cancelled,
+            (false, false, true) => Phase::Done,
+            (false, false, false) => Phase::Idle,
+        }
+    }
 }
 
 /// What a pool panel (the sweep's, the map's) shows of its run and its form, alike for both:

@@ -42,6 +42,7 @@ mod paint_ui;
 mod pool_panel;
 mod stiffness_ui;
 mod stories_ui;
+mod study_ui;
 mod sweep_charts;
 mod sweep_ui;
 mod units_ui;
@@ -83,6 +84,7 @@ pub struct App {
     stories: stories_ui::StoriesUi,
     /// The orbit-continuation panel (its own worker, started at the first run).
     br: branch_ui::BranchUi,
+    sy: study_ui::StudyUi,
     /// Live charts drawn in slices, so a slow laptop's frames stay short: see [`LiveDraw`].
     ld: LiveDraw,
     /// The live-chart worker, where the browser can run it ([`paint_ui`]).
@@ -183,6 +185,7 @@ pub fn start() {
         mp: map_ui::MapUi::default(),
         stories: stories_ui::StoriesUi::default(),
         br: branch_ui::BranchUi::default(),
+        sy: study_ui::StudyUi::default(),
         ld: LiveDraw::default(),
         painter: None,
         paint: PaintQueue::default(),
@@ -217,6 +220,7 @@ pub fn start() {
         app.start_from_link(extras);
         app.start_map_from_link(&location_hash());
         app.start_branch_from_link(&location_hash());
+        app.start_study_from_link(&location_hash());
         app.story(crate::ui::stories::Msg::FromLink(story));
         app.write_hash();
     });
@@ -230,6 +234,8 @@ pub fn start() {
         "tvms",
         "map",
         "branch",
+        "study",
+        "campbell",
     ]);
     charts::watch_sizes(&watched, || {
         super::mesh::refit();
@@ -238,6 +244,7 @@ pub fn start() {
             app.draw_sweep();
             app.draw_tvms();
             app.draw_branch();
+            app.draw_study();
         })
     });
 }
@@ -363,6 +370,7 @@ fn wire_page_events() {
                 app.draw_sweep();
                 app.draw_tvms();
                 app.draw_branch();
+                app.draw_study();
             })
         });
     }
@@ -552,6 +560,7 @@ impl App {
         self.draw_sweep();
         self.draw_tvms();
         self.draw_branch();
+        self.draw_study();
     }
 
     fn write_hash(&mut self) {
@@ -563,7 +572,8 @@ impl App {
         }
         .to_hash()
             + &self.mp.hash()
-            + &self.br.panel.hash();
+            + &self.br.panel.hash()
+            + &self.sy.panel.hash();
         if hash != self.written_hash {
             if let Some(w) = web_sys::window() {
                 if let Ok(h) = w.history() {
@@ -650,7 +660,9 @@ impl App {
                 | Response::SweepEvents { .. }
                 | Response::MapRows { .. }
                 | Response::Branch { .. }
-                | Response::Orbit { .. },
+                | Response::Orbit { .. }
+                | Response::DesignStudy { .. }
+                | Response::Campbell { .. },
             ) => {}
             Err(message) => {
                 self.recover(&format!("The solver stopped ({message})"));

@@ -22,6 +22,7 @@ pub mod painter_client;
 pub mod panic;
 pub mod pool;
 pub mod readout;
+pub mod study_view;
 pub mod wire;
 pub mod worker;
 pub mod worker_client;

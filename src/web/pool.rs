@@ -205,6 +205,8 @@ pub fn take(pool: Option<&mut Pool>, i: usize, event: WorkerEvent, what: &str) -
         | Response::MapRows { id, .. }
         | Response::Branch { id, .. }
         | Response::Orbit { id, .. }
+        | Response::DesignStudy { id, .. }
+        | Response::Campbell { id, .. }
         | Response::Error { id, .. } => Some(*id),
         Response::Live(_) | Response::Stiffness(_) | Response::Load { .. } => None,
     };

@@ -6,13 +6,13 @@ use std::path::PathBuf;
 use clap::Args;
 
 use hcrg::analysis::design::{
-    csv_rows, design_study, linspace, variable_field, Derived, DesignStudyInput, Invalid,
-    VARIABLE_FIELDS,
+    csv_rows, design_study, refusal, study_values, variable_field, Derived, DesignStudyInput,
+    Refusal, VARIABLE_FIELDS,
 };
 use hcrg::model::limits::CLI_DESIGN_POINTS;
 
 use crate::args::ModelArgs;
-use crate::cli::{fail, Result};
+use crate::cli::{fail, Result, UserError};
 use crate::commands::{output, write_file};
 use crate::convert::finite;
 use crate::plot;
@@ -54,17 +54,8 @@ pub fn input(a: &DesignArgs) -> Result<DesignStudyInput> {
             keys.join(", ")
         ));
     };
-    let from = finite("from", a.from)?;
-    let to = finite("to", a.to)?;
-    if to < from {
-        return fail(format!("--to: must be ≥ --from ({from}), got {to}"));
-    }
-    if CLI_DESIGN_POINTS.check_count(a.points).is_err() {
-        return fail(format!(
-            "--points: must be in {CLI_DESIGN_POINTS}, got {}",
-            a.points
-        ));
-    }
+    let values = study_values(a.from, a.to, a.points, CLI_DESIGN_POINTS)
+        .map_err(|(field, why)| UserError(format!("--{}: {why}", field.flag())))?;
     let m = &a.model;
     let Some(rpm) = m.rpm else {
         return fail("--rpm: the study needs the pinion speed in rpm");
@@ -79,7 +70,7 @@ pub fn input(a: &DesignArgs) -> Result<DesignStudyInput> {
         geometry,
         derived,
         field,
-        values: linspace(from, to, a.points),
+        values,
         params: m.pair()?,
         controls: m.controls.controls()?,
         pinion_rpm: crate::convert::positive("rpm", rpm)?,
@@ -93,29 +84,18 @@ pub fn input(a: &DesignArgs) -> Result<DesignStudyInput> {
 pub fn run(a: &DesignArgs) -> Result<()> {
     let input = input(a)?;
     let study = design_study(&input);
-    let invalid: Vec<&Invalid> = study
-        .rows
-        .iter()
-        .filter_map(|r| r.outcome.as_ref().err())
-        .collect();
-    if invalid.len() == study.rows.len() {
-        // no value solved: a speed outside Ω's range is the speed's fault, else the range's
-        if let Some(speed) = invalid.iter().find(|i| matches!(i, Invalid::Speed { .. })) {
-            return fail(format!("--rpm: {}", speed.reason(input.pinion_rpm)));
+    match refusal(&study) {
+        Some(Refusal::Speed(why)) => return fail(format!("--rpm: {why}")),
+        Some(Refusal::Range(why)) => {
+            return fail(format!(
+                "--from/--to: no value of --{} in [{}, {}] gives a pair to solve (first: {why})",
+                a.vary, a.from, a.to
+            ))
         }
-        return fail(format!(
-            "--from/--to: no value of --{} in [{}, {}] gives a pair to solve (first: {})",
-            a.vary,
-            a.from,
-            a.to,
-            invalid[0].reason(input.pinion_rpm)
-        ));
+        None => {}
     }
     let flag = format!("--{}", a.vary);
-    let header = format!(
-        "# hcrg design\n# vary = {}\n# from = {}\n# to = {}\n# points = {}\n# rpm = {}\n",
-        a.vary, a.from, a.to, a.points, input.pinion_rpm
-    );
+    let header = hcrg::export::design_header(&a.vary, a.from, a.to, a.points, input.pinion_rpm);
     output(&a.csv, &(header + &csv_rows(&study)))?;
     if let Some(svg) = &a.svg {
         write_file(svg, &plot::design_svg(&study, &flag))?;

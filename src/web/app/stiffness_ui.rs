@@ -80,6 +80,14 @@ pub fn wire() {
             });
         }
     }
+    if let Some(d) = by_id("study-panel") {
+        listen(&d, "toggle", |_| {
+            with_app(|app| {
+                app.ask_campbell();
+                app.draw_study();
+            })
+        });
+    }
     if let Some(d) = by_id("stiffness-panel") {
         listen(&d, "toggle", |_| with_app(|app| app.draw_tvms()));
     }

@@ -225,6 +225,18 @@ impl App {
         }
     }
 
+    /// The model K_v of the last sweep's columns against pinion rpm (both directions), when
+    /// the sweep is over Ω; else none.
+    pub(super) fn sweep_kv_rpm(&self) -> Vec<(f64, f64)> {
+        let Some(run) = self.sw.panel.run().filter(|r| kv::applies(r.spec.param)) else {
+            return Vec::new();
+        };
+        let scales = PhysicalScales::of(self.op_params());
+        let cols: Vec<&Column> = run.columns().collect();
+        let [a, b] = kv::model_series(&cols, kv::KvAxis::Rpm, &scales);
+        a.into_iter().chain(b).collect()
+    }
+
     /// Draw the K_v chart on `c` (on screen or for export); the number of model points.
     pub(super) fn draw_kv_on(&self, c: &HtmlCanvasElement) -> Result<usize, String> {
         let (Some(run), Some(view)) = (self.sw.panel.run(), self.view()) else {

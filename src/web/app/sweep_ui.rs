@@ -451,12 +451,14 @@ impl App {
     /// and the load, [`App::pool_preamble`]) before its next chunk; a running sweep is
     /// cancelled by `changed` (its columns used the old pair).
     pub(super) fn set_pool_preamble(&mut self, changed: Msg) {
-        self.sweep(changed);
         let preamble = self.pool_preamble();
+        let load = matches!(changed, Msg::LoadChanged);
+        self.sweep(changed);
         if let Some(p) = self.sw.pool.as_mut() {
             p.set_preamble(preamble);
         }
         self.set_branch_preamble();
+        self.set_study_preamble(load);
     }
 
     fn on_pool(&mut self, i: usize, event: WorkerEvent) {

@@ -14,6 +14,7 @@ pub mod map;
 pub mod phase;
 pub mod poincare;
 pub mod spectrum;
+pub mod study;
 pub mod tvms;
 pub mod waveform;
 
