@@ -33,8 +33,6 @@ const ATTRACTOR_PREFIX: &str = "# attractor ";
 const CATALOGUE_PREFIX: &str = "# catalogue: ";
 /// Prefix of the line that says which shard a file holds.
 const SHARD_PREFIX: &str = "# shard: ";
-/// Columns per data line.
-const COLUMNS: usize = 7;
 
 /// The basins shard format ([`join`]).
 pub const BASINS_FORMAT: ShardFormat = ShardFormat {
@@ -42,7 +40,6 @@ pub const BASINS_FORMAT: ShardFormat = ShardFormat {
     magic: MAGIC,
     header: |_| Some(HEADER.to_string()),
     shape: |s| Some((axis_count(s, "# u0: ")?, axis_count(s, "# du0: ")?)),
-    columns: COLUMNS,
     derived: &[ATTRACTOR_PREFIX],
 };
 

@@ -9,8 +9,12 @@
 //! In physical units ([`write_in`]) the settings end in the [`units_line`] (so shards of
 //! different units never merge), x and y are in their controls' units ([`axis_column`]), the
 //! exponent is per second and the u range is δ in µm ([`header`]).
+//!
+//! A map solved both ways ([`write_both`]) says `# direction: both`, starts its header and
+//! every data line with the pixel's way ([`WAY_COLUMN`]: `up` or `down`), and holds each row
+//! twice, up then down; a shard holds whole rows, so its shards merge like a one-way map's.
 
-use crate::analysis::map::{MapSpec, Pixel, Shard};
+use crate::analysis::map::{MapSpec, Pixel, Shard, Ways};
 use crate::analysis::sweep::SweepParam;
 use crate::analysis::Window;
 use crate::export::{param_quantity, value_column, CsvUnits};
@@ -21,12 +25,14 @@ use crate::model::{Controls, GearPairParams};
 pub const MAGIC: &str = "# hcrg map";
 /// Column header (dimensionless units; [`header`] for either).
 pub const HEADER: &str = "x,y,motion,period,lle,impact,u_min,u_max,dynamic_factor";
+/// First column of a map solved both ways: the direction of the pixel's continuation.
+pub const WAY_COLUMN: &str = "direction";
 /// Prefix of the [`units_line`] of a physical file.
 const UNITS_PREFIX: &str = "# units = ";
-/// Prefix of the line that says which shard a file holds.
+/// Prefix of the settings line that names the map's continuations ([`Ways`]).
+const DIRECTION_PREFIX: &str = "# direction: ";
+/// Prefix of the settings line that says which shard a file holds.
 const SHARD_PREFIX: &str = "# shard: ";
-/// Columns per data line.
-const COLUMNS: usize = 9;
 
 /// Everything that decides a map's pixels.
 #[derive(Debug, Clone, PartialEq)]
@@ -48,6 +54,12 @@ fn json<T: serde::Serialize>(v: &T) -> String {
 
 /// The `#` settings lines (without a shard line), each ending in a newline.
 pub fn settings_lines(s: &MapSettings) -> String {
+    settings_lines_of(s, Ways::of(s.spec.direction))
+}
+
+/// [`settings_lines`] of a map over `ways` (its `# direction:` line names them; a one-way
+/// map's is [`settings_lines`]).
+pub fn settings_lines_of(s: &MapSettings, ways: Ways) -> String {
     let axis = |name: &str, count_name: &str, a: &crate::analysis::map::Axis| {
         format!(
             "# {name}: {} from {} to {} {count_name} {}\n",
@@ -58,10 +70,10 @@ pub fn settings_lines(s: &MapSettings) -> String {
         )
     };
     format!(
-        "{MAGIC}\n{}{}# direction: {}\n# window: {}\n# controls: {}\n# params: {}\n",
+        "{MAGIC}\n{}{}{DIRECTION_PREFIX}{}\n# window: {}\n# controls: {}\n# params: {}\n",
         axis("x", "nx", &s.spec.x),
         axis("y", "ny", &s.spec.y),
-        s.spec.direction.name(),
+        ways.name(),
         json(&s.window),
         json(&s.base),
         json(&s.params),
@@ -159,20 +171,69 @@ pub fn write_with(
     units: Units,
     invalid: &str,
 ) -> String {
+    let ways = Ways::of(settings.spec.direction);
+    write_ways(settings, ways, shard, &[rows], units, invalid)
+}
+
+/// [`write_with`] of a map solved both ways: `rows` = [up rows, down rows], each as
+/// [`write_with`] takes them. The settings say `# direction: both`, the header starts with a
+/// [`WAY_COLUMN`] column, and each row of the map is its up pixels (`up,…`, ascending x), then
+/// its down pixels (`down,…`, ascending x): after the way, every line is the one-way file's.
+pub fn write_both(
+    settings: &MapSettings,
+    shard: Shard,
+    [up, down]: [&[Vec<Pixel>]; 2],
+    units: Units,
+    invalid: &str,
+) -> String {
+    write_ways(settings, Ways::Both, shard, &[up, down], units, invalid)
+}
+
+/// The CSV of a map over `ways`, `rows[k]` the rows of its k-th direction.
+fn write_ways(
+    settings: &MapSettings,
+    ways: Ways,
+    shard: Shard,
+    rows: &[&[Vec<Pixel>]],
+    units: Units,
+    invalid: &str,
+) -> String {
     let csv_units = CsvUnits {
         units,
         ..CsvUnits::dimensionless(&settings.params)
     };
-    let mut out = settings_lines_in(settings, units) + invalid;
+    let mut out = settings_lines_of(settings, ways) + &units_line(units) + invalid;
     if shard != Shard::WHOLE {
         out.push_str(&format!("{SHARD_PREFIX}{shard}\n"));
     }
+    let both = ways == Ways::Both;
+    if both {
+        out.push_str(WAY_COLUMN);
+        out.push(',');
+    }
     out.push_str(&header(settings.spec.x.param, settings.spec.y.param, units));
     out.push('\n');
-    for p in rows.iter().flatten() {
-        out.push_str(&pixel_line_in(p, &settings.spec, &csv_units));
+    let count = rows.iter().map(|r| r.len()).max().unwrap_or(0);
+    for r in 0..count {
+        for (way, dir_rows) in ways.directions().iter().zip(rows) {
+            for p in dir_rows.get(r).into_iter().flatten() {
+                if both {
+                    out.push_str(way.name());
+                    out.push(',');
+                }
+                out.push_str(&pixel_line_in(p, &settings.spec, &csv_units));
+            }
+        }
     }
     out
+}
+
+/// The way a map's settings name on their `# direction:` line ([`Ways`]).
+pub fn settings_ways(settings: &str) -> Option<Ways> {
+    let line = settings
+        .lines()
+        .find_map(|l| l.strip_prefix(DIRECTION_PREFIX))?;
+    Ways::parse(line)
 }
 
 /// Why shard files cannot be merged. Each names the file (as given to [`merge`]).
@@ -297,10 +358,9 @@ pub struct ShardFormat {
     pub magic: &'static str,
     /// The column header its settings lines call for.
     pub header: fn(&str) -> Option<String>,
-    /// (data lines per row, rows) its settings lines call for.
+    /// (data lines per row, rows) its settings lines call for. Every data line has as many
+    /// columns as the header.
     pub shape: fn(&str) -> Option<(usize, usize)>,
-    /// Columns per data line.
-    pub columns: usize,
     /// Prefixes of `#` lines computed from the rows (not settings: they differ between shards
     /// and are recomputed after a join).
     pub derived: &'static [&'static str],
@@ -312,7 +372,6 @@ pub const MAP_FORMAT: ShardFormat = ShardFormat {
     magic: MAGIC,
     header: map_header,
     shape: map_shape,
-    columns: COLUMNS,
     derived: &[],
 };
 
@@ -320,12 +379,17 @@ fn map_header(settings: &str) -> Option<String> {
     let units = settings_units(settings)?;
     let x = axis_param(settings, "# x: ")?;
     let y = axis_param(settings, "# y: ")?;
-    Some(header(x, y, units))
+    let one = header(x, y, units);
+    Some(match settings_ways(settings)? {
+        Ways::Both => format!("{WAY_COLUMN},{one}"),
+        _ => one,
+    })
 }
 
 fn map_shape(settings: &str) -> Option<(usize, usize)> {
+    let ways = settings_ways(settings)?.directions().len();
     Some((
-        axis_count(settings, "# x: ")?,
+        axis_count(settings, "# x: ")? * ways,
         axis_count(settings, "# y: ")?,
     ))
 }
@@ -409,7 +473,7 @@ fn parse_shard<'a>(
     let shard = shard.ok_or_else(|| foreign("no `# shard: i/K` line, an unsharded file?"))?;
     let (nx, ny) = (format.shape)(&settings).ok_or_else(|| foreign("no size in the settings"))?;
     let lines: Vec<&str> = lines.collect();
-    let columns = format.columns;
+    let columns = header.split(',').count();
     if let Some(bad) = lines.iter().find(|l| l.split(',').count() != columns) {
         return Err(foreign(&format!(
             "a line without {columns} columns: {bad:?}"

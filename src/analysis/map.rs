@@ -19,6 +19,11 @@ use super::steady::{
 use super::sweep::{grid, ControlFamily, Direction, SweepParam};
 use super::Window;
 
+mod curves;
+mod ways;
+pub use curves::*;
+pub use ways::*;
+
 /// Most pixels one map may have: 4 million (a 2000 x 2000 map; its CSV is about 400 MB).
 pub const MAX_PIXELS: usize = 4_000_000;
 
