@@ -137,6 +137,21 @@ pub enum Request {
         /// Indices into the y axis of the rows to solve.
         rows: Vec<usize>,
     },
+    /// The bifurcation curves of one kind in a map's two parameters over its box
+    /// (`analysis::map::curves_over`, what `hcrg map --curves` draws); answered by
+    /// [`Response::MapCurves`].
+    MapCurves {
+        /// Request id, echoed by the answer.
+        id: u64,
+        /// The map's axes.
+        grid: MapGrid,
+        /// Fixed values of the other controls.
+        base: Controls,
+        /// Integration window.
+        window: Window,
+        /// The curves' kind.
+        curve: crate::analysis::curve::CurveKind,
+    },
 }
 
 /// Values a [`Request::SweepEvents`] stretch carries beyond its pairs on either side: event
@@ -532,6 +547,13 @@ pub enum Response {
         /// The rows.
         rows: Vec<(usize, Vec<MapPixel>)>,
     },
+    /// The curves of a [`Request::MapCurves`].
+    MapCurves {
+        /// Request id, echoed by the answer.
+        id: u64,
+        /// The curves found, none, or why they cannot be computed.
+        curves: crate::analysis::map::KindCurves,
+    },
 }
 
 /// The input a refused request is about ([`Response::Error`]'s `field`); the page shows the
@@ -695,6 +717,22 @@ pub fn serve(live: &mut crate::analysis::live::LiveSolver, request: &Request) ->
             window,
             rows,
         } => serve_map_rows(&live.params, *id, grid, base, window, rows),
+        Request::MapCurves {
+            id,
+            grid,
+            base,
+            window,
+            curve,
+        } => Response::MapCurves {
+            id: *id,
+            curves: crate::analysis::map::curves_over(
+                &live.params,
+                base,
+                window,
+                &grid.spec(),
+                *curve,
+            ),
+        },
         Request::Branch {
             id,
             spec,

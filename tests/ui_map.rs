@@ -2,7 +2,7 @@
 //! driven natively with real solves through `protocol::serve`.
 
 use hcrg::analysis::live::LiveSolver;
-use hcrg::analysis::map::{self, Axis, MapField, MapSpec, Shard};
+use hcrg::analysis::map::{self, Axis, MapField, MapSpec, Shard, Ways};
 use hcrg::analysis::sweep::{Direction, SweepParam};
 use hcrg::analysis::Window;
 use hcrg::map_csv::{self, MapSettings};
@@ -41,6 +41,7 @@ fn spec(nx: usize, ny: usize) -> MapSpec {
 fn run_msg(s: MapSpec) -> Msg {
     Msg::Run {
         spec: s,
+        ways: Ways::of(s.direction),
         base: Controls::default(),
         window: short(),
     }
@@ -534,6 +535,8 @@ fn the_url_round_trips_and_broken_maps_drop_with_a_notice() {
     for link in [
         MapLink {
             spec: spec(12, 6),
+            ways: Ways::Up,
+            curves: false,
             window: short(),
             colour: Colour::Lle,
         },
@@ -542,6 +545,8 @@ fn the_url_round_trips_and_broken_maps_drop_with_a_notice() {
                 direction: Direction::Down,
                 ..presets()[3].spec
             },
+            ways: Ways::Down,
+            curves: false,
             window: Window::default(),
             colour: Colour::Motion,
         },
@@ -553,6 +558,8 @@ fn the_url_round_trips_and_broken_maps_drop_with_a_notice() {
                 },
                 ..spec(3, 3)
             },
+            ways: Ways::Up,
+            curves: false,
             window: Window::default(),
             colour: Colour::Impact,
         },

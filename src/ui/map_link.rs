@@ -1,9 +1,10 @@
 //! The regime map's settings in the URL hash: `mx=omega&mx0=0.2&mx1=3&mnx=200&my=b&my0=0.2`
-//! `&my1=6&mny=100` plus, when not the defaults, `md=down`, `mtr=300&mpe=100` (window) and
-//! `mc=lle` (colouring). [`parse`] never fails: a broken map drops with a notice.
+//! `&my1=6&mny=100` plus, when not the defaults, `md=down` (or `md=both`), `mtr=300&mpe=100`
+//! (window), `mc=lle` (colouring) and `mcv=1` (the curves drawn over the map). [`parse`] never
+//! fails: a broken map drops with a notice.
 
-use crate::analysis::map::{Axis, MapSpec};
-use crate::analysis::sweep::{Direction, SweepParam};
+use crate::analysis::map::{Axis, MapSpec, Ways};
+use crate::analysis::sweep::SweepParam;
 use crate::analysis::Window;
 use crate::model::Controls;
 
@@ -11,8 +12,8 @@ use super::map_panel::Colour;
 use super::url_state::{LINK_SAMPLED_PERIODS, LINK_TRANSIENT_PERIODS};
 
 /// The hash keys of the map; `url_state::from_hash` skips them.
-pub const KEYS: [&str; 12] = [
-    "mx", "mx0", "mx1", "mnx", "my", "my0", "my1", "mny", "md", "mtr", "mpe", "mc",
+pub const KEYS: [&str; 13] = [
+    "mx", "mx0", "mx1", "mnx", "my", "my0", "my1", "mny", "md", "mtr", "mpe", "mc", "mcv",
 ];
 
 /// Whether `key` is one of the map's.
@@ -25,6 +26,10 @@ pub fn is_key(key: &str) -> bool {
 pub struct MapLink {
     /// The map.
     pub spec: MapSpec,
+    /// Its rows continued up, down or both ways (`spec.direction` is the first).
+    pub ways: Ways,
+    /// The bifurcation curves drawn over it.
+    pub curves: bool,
     /// Its integration window.
     pub window: Window,
     /// The colouring.
@@ -57,8 +62,8 @@ pub fn to_hash(link: &MapLink) -> String {
         s.y.to,
         s.y.count
     );
-    if s.direction == Direction::Down {
-        h.push_str("&md=down");
+    if link.ways != Ways::Up {
+        h.push_str(&format!("&md={}", link.ways.name()));
     }
     let d = Window::default();
     if (link.window.transient_periods, link.window.sampled_periods)
@@ -71,6 +76,9 @@ pub fn to_hash(link: &MapLink) -> String {
     }
     if link.colour != Colour::default() {
         h.push_str(&format!("&mc={}", link.colour.name()));
+    }
+    if link.curves {
+        h.push_str("&mcv=1");
     }
     h
 }
@@ -116,6 +124,10 @@ pub fn parse(hash: &str, base: &Controls) -> (Option<MapLink>, Vec<String>) {
                 .ok_or(format!("map {k} = “{v}” is outside {range}"))
         };
         let d = Window::default();
+        let ways = match get("md") {
+            None => Ways::Up,
+            Some(v) => Ways::parse(v).ok_or(format!("map md = “{v}” is not up, down or both"))?,
+        };
         let spec = MapSpec {
             x: Axis {
                 param: param("mx")?,
@@ -129,11 +141,7 @@ pub fn parse(hash: &str, base: &Controls) -> (Option<MapLink>, Vec<String>) {
                 to: num("my1")?,
                 count: count("mny")?,
             },
-            direction: match get("md") {
-                None | Some("up") => Direction::Up,
-                Some("down") => Direction::Down,
-                Some(v) => return Err(format!("map md = “{v}” is not up or down")),
-            },
+            direction: ways.directions()[0],
         };
         spec.validate(base).map_err(|e| format!("map {e}"))?;
         let window = window(
@@ -142,6 +150,8 @@ pub fn parse(hash: &str, base: &Controls) -> (Option<MapLink>, Vec<String>) {
         );
         Ok::<_, String>(MapLink {
             spec,
+            ways,
+            curves: false,
             window,
             colour: Colour::default(),
         })
@@ -151,8 +161,16 @@ pub fn parse(hash: &str, base: &Controls) -> (Option<MapLink>, Vec<String>) {
             if let Some(c) = get("mc") {
                 match Colour::parse(c) {
                     Some(c) => l.colour = c,
-                    None => notices.push(format!("map mc = “{c}” is not motion, lle or impact")),
+                    None => {
+                        let names: Vec<&str> = Colour::ALL.iter().map(|c| c.name()).collect();
+                        notices.push(format!("map mc = “{c}” is not {}", names.join(", ")))
+                    }
                 }
+            }
+            match get("mcv") {
+                None | Some("0") => {}
+                Some("1") => l.curves = true,
+                Some(v) => notices.push(format!("map mcv = “{v}” is not 0 or 1")),
             }
             (Some(l), notices)
         }

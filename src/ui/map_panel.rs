@@ -13,7 +13,9 @@
 
 use std::collections::{BTreeSet, VecDeque};
 
-use crate::analysis::map::{controls_at, Axis, MapField, MapSpec, Pixel, LANE_ROWS};
+use crate::analysis::map::{
+    coexists, controls_at, in_direction, Axis, MapField, MapSpec, Pixel, Ways, LANE_ROWS,
+};
 use crate::analysis::sweep::{Direction, SweepParam};
 use crate::analysis::Window;
 use crate::map_csv::{self, MapSettings};
@@ -28,6 +30,7 @@ use super::pool::{Dealer, Generation, PanelStatus};
 pub use super::pool::{Send, GEN_SHIFT, MAX_CRASHES};
 
 pub mod colour;
+pub mod curves;
 pub use colour::*;
 
 /// The coarse image solves every 4th row and column (1/16 of the pixels) first.
@@ -68,20 +71,25 @@ pub fn row_groups(rows: usize) -> Vec<(usize, usize)> {
     out
 }
 
-/// One map being solved or solved: its settings, the coarse and full rows in.
+/// One map being solved or solved: its settings, the coarse and full rows in (each way's, for
+/// a map solved both ways).
 #[derive(Debug, Clone)]
 pub struct MapRun {
-    /// The full map.
+    /// The full map (its direction: the first of its ways).
     pub spec: MapSpec,
+    /// The continuations solved along each row.
+    pub ways: Ways,
     /// The fixed controls.
     pub base: Controls,
     /// Integration window of every pixel.
     pub window: Window,
     /// The coarse map (every [`COARSE_STRIDE`]-th row and column), if the map is large enough.
     pub coarse: Option<MapSpec>,
-    coarse_rows: Vec<Option<Vec<Pixel>>>,
-    rows: Vec<Option<Vec<Pixel>>>,
-    plan: Vec<Job>,
+    /// Per way: the coarse rows and the full rows.
+    coarse_rows: Vec<Vec<Option<Vec<Pixel>>>>,
+    rows: Vec<Vec<Option<Vec<Pixel>>>>,
+    /// The jobs: (way index, job), each group of rows once per way in turn.
+    plan: Vec<(usize, Job)>,
     queue: VecDeque<usize>,
     out: BTreeSet<usize>,
 }
@@ -109,37 +117,37 @@ pub fn coarse_spec(spec: &MapSpec) -> Option<MapSpec> {
 }
 
 impl MapRun {
-    /// A map to solve: the coarse rows first, then the full rows.
-    pub fn new(spec: MapSpec, base: Controls, window: Window) -> Self {
+    /// A map to solve over `ways`: the coarse rows first, then the full rows, each group of
+    /// rows up then down for a map solved both ways.
+    pub fn new(spec: MapSpec, ways: Ways, base: Controls, window: Window) -> Self {
+        let spec = in_direction(&spec, ways.directions()[0]);
         let coarse = coarse_spec(&spec);
-        let mut plan: Vec<Job> = Vec::new();
+        let n = ways.directions().len();
+        let mut plan: Vec<(usize, Job)> = Vec::new();
         if let Some(c) = &coarse {
-            plan.extend(
-                row_groups(c.y.count)
-                    .into_iter()
-                    .map(|(a, b)| Job::Coarse(a, b)),
-            );
+            for (a, b) in row_groups(c.y.count) {
+                plan.extend((0..n).map(|k| (k, Job::Coarse(a, b))));
+            }
         }
-        plan.extend(
-            row_groups(spec.y.count)
-                .into_iter()
-                .map(|(a, b)| Job::Fine(a, b)),
-        );
+        for (a, b) in row_groups(spec.y.count) {
+            plan.extend((0..n).map(|k| (k, Job::Fine(a, b))));
+        }
         Self {
             spec,
+            ways,
             base,
             window,
-            coarse_rows: vec![None; coarse.map(|c| c.y.count).unwrap_or(0)],
+            coarse_rows: vec![vec![None; coarse.map(|c| c.y.count).unwrap_or(0)]; n],
             coarse,
-            rows: vec![None; spec.y.count],
+            rows: vec![vec![None; spec.y.count]; n],
             queue: (0..plan.len()).collect(),
             plan,
             out: BTreeSet::new(),
         }
     }
 
-    /// The next job to post (plan index and job).
-    fn next(&mut self) -> Option<(usize, Job)> {
+    /// The next job to post (plan index, way index and job).
+    fn next(&mut self) -> Option<(usize, (usize, Job))> {
         let i = self.queue.pop_front()?;
         self.out.insert(i);
         Some((i, self.plan[i]))
@@ -154,14 +162,14 @@ impl MapRun {
 
     /// Take the answer of plan index `index`: rows (row index, pixels).
     fn accept(&mut self, index: usize, rows: Vec<(usize, Vec<Pixel>)>) {
-        let Some(job) = self.plan.get(index).copied() else {
+        let Some((k, job)) = self.plan.get(index).copied() else {
             return;
         };
         self.out.remove(&index);
         for (r, px) in rows {
             let slot = match job {
-                Job::Coarse(a, b) if (a..b).contains(&r) => self.coarse_rows.get_mut(r),
-                Job::Fine(a, b) if (a..b).contains(&r) => self.rows.get_mut(r),
+                Job::Coarse(a, b) if (a..b).contains(&r) => self.coarse_rows[k].get_mut(r),
+                Job::Fine(a, b) if (a..b).contains(&r) => self.rows[k].get_mut(r),
                 _ => None,
             };
             if let Some(s) = slot {
@@ -170,37 +178,63 @@ impl MapRun {
         }
     }
 
-    /// Every full row is in.
+    /// Every full row of every way is in.
     pub fn is_complete(&self) -> bool {
-        self.rows.iter().all(Option::is_some)
+        self.rows.iter().flatten().all(Option::is_some)
     }
 
-    /// Pixels of the full map solved.
+    /// Pixels of the full map solved (over every way).
     pub fn pixels_done(&self) -> usize {
-        self.rows.iter().flatten().map(Vec::len).sum()
+        self.rows.iter().flatten().flatten().map(Vec::len).sum()
     }
 
-    /// Rows of the coarse map solved (and its row count).
+    /// Pixels of the full map to solve (over every way).
+    pub fn pixels_total(&self) -> usize {
+        self.spec.pixels() * self.rows.len()
+    }
+
+    /// Rows of the coarse map solved (and its row count), over every way.
     pub fn coarse_done(&self) -> (usize, usize) {
-        (
-            self.coarse_rows.iter().filter(|r| r.is_some()).count(),
-            self.coarse_rows.len(),
-        )
+        let all = self.coarse_rows.iter().flatten();
+        (all.clone().filter(|r| r.is_some()).count(), all.count())
     }
 
-    /// The full map's rows (None: not solved yet).
+    /// The full map's rows of its first way (None: not solved yet).
     pub fn rows(&self) -> &[Option<Vec<Pixel>>] {
-        &self.rows
+        &self.rows[0]
+    }
+
+    /// The full map's rows of way `k` (0: the first, 1: down of a map solved both ways).
+    pub fn rows_of(&self, k: usize) -> Option<&[Option<Vec<Pixel>>]> {
+        self.rows.get(k).map(Vec::as_slice)
     }
 
     /// What pixel (col, row) of the full map shows: its own pixel, else the coarse block
-    /// covering it (`true`), else nothing.
+    /// covering it (`true`), else nothing (the first way's).
     pub fn shown(&self, col: usize, row: usize) -> Option<(Pixel, bool)> {
-        if let Some(p) = self.rows.get(row)?.as_ref().and_then(|r| r.get(col)) {
+        self.shown_of(0, col, row)
+    }
+
+    /// [`shown`](Self::shown) of the map continued down when it is solved both ways.
+    pub fn shown_down(&self, col: usize, row: usize) -> Option<Pixel> {
+        (self.ways == Ways::Both)
+            .then(|| self.shown_of(1, col, row).map(|(p, _)| p))
+            .flatten()
+    }
+
+    fn shown_of(&self, k: usize, col: usize, row: usize) -> Option<(Pixel, bool)> {
+        if let Some(p) = self
+            .rows
+            .get(k)?
+            .get(row)?
+            .as_ref()
+            .and_then(|r| r.get(col))
+        {
             return Some((*p, false));
         }
         let c = self
             .coarse_rows
+            .get(k)?
             .get(row / COARSE_STRIDE)?
             .as_ref()?
             .get(col / COARSE_STRIDE)?;
@@ -217,19 +251,26 @@ impl MapRun {
         Scales::of(shown.iter())
     }
 
-    /// The rows of the full map once complete.
+    /// The rows of the full map (its first way) once complete.
     pub fn complete_rows(&self) -> Option<Vec<Vec<Pixel>>> {
-        self.rows.iter().cloned().collect()
+        self.complete_rows_of(0)
+    }
+
+    /// The rows of way `k` once complete.
+    pub fn complete_rows_of(&self, k: usize) -> Option<Vec<Vec<Pixel>>> {
+        self.rows.get(k)?.iter().cloned().collect()
     }
 }
 
 /// What happens to the panel.
 #[derive(Debug, Clone, PartialEq)]
 pub enum Msg {
-    /// Run a new map over the fixed values `base` with `window`.
+    /// Run a new map over the fixed values `base` with `window`, its rows continued `ways`.
     Run {
         /// The map.
         spec: MapSpec,
+        /// Up, down or both ways (this decides the rows' direction, not `spec.direction`).
+        ways: Ways,
         /// The fixed values of the other controls.
         base: Controls,
         /// The integration window.
@@ -291,6 +332,15 @@ pub enum Msg {
     },
     /// The colouring changed.
     Colour(Colour),
+    /// The curves toggle (`#map-curves`): draw the bifurcation curves over the map.
+    Curves(bool),
+    /// A worker answered a curves request `id` ([`curves::CurvesState::send`]).
+    CurvesAnswer {
+        /// The request id.
+        id: u64,
+        /// The curves of one kind.
+        curves: crate::analysis::map::KindCurves,
+    },
 }
 
 /// What the page must do after a transition.
@@ -327,6 +377,7 @@ pub struct Status {
 #[derive(Debug, Clone, Default)]
 pub struct MapPanel {
     run: Option<MapRun>,
+    curves: curves::CurvesState,
     dealer: Dealer,
     colour: Colour,
     back: Vec<MapSpec>,
@@ -381,6 +432,31 @@ impl MapPanel {
         self.colour = c;
     }
 
+    /// The current map's ways (up without a map).
+    pub fn ways(&self) -> Ways {
+        self.run.as_ref().map_or(Ways::Up, |r| r.ways)
+    }
+
+    /// Whether the curves toggle is on.
+    pub fn curves_on(&self) -> bool {
+        self.curves.on()
+    }
+
+    /// Set the curves toggle without a message (the link's, at start, before its map runs).
+    pub fn set_curves(&mut self, on: bool) {
+        self.curves.set_on(on);
+    }
+
+    /// The curves to draw over the current map (None: toggle off or nothing in yet).
+    pub fn overlay(&self) -> Option<curves::CurveOverlay> {
+        self.curves.overlay(&self.run.as_ref()?.spec)
+    }
+
+    /// What the curves line (`#map-curves-status`) says.
+    pub fn curves_status(&self) -> String {
+        self.curves.status()
+    }
+
     /// When the current map started and when its first coarse image was complete (ms).
     pub fn timings(&self) -> (f64, Option<f64>, Option<f64>) {
         (self.started_ms, self.first_coarse_ms, self.elapsed_ms)
@@ -390,11 +466,16 @@ impl MapPanel {
     pub fn update(&mut self, msg: Msg, now_ms: f64) -> Vec<Effect> {
         let mut fx = Vec::new();
         match msg {
-            Msg::Run { spec, base, window } => {
+            Msg::Run {
+                spec,
+                ways,
+                base,
+                window,
+            } => {
                 match spec.validate(&base) {
                     Ok(()) => {
                         self.back.clear();
-                        self.start(spec, base, window, now_ms, &mut fx);
+                        self.start(MapRun::new(spec, ways, base, window), now_ms, &mut fx);
                     }
                     Err(e) => {
                         self.form_error(field_input(e.field).unwrap_or("map-x"), e.to_string())
@@ -439,6 +520,11 @@ impl MapPanel {
                 }
             }
             Msg::Crashed { requeue, message } => {
+                if let Some(kind) = requeue.and_then(curves::CurvesState::task_kind) {
+                    self.curves.requeue(kind);
+                    fx.push(Effect::Deal);
+                    return fx;
+                }
                 let stops = self.dealer.crashed();
                 if let (Some(index), Some(run)) = (requeue, self.run.as_mut()) {
                     run.requeue(index);
@@ -452,6 +538,7 @@ impl MapPanel {
                 }
             }
             Msg::StiffnessChanged => {
+                self.curves.forget();
                 if self.dealer.running() {
                     self.stop(Phase::Cancelled, &mut fx);
                     self.message = "the mesh stiffness changed: map cancelled; run it again".into();
@@ -460,9 +547,9 @@ impl MapPanel {
             Msg::Zoom { x, y } => self.zoom(x, y, now_ms, &mut fx),
             Msg::Back => {
                 if let (Some(spec), Some(run)) = (self.back.pop(), self.run.as_ref()) {
-                    let (base, window) = (run.base, run.window);
+                    let next = MapRun::new(spec, run.ways, run.base, run.window);
                     fx.push(Effect::FillForm(spec));
-                    self.start(spec, base, window, now_ms, &mut fx);
+                    self.start(next, now_ms, &mut fx);
                     fx.push(Effect::WriteHash);
                 }
             }
@@ -470,6 +557,19 @@ impl MapPanel {
             Msg::Colour(c) => {
                 self.colour = c;
                 fx.extend([Effect::Redraw, Effect::WriteHash]);
+            }
+            Msg::Curves(on) => {
+                self.curves.set_on(on);
+                if let (true, Some(run)) = (on, self.run.as_ref()) {
+                    self.curves.want(run);
+                }
+                fx.extend([Effect::Deal, Effect::Redraw, Effect::WriteHash]);
+            }
+            Msg::CurvesAnswer { id, curves } => {
+                if self.curves.accept(id, curves) {
+                    fx.push(Effect::Redraw);
+                }
+                fx.push(Effect::Deal);
             }
         }
         fx
@@ -483,18 +583,20 @@ impl MapPanel {
         }
     }
 
-    /// The rows to post to the `idle` workers (none unless running).
+    /// The rows to post to the `idle` workers (none unless running), then the curves
+    /// requests still to send to the workers left.
     pub fn deal(&mut self, idle: &[usize]) -> Vec<Send> {
         let Some(run) = self.run.as_mut() else {
             return Vec::new();
         };
-        self.dealer.deal(idle, |g: Generation| {
-            let (index, job) = run.next()?;
+        let mut sends = self.dealer.deal(idle, |g: Generation| {
+            let (index, (k, job)) = run.next()?;
             let id = g.id(index);
             let (spec, (a, b)) = match job {
                 Job::Coarse(a, b) => (run.coarse.unwrap_or(run.spec), (a, b)),
                 Job::Fine(a, b) => (run.spec, (a, b)),
             };
+            let spec = in_direction(&spec, run.ways.directions()[k]);
             let request = Request::MapRows {
                 id,
                 grid: MapGrid::of(&spec),
@@ -503,19 +605,16 @@ impl MapPanel {
                 rows: (a..b).collect(),
             };
             Some((index, id, request))
-        })
+        });
+        let left: Vec<usize> = idle.iter().skip(sends.len()).copied().collect();
+        sends.extend(self.curves.send(&left));
+        sends
     }
 
-    fn start(
-        &mut self,
-        spec: MapSpec,
-        base: Controls,
-        window: Window,
-        now: f64,
-        fx: &mut Vec<Effect>,
-    ) {
+    fn start(&mut self, run: MapRun, now: f64, fx: &mut Vec<Effect>) {
         if self.dealer.start() {
             fx.push(Effect::StopWorkers);
+            self.curves.cancel();
         }
         self.message.clear();
         self.invalid = None;
@@ -523,20 +622,24 @@ impl MapPanel {
         self.started_ms = now;
         self.elapsed_ms = None;
         self.first_coarse_ms = None;
-        self.run = Some(MapRun::new(spec, base, window));
+        if self.curves.on() {
+            self.curves.want(&run);
+        }
+        self.run = Some(run);
         fx.extend([Effect::Deal, Effect::Redraw]);
     }
 
     fn stop(&mut self, phase: Phase, fx: &mut Vec<Effect>) {
         fx.push(Effect::StopWorkers);
         self.dealer.stop(phase);
+        self.curves.cancel();
     }
 
     fn zoom(&mut self, x: (f64, f64), y: (f64, f64), now: f64, fx: &mut Vec<Effect>) {
         let Some(run) = self.run.as_ref() else {
             return;
         };
-        let (old, base, window) = (run.spec, run.base, run.window);
+        let (old, ways, base, window) = (run.spec, run.ways, run.base, run.window);
         let lo_hi = |(a, b): (f64, f64)| (a.min(b), a.max(b));
         let ((x0, x1), (y0, y1)) = (lo_hi(x), lo_hi(y));
         let tiny = |a: f64, b: f64| b - a <= 1e-9 * (1.0 + b.abs());
@@ -562,7 +665,7 @@ impl MapPanel {
         }
         self.back.push(old);
         fx.push(Effect::FillForm(spec));
-        self.start(spec, base, window, now, fx);
+        self.start(MapRun::new(spec, ways, base, window), now, fx);
         fx.push(Effect::WriteHash);
     }
 
@@ -590,7 +693,7 @@ impl MapPanel {
         let (pixels, total, coarse) = self
             .run
             .as_ref()
-            .map(|r| (r.pixels_done(), r.spec.pixels(), r.coarse_done()))
+            .map(|r| (r.pixels_done(), r.pixels_total(), r.coarse_done()))
             .unwrap_or((0, 0, (0, 0)));
         let secs = |ms: f64| format!("{:.1} s", ms / 1000.0);
         let text = match self.dealer.phase() {
@@ -622,7 +725,10 @@ impl MapPanel {
                 elapsed_ms: self.elapsed_ms,
                 can_cancel: self.dealer.running(),
                 zoom_depth: self.back.len(),
-                message: self.message.clone(),
+                message: match colour_refusal(self.colour, self.ways()) {
+                    Some(why) if self.message.is_empty() && self.run.is_some() => why,
+                    _ => self.message.clone(),
+                },
                 invalid: self.invalid,
                 picked: self.picked.clone(),
             },
@@ -641,8 +747,18 @@ impl MapPanel {
         } else {
             format!("{:.4}", p.lle)
         };
+        let down = match run.shown_down(col, row) {
+            Some(d) if coexists(&p, &d) => format!(
+                " · down: {}, u in [{:.3}, {:.3}]: {COEXISTENCE_LABEL}",
+                d.motion.label(),
+                d.u_min,
+                d.u_max
+            ),
+            Some(_) => " · down: the same attractor".to_string(),
+            None => String::new(),
+        };
         Some(format!(
-            "{} = {}, {} = {}: {}, LLE {lle}, {}, u in [{:.3}, {:.3}], K_v {:.4}{}",
+            "{} = {}, {} = {}: {}, LLE {lle}, {}, u in [{:.3}, {:.3}], K_v {:.4}{}{down}",
             plain(run.spec.x.param.symbol()),
             fmt_value(p.x),
             plain(run.spec.y.param.symbol()),
@@ -666,11 +782,19 @@ impl MapPanel {
             spec: run.spec,
             window: run.window,
         };
-        Some(map_csv::write(
-            &settings,
-            crate::analysis::map::Shard::WHOLE,
-            &rows,
-        ))
+        let whole = crate::analysis::map::Shard::WHOLE;
+        if run.ways == Ways::Both {
+            let down = run.complete_rows_of(1)?;
+            let units = crate::model::units::Units::Dimensionless;
+            return Some(map_csv::write_both(
+                &settings,
+                whole,
+                [&rows, &down],
+                units,
+                "",
+            ));
+        }
+        Some(map_csv::write(&settings, whole, &rows))
     }
 
     /// The file name stem of exports: `map-omega-b`.
@@ -701,7 +825,7 @@ pub struct Form {
     pub y_to: String,
     /// `#map-ny`.
     pub ny: String,
-    /// `#map-dir` (up or down).
+    /// `#map-dir` (up, down or both).
     pub dir: String,
 }
 
@@ -724,11 +848,7 @@ impl Form {
                 .parse::<usize>()
                 .map_err(|_| (field, format!("“{s}” is not a whole number")))
         };
-        let dir = match self.dir.trim() {
-            "" | "up" => Direction::Up,
-            "down" => Direction::Down,
-            d => return Err(("map-dir", format!("“{d}” is not up or down"))),
-        };
+        let dir = self.ways()?.directions()[0];
         let spec = MapSpec {
             x: Axis {
                 param: param(&self.x, "map-x")?,
@@ -747,6 +867,22 @@ impl Form {
         spec.validate(base)
             .map_err(|e| (field_input(e.field).unwrap_or("map-x"), e.to_string()))?;
         Ok(spec)
+    }
+
+    /// The ways `#map-dir` names (up when empty).
+    pub fn ways(&self) -> Result<Ways, (&'static str, String)> {
+        match self.dir.trim() {
+            "" => Ok(Ways::Up),
+            d => Ways::parse(d).ok_or(("map-dir", format!("“{d}” is not up, down or both"))),
+        }
+    }
+
+    /// The texts that show `spec` solved `ways`.
+    pub fn of_ways(spec: &MapSpec, ways: Ways) -> Self {
+        Self {
+            dir: ways.name().into(),
+            ..Self::of(spec)
+        }
     }
 
     /// The texts that show `spec`.

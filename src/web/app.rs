@@ -649,6 +649,7 @@ impl App {
                 | Response::SweepChunk { .. }
                 | Response::SweepEvents { .. }
                 | Response::MapRows { .. }
+                | Response::MapCurves { .. }
                 | Response::Branch { .. }
                 | Response::Orbit { .. },
             ) => {}

@@ -203,6 +203,7 @@ pub fn take(pool: Option<&mut Pool>, i: usize, event: WorkerEvent, what: &str) -
         Response::SweepChunk { id, .. }
         | Response::SweepEvents { id, .. }
         | Response::MapRows { id, .. }
+        | Response::MapCurves { id, .. }
         | Response::Branch { id, .. }
         | Response::Orbit { id, .. }
         | Response::Error { id, .. } => Some(*id),

@@ -7,13 +7,17 @@ use std::path::PathBuf;
 use clap::{Args, ValueEnum};
 use indicatif::{ProgressBar, ProgressStyle};
 
+use hcrg::analysis::curve::CurveKind;
 use hcrg::analysis::design::{DesignFamily, SharedTvms};
-use hcrg::analysis::map::{self, Axis, MapSpec, Pixel, Shard};
-use hcrg::analysis::sweep::{Direction, SweepParam};
+use hcrg::analysis::map::{self, Axis, KindCurves, MapSpec, Pixel, Shard, Ways};
+use hcrg::analysis::sweep::SweepParam;
 use hcrg::export::{param_quantity, param_title, CsvUnits};
 use hcrg::map_csv::{self, MapSettings};
 use hcrg::model::units::Units;
-use hcrg::ui::map_panel::{kv_legend, legend as colour_legend, pixel_rgb, Colour, Scales};
+use hcrg::ui::map_panel::curves::{self, image_point, CurveOverlay};
+use hcrg::ui::map_panel::{
+    colour_refusal, kv_legend, legend as colour_legend, pair_rgb, Colour, Scales,
+};
 
 use crate::args::{sweep_param_parser, units_parser, IntegratorArg, ModelArgs};
 use crate::cli::{fail, Result, UserError};
@@ -25,6 +29,20 @@ pub enum MapDirection {
     Up,
     /// Decreasing x, each row from rest at --x-to.
     Down,
+    /// Both: each row up from rest at --x-from and down from rest at --x-to (a hysteresis
+    /// map; `--colour coexistence` shows where the two end on different attractors).
+    Both,
+}
+
+impl MapDirection {
+    /// The continuations it asks for.
+    fn ways(self) -> Ways {
+        match self {
+            MapDirection::Up => Ways::Up,
+            MapDirection::Down => Ways::Down,
+            MapDirection::Both => Ways::Both,
+        }
+    }
 }
 
 /// `hcrg map`'s flags.
@@ -60,7 +78,9 @@ pub struct MapArgs {
     #[arg(long, value_enum, default_value = "up")]
     pub direction: MapDirection,
     /// Output CSV (`#` settings lines, then x,y,motion,period,lle,impact,u_min,u_max in (y, x)
-    /// order); stdout if neither --csv nor --png is given.
+    /// order; with --direction both each line starts with its direction, up or down, and
+    /// every row is its up pixels then its down pixels); stdout if neither --csv nor --png is
+    /// given.
     #[arg(long)]
     pub csv: Option<PathBuf>,
     /// PNG image of the map with a legend (whole maps only), coloured as --colour says.
@@ -76,6 +96,12 @@ pub struct MapArgs {
     /// `lle_per_s`, `u_min_um`, `u_max_um`), as `bifurcation --units`.
     #[arg(long, default_value = "dimensionless", value_parser = units_parser())]
     pub units: Units,
+    /// Draw the fold, period-doubling and grazing curves in (--x, --y) over the PNG's pixels,
+    /// labelled by kind, with their codimension-two points (cusp, ...): `hcrg curve` over the
+    /// map's box, the branch started at --x-from and the fixed value of --y. Needs --png and
+    /// two controls as the axes.
+    #[arg(long)]
+    pub curves: bool,
     /// Compute only shard i of K (1-based): rows i, i+K, i+2K, ... (join with `hcrg merge`).
     #[arg(long)]
     pub shard: Option<String>,
@@ -104,7 +130,8 @@ fn user(e: impl std::fmt::Display) -> UserError {
     UserError(e.to_string())
 }
 
-/// The checked settings and shard of a `hcrg map` command line.
+/// The checked settings and shard of a `hcrg map` command line (the settings' direction is
+/// the first of its ways).
 pub fn settings(a: &MapArgs) -> Result<(MapSettings, Shard)> {
     let shard = match &a.shard {
         Some(s) => Shard::parse(s).map_err(user)?,
@@ -140,14 +167,23 @@ pub fn settings(a: &MapArgs) -> Result<(MapSettings, Shard)> {
             to: a.y_to,
             count: a.ny,
         },
-        direction: match a.direction {
-            MapDirection::Up => Direction::Up,
-            MapDirection::Down => Direction::Down,
-        },
+        direction: a.direction.ways().directions()[0],
     };
     spec.validate(&base).map_err(user)?;
     if a.png.is_some() && shard != Shard::WHOLE {
         return fail("--png: a shard is part of a map; draw the merged map unsharded");
+    }
+    if let Some(why) = colour_refusal(a.colour, a.direction.ways()) {
+        return fail(format!("--colour: {why} (--direction both)"));
+    }
+    if a.curves && a.png.is_none() {
+        return fail("--curves: the curves are drawn over the map's PNG; give --png");
+    }
+    if a.curves && design {
+        return fail(format!(
+            "--curves: curves are continued in two of the controls ({}), not a design input",
+            SweepParam::ALL.map(|p| p.name()).join(", ")
+        ));
     }
     Ok((
         MapSettings {
@@ -163,8 +199,10 @@ pub fn settings(a: &MapArgs) -> Result<(MapSettings, Shard)> {
 /// `hcrg map`.
 pub fn run(a: &MapArgs) -> Result<()> {
     let (s, shard) = settings(a)?;
+    let ways = a.direction.ways();
     let rows: Vec<usize> = shard.rows(s.spec.y.count).collect();
-    let bar = ProgressBar::new((rows.len() * s.spec.x.count) as u64);
+    let total = rows.len() * s.spec.x.count * ways.directions().len();
+    let bar = ProgressBar::new(total as u64);
     bar.set_style(
         ProgressStyle::with_template(
             "map {bar:40} {pos}/{len} pixels, {elapsed} elapsed, ~{eta} left",
@@ -174,27 +212,52 @@ pub fn run(a: &MapArgs) -> Result<()> {
     let nx = s.spec.x.count as u64;
     let tvms = SharedTvms::new();
     let mut invalid = String::new();
-    let solved = if s.spec.x.param.is_design() || s.spec.y.param.is_design() {
-        let pair = a.model.design_pair(&[s.spec.x.param, s.spec.y.param])?;
-        let (spec, steps) = (s.spec, s.window.steps_per_period);
-        let row =
-            |y: f64| DesignFamily::over(pair.with(spec.y.param, y), spec.x.param, steps, &tvms);
-        invalid = invalid_lines(&spec, &row, a.model.rpm.is_some())?;
-        map::solve_rows_in(&row, &s.spec, &s.window, &rows, |_| bar.inc(nx))
+    let mut solved: Vec<Vec<Vec<Pixel>>> = Vec::new();
+    let design = s.spec.x.param.is_design() || s.spec.y.param.is_design();
+    let pair = if design {
+        Some(a.model.design_pair(&[s.spec.x.param, s.spec.y.param])?)
     } else {
-        map::solve_rows(&s.params, &s.base, &s.spec, &s.window, &rows, |_| {
-            bar.inc(nx)
-        })
+        None
     };
+    for &direction in ways.directions() {
+        let spec = map::in_direction(&s.spec, direction);
+        let one = if let Some(pair) = &pair {
+            let steps = s.window.steps_per_period;
+            let row =
+                |y: f64| DesignFamily::over(pair.with(spec.y.param, y), spec.x.param, steps, &tvms);
+            if invalid.is_empty() {
+                invalid = invalid_lines(&spec, &row, a.model.rpm.is_some())?;
+            }
+            map::solve_rows_in(&row, &spec, &s.window, &rows, |_| bar.inc(nx))
+        } else {
+            map::solve_rows(&s.params, &s.base, &spec, &s.window, &rows, |_| bar.inc(nx))
+        };
+        solved.push(one.map_err(UserError)?);
+    }
     bar.finish_and_clear();
-    let solved = solved.map_err(UserError)?;
-    let text = map_csv::write_with(&s, shard, &solved, a.units, &invalid);
+    let text = match solved.as_slice() {
+        [one] => map_csv::write_with(&s, shard, one, a.units, &invalid),
+        [up, down] => map_csv::write_both(&s, shard, [up, down], a.units, &invalid),
+        _ => return fail("--direction: a map is solved one or both ways"),
+    };
     if let Some(path) = &a.png {
         let units = CsvUnits {
             units: a.units,
             ..CsvUnits::dimensionless(&s.params)
         };
-        let svg = map_svg(&s.spec, &solved, &units, a.colour);
+        let overlay = if a.curves {
+            Some(map_overlay(&s)?)
+        } else {
+            None
+        };
+        let svg = map_svg(
+            &s.spec,
+            &solved[0],
+            solved.get(1),
+            &units,
+            a.colour,
+            overlay.as_ref(),
+        );
         let png = crate::plot::svg_to_png(&svg, 1.0).map_err(UserError)?;
         std::fs::write(path, png).map_err(|e| UserError(format!("{}: {e}", path.display())))?;
     }
@@ -209,6 +272,26 @@ pub fn run(a: &MapArgs) -> Result<()> {
         None => {}
     }
     Ok(())
+}
+
+/// The curves of every kind over the map `s` ([`map::curves_over`]), as they are drawn; a
+/// kind that cannot be computed here stops the command, naming the flag to change.
+pub fn map_curves(s: &MapSettings) -> Result<Vec<(CurveKind, KindCurves)>> {
+    let mut out = Vec::new();
+    for kind in CurveKind::ALL {
+        let k = map::curves_over(&s.params, &s.base, &s.window, &s.spec, kind);
+        if let KindCurves::Failed { field, message } = &k {
+            let flag = field.map_or("--curves", |f| f.flag());
+            return fail(format!("{flag}: {} curves: {message}", kind.name()));
+        }
+        out.push((kind, k));
+    }
+    Ok(out)
+}
+
+/// The overlay of [`map_curves`].
+fn map_overlay(s: &MapSettings) -> Result<CurveOverlay> {
+    Ok(curves::overlay(&map_curves(s)?))
 }
 
 /// The `# invalid y = Y, x = A … B = reason` lines of a design map, for the whole map (so
@@ -333,15 +416,44 @@ fn hex([r, g, b]: [u8; 3]) -> String {
 }
 
 /// The map as an SVG: one rectangle per pixel (y increasing upwards) in the page's colours of
-/// `colour` (a K_v or exponent scale over the whole map, as the page's for a finished map),
-/// axes' ranges and titles in `units`, the page's legend.
-fn map_svg(spec: &MapSpec, rows: &[Vec<Pixel>], units: &CsvUnits, colour: Colour) -> String {
+/// `colour` (a K_v or exponent scale over the whole map, as the page's for a finished map;
+/// `down`: the rows continued down of a map solved both ways, which the coexistence colouring
+/// compares), axes' ranges and titles in `units`, the page's legend, and `overlay`'s curves
+/// over the pixels.
+fn map_svg(
+    spec: &MapSpec,
+    rows: &[Vec<Pixel>],
+    down: Option<&Vec<Vec<Pixel>>>,
+    units: &CsvUnits,
+    colour: Colour,
+    overlay: Option<&CurveOverlay>,
+) -> String {
     use std::fmt::Write as _;
     let scales = Scales::of(rows.iter().flatten());
     let (cw, ch) = (cell(spec.x.count), cell(spec.y.count));
     let (w, h) = (cw * spec.x.count as f64, ch * spec.y.count as f64);
-    let (left, top, legend) = (60.0, 20.0, 150.0);
-    let (width, height) = (left + w + 20.0 + legend, top + h + 50.0);
+    let mut entries: Vec<(String, [u8; 3])> = match colour {
+        Colour::DynamicFactor => kv_legend(scales.kv),
+        c => colour_legend(c)
+            .into_iter()
+            .map(|(l, rgb)| (l.to_string(), rgb))
+            .collect(),
+    };
+    if overlay.is_some() {
+        entries.extend(curves::curve_legend());
+    }
+    let notes = overlay.map_or(&[][..], |o| o.notes.as_slice());
+    let longest = entries
+        .iter()
+        .map(|(l, _)| l.chars().count())
+        .max()
+        .unwrap_or(0);
+    let legend = (20.0 + 7.0 * longest as f64).max(150.0);
+    let (left, top) = (60.0, 20.0);
+    let noted = notes.iter().map(|n| n.chars().count()).max().unwrap_or(0);
+    let width = (left + w + 20.0 + legend).max(left + 6.0 * noted as f64);
+    let notes_top = (top + h + 52.0).max(top + 20.0 * entries.len() as f64 + 14.0);
+    let height = (top + h + 50.0).max(notes_top + 16.0 * notes.len() as f64);
     let mut s = String::new();
     let _ = write!(
         s,
@@ -350,13 +462,17 @@ fn map_svg(spec: &MapSpec, rows: &[Vec<Pixel>], units: &CsvUnits, colour: Colour
     for (r, row) in rows.iter().enumerate() {
         let yp = top + h - (r as f64 + 1.0) * ch;
         for (j, p) in row.iter().enumerate() {
+            let d = down.and_then(|d| d.get(r)).and_then(|d| d.get(j));
             let _ = write!(
                 s,
                 r#"<rect x="{}" y="{yp}" width="{cw}" height="{ch}" fill="{}"/>"#,
                 left + j as f64 * cw,
-                hex(pixel_rgb(p, colour, &scales))
+                hex(pair_rgb(p, d, colour, &scales))
             );
         }
+    }
+    if let Some(o) = overlay {
+        s.push_str(&overlay_svg(spec, o, [left, top, w, h]));
     }
     let (x, y) = (spec.x, spec.y);
     let _ = write!(
@@ -380,13 +496,14 @@ fn map_svg(spec: &MapSpec, rows: &[Vec<Pixel>], units: &CsvUnits, colour: Colour
         top + h / 2.0,
         param_title(y.param, units.units),
     );
-    let entries: Vec<(String, [u8; 3])> = match colour {
-        Colour::DynamicFactor => kv_legend(scales.kv),
-        c => colour_legend(c)
-            .into_iter()
-            .map(|(l, rgb)| (l.to_string(), rgb))
-            .collect(),
-    };
+    for (k, note) in notes.iter().enumerate() {
+        let _ = write!(
+            s,
+            r#"<text x="{left}" y="{}" font-size="11">{}</text>"#,
+            notes_top + 16.0 * k as f64,
+            xml_text(note)
+        );
+    }
     for (k, (label, rgb)) in entries.iter().enumerate() {
         let ly = top + k as f64 * 20.0;
         let lx = left + w + 20.0;
@@ -403,12 +520,86 @@ fn map_svg(spec: &MapSpec, rows: &[Vec<Pixel>], units: &CsvUnits, colour: Colour
     s
 }
 
+/// The curves of `o` over the map box `[left, top, w, h]`: each curve a polyline in its
+/// kind's colour on a dark outline (clipped to the box), each codimension-two point a ring;
+/// the labels (the kind at its place along a curve, a point's kind beside it) over them,
+/// inside the box, turned leftwards in its right half so they stay in the picture.
+fn overlay_svg(spec: &MapSpec, o: &CurveOverlay, [left, top, w, h]: [f64; 4]) -> String {
+    use std::fmt::Write as _;
+    let at = |p: [f64; 2]| image_point(spec, p, [left, top, w, h]);
+    let inside = |[x, y]: [f64; 2]| (left..=left + w).contains(&x) && (top..=top + h).contains(&y);
+    let mut s = format!(
+        r#"<clipPath id="map-box"><rect x="{left}" y="{top}" width="{w}" height="{h}"/></clipPath><g clip-path="url(#map-box)">"#
+    );
+    let mut labels: Vec<([f64; 2], String, f64)> = Vec::new();
+    for line in &o.lines {
+        let pts: Vec<String> = line
+            .points
+            .iter()
+            .map(|p| {
+                let [x, y] = at(*p);
+                format!("{x:.2},{y:.2}")
+            })
+            .collect();
+        let pts = pts.join(" ");
+        let _ = write!(
+            s,
+            r#"<polyline points="{pts}" fill="none" stroke="black" stroke-width="4"/><polyline points="{pts}" fill="none" stroke="{}" stroke-width="2" data-kind="{}"/>"#,
+            hex(curves::curve_rgb(line.kind)),
+            line.kind.name()
+        );
+        if let Some(p) = line.label_at().map(at).filter(|p| inside(*p)) {
+            labels.push((p, curves::curve_label(line.kind), -4.0));
+        }
+    }
+    for m in &o.marks {
+        let [x, y] = at(m.at);
+        let _ = write!(
+            s,
+            r#"<circle cx="{x:.2}" cy="{y:.2}" r="5" fill="none" stroke="{}" stroke-width="2.5" data-kind="{}"/>"#,
+            hex(curves::CODIM_TWO_RGB),
+            m.kind.name(),
+        );
+        if inside([x, y]) {
+            labels.push(([x, y], m.kind.name().to_string(), 12.0));
+        }
+    }
+    s.push_str("</g>");
+    let mut placed: Vec<[f64; 2]> = Vec::new();
+    for ([x, y], text, dy) in labels {
+        // Step a label down past the ones already placed near it.
+        let mut y = y + dy;
+        while placed
+            .iter()
+            .any(|p| (p[0] - x).abs() < 90.0 && (p[1] - y).abs() < 13.0)
+        {
+            y += 13.0;
+        }
+        placed.push([x, y]);
+        let (dx, anchor) = if x > left + w / 2.0 {
+            (-7.0, "end")
+        } else {
+            (7.0, "start")
+        };
+        let _ = write!(
+            s,
+            r#"<text x="{:.2}" y="{:.2}" text-anchor="{anchor}" fill="black" stroke="white" stroke-width="3" paint-order="stroke">{}</text>"#,
+            x + dx,
+            y,
+            xml_text(&text)
+        );
+    }
+    s
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
     use hcrg::analysis::classify::Motion;
     use hcrg::analysis::impact::ImpactRegime;
+    use hcrg::analysis::sweep::Direction;
     use hcrg::model::GearPairParams;
+    use hcrg::ui::map_panel::COEXISTENCE_LABEL;
 
     /// The PNG's axes in physical units: titles with their units, ends converted (Ω = 1 as
     /// the pair's pinion rpm, b = 2 as 2 b_c in µm); dimensionless: symbols and the values.
@@ -438,7 +629,7 @@ mod tests {
         };
         let rows = vec![vec![pixel]];
         let mut units = CsvUnits::dimensionless(&params);
-        let svg = map_svg(&spec, &rows, &units, Colour::Motion);
+        let svg = map_svg(&spec, &rows, None, &units, Colour::Motion, None);
         assert!(
             svg.contains(">Ω</text>") && svg.contains(">b</text>"),
             "{svg}"
@@ -448,7 +639,7 @@ mod tests {
             "{svg}"
         );
         units.units = Units::Physical;
-        let svg = map_svg(&spec, &rows, &units, Colour::Motion);
+        let svg = map_svg(&spec, &rows, None, &units, Colour::Motion, None);
         assert!(svg.contains(">n₁ (rpm)</text>"), "{svg}");
         assert!(svg.contains(">b (µm)</text>"), "{svg}");
         let wn = (params.stiffness.k0_n_per_m / params.equivalent_mass_kg()).sqrt();
@@ -493,9 +684,9 @@ mod tests {
         let units = CsvUnits::dimensionless(&params);
         let scales = Scales::of(rows.iter().flatten());
         for colour in Colour::ALL {
-            let svg = map_svg(&spec, &rows, &units, colour);
+            let svg = map_svg(&spec, &rows, None, &units, colour, None);
             for p in &rows[0] {
-                let fill = format!(r#"fill="{}""#, hex(pixel_rgb(p, colour, &scales)));
+                let fill = format!(r#"fill="{}""#, hex(pair_rgb(p, None, colour, &scales)));
                 assert!(svg.contains(&fill), "{colour:?}: {fill} in {svg}");
             }
             match colour {
@@ -505,6 +696,10 @@ mod tests {
                 }
                 Colour::Lle => assert!(svg.contains(">λ &lt; 0 (stable)</text>"), "{svg}"),
                 Colour::Motion => assert!(svg.contains(">chaotic</text>"), "{svg}"),
+                Colour::Coexistence => assert!(
+                    svg.contains(&format!(">{}</text>", xml_text(COEXISTENCE_LABEL))),
+                    "{svg}"
+                ),
                 Colour::Impact => assert!(
                     svg.contains(&format!(">{}</text>", ImpactRegime::DoubleSided.label())),
                     "{svg}"
@@ -512,5 +707,90 @@ mod tests {
             }
             assert!(!svg.contains("NaN"), "{svg}");
         }
+    }
+
+    /// A map solved both ways is drawn in the coexistence colour exactly where its up and
+    /// down pixels are two attractors, and the curves overlay puts each curve point where
+    /// `image_point` says, labelled by kind, with each codimension-two point ringed and named.
+    #[test]
+    fn map_svg_marks_coexistence_and_draws_the_overlay_where_its_points_are() {
+        use hcrg::analysis::curve::CodimTwoKind;
+        use hcrg::ui::map_panel::curves::{CodimMark, CurveLine};
+        use hcrg::ui::map_panel::COEXISTENCE_RGB;
+        let params = GearPairParams::default();
+        let axis = |param, from, to, count| Axis {
+            param,
+            from,
+            to,
+            count,
+        };
+        let spec = MapSpec {
+            x: axis(SweepParam::Omega, 0.9, 1.0, 2),
+            y: axis(SweepParam::Zeta, 0.04, 0.06, 2),
+            direction: Direction::Up,
+        };
+        let pixel = |x: f64, y: f64, u: [f64; 2]| Pixel {
+            x,
+            y,
+            motion: Motion::Periodic(1),
+            lle: -0.1,
+            impact: ImpactRegime::NoImpact,
+            u_min: u[0],
+            u_max: u[1],
+            dynamic_factor: 1.5,
+        };
+        let (low, high) = ([4.2, 5.1], [1.5, 6.6]);
+        let up = vec![
+            vec![pixel(0.9, 0.04, low), pixel(1.0, 0.04, low)],
+            vec![pixel(0.9, 0.06, low), pixel(1.0, 0.06, low)],
+        ];
+        let mut down = up.clone();
+        down[0][1] = pixel(1.0, 0.04, high);
+        let units = CsvUnits::dimensionless(&params);
+        let overlay = CurveOverlay {
+            lines: vec![CurveLine {
+                kind: CurveKind::Fold,
+                curve: 1,
+                points: vec![[0.9, 0.04], [0.95, 0.05], [1.0, 0.06]],
+            }],
+            marks: vec![CodimMark {
+                kind: CodimTwoKind::Cusp,
+                at: [1.0, 0.06],
+            }],
+            notes: vec!["no grazing curve: none".into()],
+        };
+        let svg = map_svg(
+            &spec,
+            &up,
+            Some(&down),
+            &units,
+            Colour::Coexistence,
+            Some(&overlay),
+        );
+        let purple = format!(r#"fill="{}""#, hex(COEXISTENCE_RGB));
+        assert_eq!(svg.matches(&purple).count(), 2, "one pixel and the legend");
+        let (cw, ch) = (cell(2), cell(2));
+        let box_ = [60.0, 20.0, 2.0 * cw, 2.0 * ch];
+        let pts: Vec<String> = overlay.lines[0]
+            .points
+            .iter()
+            .map(|p| {
+                let [x, y] = image_point(&spec, *p, box_);
+                format!("{x:.2},{y:.2}")
+            })
+            .collect();
+        assert!(
+            svg.contains(&format!(r#"points="{}""#, pts.join(" "))),
+            "{pts:?} in {svg}"
+        );
+        let [cx, cy] = image_point(&spec, [1.0, 0.06], box_);
+        assert!(
+            svg.contains(&format!(r#"cx="{cx:.2}" cy="{cy:.2}""#)),
+            "{svg}"
+        );
+        assert!(svg.contains(">fold curve</text>") && svg.contains(">cusp</text>"));
+        assert!(svg.contains(">no grazing curve: none</text>"), "{svg}");
+        let without = map_svg(&spec, &up, Some(&down), &units, Colour::Coexistence, None);
+        assert!(!without.contains("polyline"));
     }
 }

@@ -2,7 +2,7 @@
 //! the legend, the colour maps of λ and K_v with their scales, the legends, and the RGBA bytes
 //! of a map as shown ([`rgba`]).
 
-use crate::analysis::map::Pixel;
+use crate::analysis::map::{coexists, Pixel, Ways};
 
 use super::MapRun;
 
@@ -18,15 +18,19 @@ pub enum Colour {
     Impact,
     /// The dynamic factor K_v, a sequential map over the shown pixels' range.
     DynamicFactor,
+    /// Where the up and down continuations of a map solved both ways end on two attractors
+    /// ([`coexists`]); elsewhere the one attractor's motion.
+    Coexistence,
 }
 
 impl Colour {
     /// All colourings, in the select's order.
-    pub const ALL: [Colour; 4] = [
+    pub const ALL: [Colour; 5] = [
         Colour::Motion,
         Colour::Lle,
         Colour::Impact,
         Colour::DynamicFactor,
+        Colour::Coexistence,
     ];
 
     /// The select's value and the URL's.
@@ -36,7 +40,13 @@ impl Colour {
             Colour::Lle => "lle",
             Colour::Impact => "impact",
             Colour::DynamicFactor => "kv",
+            Colour::Coexistence => "coexistence",
         }
+    }
+
+    /// Whether it needs a map solved both ways ([`Ways::Both`]).
+    pub fn needs_both_ways(self) -> bool {
+        self == Colour::Coexistence
     }
 
     /// Parse a [`name`](Colour::name).
@@ -234,10 +244,18 @@ impl Scales {
     }
 }
 
-/// A pixel's colour under `colour` on the scales `scales`.
+/// A pixel where two attractors coexist ([`Colour::Coexistence`]): Okabe–Ito's vermilion
+/// and blue are taken by the motion classes, its reddish purple is not.
+pub const COEXISTENCE_RGB: [u8; 3] = [204, 121, 167];
+
+/// The legend's label of [`COEXISTENCE_RGB`].
+pub const COEXISTENCE_LABEL: &str = "two attractors (up ≠ down)";
+
+/// A pixel's colour under `colour` on the scales `scales` (a one-way pixel: under
+/// [`Colour::Coexistence`] its motion's; [`pair_rgb`] for a pixel solved both ways).
 pub fn pixel_rgb(p: &Pixel, colour: Colour, scales: &Scales) -> [u8; 3] {
     match colour {
-        Colour::Motion => motion_rgb(MotionClass::of(p.motion)),
+        Colour::Motion | Colour::Coexistence => motion_rgb(MotionClass::of(p.motion)),
         Colour::Lle => lle_rgb(p.lle, scales.lle),
         Colour::Impact => impact_rgb(p.impact),
         Colour::DynamicFactor => {
@@ -248,6 +266,27 @@ pub fn pixel_rgb(p: &Pixel, colour: Colour, scales: &Scales) -> [u8; 3] {
             }
         }
     }
+}
+
+/// The colour of pixel `up` of a map, `down` the same pixel continued down when the map was
+/// solved both ways: under [`Colour::Coexistence`] [`COEXISTENCE_RGB`] where the two are
+/// different attractors ([`coexists`]), else `up`'s [`pixel_rgb`].
+pub fn pair_rgb(up: &Pixel, down: Option<&Pixel>, colour: Colour, scales: &Scales) -> [u8; 3] {
+    match down {
+        Some(d) if colour == Colour::Coexistence && coexists(up, d) => COEXISTENCE_RGB,
+        _ => pixel_rgb(up, colour, scales),
+    }
+}
+
+/// Why `colour` cannot show a map over `ways` (None: it can).
+pub fn colour_refusal(colour: Colour, ways: Ways) -> Option<String> {
+    (colour.needs_both_ways() && ways != Ways::Both).then(|| {
+        format!(
+            "the {} colouring compares the up and down continuations: solve the map {}",
+            colour.name(),
+            Ways::Both.label()
+        )
+    })
 }
 
 /// The legend of the discrete colourings: (label, colour).
@@ -272,6 +311,9 @@ pub fn legend(colour: Colour) -> Vec<(&'static str, [u8; 3])> {
             ("λ > 0 (chaotic)", LLE_POSITIVE),
             ("no λ (diverged)", LLE_NONE),
         ],
+        Colour::Coexistence => std::iter::once((COEXISTENCE_LABEL, COEXISTENCE_RGB))
+            .chain(legend(Colour::Motion))
+            .collect(),
         Colour::DynamicFactor => vec![
             ("lowest K_v", KV_STOPS[0]),
             ("highest K_v", KV_STOPS[KV_STOPS.len() - 1]),
@@ -293,24 +335,27 @@ pub fn legend_of(colour: Colour, run: Option<&MapRun>) -> Vec<(String, [u8; 3])>
 }
 
 /// The RGBA bytes of the map as shown (`nx * ny * 4`, top row = largest y, as drawn):
-/// each pixel's own colour, a coarse block's, or white where nothing is solved yet.
+/// each pixel's own colour, a coarse block's, or white where nothing is solved yet (of a map
+/// solved both ways: the up pixels', compared with the down ones' by [`pair_rgb`]).
 /// Returns the bytes and the pixels drawn.
 pub fn rgba(run: &MapRun, colour: Colour) -> (Vec<u8>, usize) {
     let (nx, ny) = (run.spec.x.count, run.spec.y.count);
     let mut shown = Vec::with_capacity(nx * ny);
+    let mut down = Vec::with_capacity(nx * ny);
     for row in (0..ny).rev() {
         for col in 0..nx {
             shown.push(run.shown(col, row).map(|(p, _)| p));
+            down.push(run.shown_down(col, row));
         }
     }
     let scales = Scales::of(shown.iter().flatten());
     let mut out = Vec::with_capacity(nx * ny * 4);
     let mut drawn = 0;
-    for p in &shown {
+    for (p, d) in shown.iter().zip(&down) {
         let c = match p {
             Some(p) => {
                 drawn += 1;
-                pixel_rgb(p, colour, &scales)
+                pair_rgb(p, d.as_ref(), colour, &scales)
             }
             None => [255, 255, 255],
         };

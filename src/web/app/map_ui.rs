@@ -5,7 +5,9 @@
 //! out here, and [`App::render_map`] writes what changed of its status.
 //!
 //! Test contract: #map-x, #map-y (omega b zeta fe bearing), #map-x-from, #map-x-to, #map-nx,
-//! #map-y-from, #map-y-to, #map-ny, #map-dir, #map-colour, #map-run, #map-cancel, #map-back,
+//! #map-y-from, #map-y-to, #map-ny, #map-dir (up | down | both), #map-colour, #map-curves
+//! (checkbox: the bifurcation curves over the map; #map-curves-status says how far they are),
+//! #map-run, #map-cancel, #map-back,
 //! canvas #map (data-left/-top/-width/-height: the image in CSS px; data-nx, data-ny,
 //! data-drawn: pixels drawn, own or coarse), #map-status[data-state = idle | running | done |
 //! cancelled | error][data-pixels][data-coarse][data-coarse-ms][data-elapsed-ms],
@@ -17,17 +19,20 @@ use std::rc::Rc;
 use wasm_bindgen::JsCast;
 use web_sys::MouseEvent;
 
+use crate::analysis::map::{MapSpec, Ways};
 use crate::analysis::sweep::SweepParam;
 use crate::model::GearPairParams;
 use crate::protocol::Response;
 use crate::ui::controls::fmt_value;
 use crate::ui::map_link::{self, MapLink};
+use crate::ui::map_panel::curves::curve_legend;
 use crate::ui::map_panel::{
     legend_of, presets, Colour, Effect, Form, MapPanel, MapRun, Msg, Phase, Status, FIELDS,
 };
 use crate::ui::sweep_panel::default_range;
 
 use super::super::charts::map::{self as chart, Geom};
+use super::super::charts::map_curves;
 use super::super::dom::{self, by_id, el, set_attr, set_text, set_value, show_banner, value_of};
 use super::super::export::{download_png, download_text, print_canvas};
 use super::super::pool::{self, pool_size, Pool, PoolEvent};
@@ -66,6 +71,8 @@ impl MapUi {
             .map(|r| {
                 map_link::to_hash(&MapLink {
                     spec: r.spec,
+                    ways: r.ways,
+                    curves: self.panel.curves_on(),
                     window: r.window,
                     colour: self.panel.colour(),
                 })
@@ -88,12 +95,18 @@ fn read_form() -> Form {
     }
 }
 
-fn fill_form(spec: &crate::analysis::map::MapSpec) {
-    let f = Form::of(spec);
+fn fill_form(spec: &MapSpec, ways: Ways) {
+    let f = Form::of_ways(spec, ways);
     for (id, v) in FIELDS.iter().zip([
         &f.x, &f.x_from, &f.x_to, &f.nx, &f.y, &f.y_from, &f.y_to, &f.ny, &f.dir,
     ]) {
         set_value(id, v);
+    }
+}
+
+fn set_checked(id: &str, on: bool) {
+    if let Some(i) = dom::input(id) {
+        i.set_checked(on);
     }
 }
 
@@ -102,12 +115,16 @@ fn offset(e: &web_sys::Event) -> Option<(f64, f64)> {
         .map(|m| (m.offset_x() as f64, m.offset_y() as f64))
 }
 
-fn render_legend(colour: Colour, run: Option<&MapRun>) {
+fn render_legend(colour: Colour, run: Option<&MapRun>, curves: bool) {
     let Some(box_) = by_id("map-legend") else {
         return;
     };
     box_.set_inner_html("");
-    for (label, c) in legend_of(colour, run) {
+    let mut entries = legend_of(colour, run);
+    if curves {
+        entries.extend(curve_legend());
+    }
+    for (label, c) in entries {
         let item = el("span", "item", None);
         let sw = el("span", "sw", None);
         let _ = sw.set_attribute(
@@ -154,8 +171,8 @@ pub fn build() {
             let spec = p.spec;
             listen(&b, "click", move |_| {
                 with_app(move |app| {
-                    fill_form(&spec);
-                    app.run_map(spec);
+                    fill_form(&spec, Ways::Up);
+                    app.run_map(spec, Ways::Up);
                 })
             });
         }
@@ -179,6 +196,12 @@ pub fn build() {
             if let Some(c) = Colour::parse(&value_of("map-colour")) {
                 with_app(move |app| app.map(Msg::Colour(c)));
             }
+        });
+    }
+    if let Some(c) = by_id("map-curves") {
+        listen(&c, "change", |_| {
+            let on = dom::input("map-curves").is_some_and(|i| i.checked());
+            with_app(move |app| app.map(Msg::Curves(on)));
         });
     }
     on_click("map-export-png", |_| {
@@ -220,7 +243,7 @@ pub fn build() {
             })
         });
     }
-    render_legend(Colour::default(), None);
+    render_legend(Colour::default(), None, false);
 }
 
 impl App {
@@ -232,10 +255,12 @@ impl App {
         }
         if let Some(l) = link {
             self.mp.panel.set_colour(l.colour);
+            self.mp.panel.set_curves(l.curves);
             set_value("map-colour", l.colour.name());
-            render_legend(l.colour, None);
-            fill_form(&l.spec);
-            self.map_start(l.spec, l.window);
+            set_checked("map-curves", l.curves);
+            render_legend(l.colour, None, l.curves);
+            fill_form(&l.spec, l.ways);
+            self.map_start(l.spec, l.ways, l.window);
         } else {
             self.draw_map();
         }
@@ -249,34 +274,44 @@ impl App {
             return;
         };
         let same = self.mp.panel.run().is_some_and(|r| {
-            (r.spec, r.window, r.base) == (link.spec, link.window, self.state().controls)
+            (r.spec, r.ways, r.window, r.base)
+                == (link.spec, link.ways, link.window, self.state().controls)
         }) && self.mp.panel.phase() != Phase::Cancelled;
         if !same {
             self.start_map_from_link(hash);
-        } else if link.colour != self.mp.panel.colour() {
+            return;
+        }
+        if link.colour != self.mp.panel.colour() {
             set_value("map-colour", link.colour.name());
-            render_legend(link.colour, None);
             self.map(Msg::Colour(link.colour));
+        }
+        if link.curves != self.mp.panel.curves_on() {
+            set_checked("map-curves", link.curves);
+            self.map(Msg::Curves(link.curves));
         }
     }
 
     fn run_map_from_form(&mut self) {
-        match read_form().spec(&self.state().controls) {
-            Ok(spec) => self.run_map(spec),
+        let form = read_form();
+        match form
+            .spec(&self.state().controls)
+            .and_then(|s| Ok((s, form.ways()?)))
+        {
+            Ok((spec, ways)) => self.run_map(spec, ways),
             Err((field, message)) => self.map(Msg::FormError { field, message }),
         }
     }
 
     /// Run `spec` over the live sliders' values with the current map window (the link's, or
     /// the default).
-    fn run_map(&mut self, spec: crate::analysis::map::MapSpec) {
+    fn run_map(&mut self, spec: MapSpec, ways: Ways) {
         let window = self
             .mp
             .panel
             .run()
             .map(|r| r.window)
             .unwrap_or_else(|| map_link::window(300, 100));
-        self.map_start(spec, window);
+        self.map_start(spec, ways, window);
     }
 
     /// Start the map's workers if they are not running: at the first map, or earlier when
@@ -293,7 +328,7 @@ impl App {
         }
     }
 
-    fn map_start(&mut self, spec: crate::analysis::map::MapSpec, window: crate::analysis::Window) {
+    fn map_start(&mut self, spec: MapSpec, ways: Ways, window: crate::analysis::Window) {
         self.ensure_map_pool();
         // The map's workers use the pair in use now (stiffness and load); its CSV records it.
         self.mp.params = Some(self.pair_params());
@@ -305,6 +340,7 @@ impl App {
         set_attr("map-status", "data-elapsed-ms", "");
         self.map(Msg::Run {
             spec,
+            ways,
             base: self.state().controls,
             window,
         });
@@ -317,7 +353,7 @@ impl App {
             match effect {
                 Effect::StopWorkers => pool::stop_workers(self.mp.pool.as_mut(), "map workers"),
                 Effect::Deal => self.map_deal(),
-                Effect::FillForm(spec) => fill_form(&spec),
+                Effect::FillForm(spec) => fill_form(&spec, self.mp.panel.ways()),
                 Effect::SetLive(controls) => {
                     self.set_live(controls, true);
                     self.write_hash();
@@ -344,6 +380,7 @@ impl App {
                         .collect();
                     self.map(Msg::Rows { id, held, rows });
                 }
+                Response::MapCurves { id, curves } => self.map(Msg::CurvesAnswer { id, curves }),
                 // id 0 answers the stiffness preamble (its errors are the stiffness panel's).
                 Response::Error { id, field, message } if id != 0 => {
                     self.map(Msg::Failed {
@@ -378,6 +415,7 @@ impl App {
         if let Some(ms) = coarse_ms {
             set_attr("map-status", "data-coarse-ms", &format!("{ms:.0}"));
         }
+        set_text("map-curves-status", &self.mp.panel.curves_status());
         self.mp.shown = Some(now);
     }
 
@@ -386,9 +424,18 @@ impl App {
             return;
         };
         let colour = self.mp.panel.colour();
-        render_legend(colour, self.mp.panel.run());
+        let overlay = self.mp.panel.overlay();
+        render_legend(colour, self.mp.panel.run(), self.mp.panel.curves_on());
         match chart::draw(&canvas, self.mp.panel.run(), colour) {
             Ok((g, drawn)) => {
+                let lines = match (&overlay, self.mp.panel.run()) {
+                    (Some(o), Some(run)) => map_curves::draw(&canvas, &g, &run.spec, o),
+                    _ => Ok(0),
+                };
+                match lines {
+                    Ok(n) => set_attr("map", "data-curves", &n.to_string()),
+                    Err(e) => show_banner(&format!("map curves: {e}"), true),
+                }
                 for (k, v) in [
                     ("data-left", g.left),
                     ("data-top", g.top),
@@ -453,7 +500,10 @@ impl App {
     fn export_map_png(&mut self) -> Result<(), String> {
         let canvas = dom::canvas("map").ok_or("no map canvas")?;
         let print = print_canvas(&canvas)?;
-        chart::draw(&print, self.mp.panel.run(), self.mp.panel.colour())?;
+        let (g, _) = chart::draw(&print, self.mp.panel.run(), self.mp.panel.colour())?;
+        if let (Some(o), Some(run)) = (self.mp.panel.overlay(), self.mp.panel.run()) {
+            map_curves::draw(&print, &g, &run.spec, &o)?;
+        }
         download_png(&print, &format!("{}.png", self.mp.panel.file_stem()))
     }
 

@@ -11,6 +11,7 @@ pub mod branch;
 pub mod kv;
 pub mod live;
 pub mod map;
+pub mod map_curves;
 pub mod phase;
 pub mod poincare;
 pub mod spectrum;
