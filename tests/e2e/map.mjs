@@ -3,7 +3,7 @@
 // settings, the URL restores it on reload, hover shows a pixel's values, a click sets the live
 // panel, a dragged box zooms (recomputed) and Back returns, Cancel stops the workers, bad input
 // is shown beside its field with the last good map kept, colour by LLE / impact, the presets
-// run. Screenshots at 1280x720 in tests/e2e/screenshots/map-*.png.
+// run, and a hysteresis map (both ways, coexistence, curves) from a link equals the CLI's. Screenshots at 1280x720 in tests/e2e/screenshots/map-*.png.
 // Usage: node map.mjs [dist-dir] [hcrg-cli]
 // Parity reference: `hcrg map --csv` if the CLI has the command; otherwise the native
 // reference writer `cargo test --test ui_map -- --ignored write_reference` (map::solve +
@@ -276,6 +276,34 @@ try {
     await page.click('#map-cancel');
     check(`preset ${id} runs`, ok && (await state()) === 'cancelled');
   }
+
+  // 11. A hysteresis map from a link: both ways over the Fig. 4 jump region, coloured by
+  // coexistence, with the curves drawn over it.
+  const hyst = '#mx=omega&mx0=0.88&mx1=1.02&mnx=6&my=zeta&my0=0.04&my1=0.08&mny=3&md=both&mc=coexistence&mcv=1';
+  await page.goto(server.url + hyst);
+  await waitUpdate(page, 0);
+  await waitState('done', 120000);
+  check('both ways: every pixel solved up and down', (await pixels()) === 36 && Number(await page.getAttribute('#map', 'data-drawn')) === 18);
+  check('both ways: the form shows both ways, coexistence, curves on', (await page.inputValue('#map-dir')) === 'both' &&
+    (await page.inputValue('#map-colour')) === 'coexistence' && (await page.isChecked('#map-curves')));
+  check('both ways: the legend names coexistence', (await page.textContent('#map-legend')).includes('two attractors (up ≠ down)'));
+  if (fs.existsSync(cli)) {
+    const out = path.join(tmp, 'both.csv');
+    execFileSync(cli, ['map', '--x', 'omega', '--x-from', '0.88', '--x-to', '1.02', '--nx', '6', '--y', 'zeta', '--y-from', '0.04',
+      '--y-to', '0.08', '--ny', '3', '--direction', 'both', '--csv', out], { stdio: ['ignore', 'ignore', 'ignore'] });
+    const bothCsv = fs.readFileSync(await download('#map-export-csv'), 'utf8');
+    check('both ways: CSV export equals hcrg map --direction both byte for byte', bothCsv === fs.readFileSync(out, 'utf8'));
+  }
+  await page.waitForFunction(() => /^curves: \d+ curves/.test(document.querySelector('#map-curves-status')?.textContent || ''), null, { timeout: 120000 });
+  check('curves: drawn over the map, labelled in the legend', Number(await page.getAttribute('#map', 'data-curves')) >= 1 &&
+    (await page.textContent('#map-legend')).includes('fold curve'), await page.textContent('#map-curves-status'));
+  const hh = await page.evaluate(() => location.hash);
+  check('curves: the URL records both ways, coexistence and the curves', ['md=both', 'mc=coexistence', 'mcv=1'].every((k) => hh.includes(k)), hh);
+  await shot('hysteresis');
+  await page.uncheck('#map-curves');
+  await page.waitForTimeout(300);
+  check('curves off: none drawn, mcv gone from the URL', Number(await page.getAttribute('#map', 'data-curves')) === 0 &&
+    !(await page.evaluate(() => location.hash)).includes('mcv'));
 
   check('zero console errors', errors.length === 0, errors.join(' | '));
 } catch (e) {
