@@ -9,7 +9,7 @@
 //! (checkbox: the bifurcation curves over the map; #map-curves-status says how far they are),
 //! #map-run, #map-cancel, #map-back,
 //! canvas #map (data-left/-top/-width/-height: the image in CSS px; data-nx, data-ny,
-//! data-drawn: pixels drawn, own or coarse), #map-status[data-state = idle | running | done |
+//! data-drawn: pixels drawn, own or coarse; data-curves: bifurcation curves drawn over it), #map-status[data-state = idle | running | done |
 //! cancelled | error][data-pixels][data-coarse][data-coarse-ms][data-elapsed-ms],
 //! #map-hover, #map-picked, #map-msg, #map-export-png, #map-export-csv, presets
 //! [data-preset="map-omega-b" | "map-omega-fe" | "map-omega-zeta" | "map-omega-bearing"].
