@@ -7,10 +7,11 @@
 //! Test contract: #map-x, #map-y (omega b zeta fe bearing), #map-x-from, #map-x-to, #map-nx,
 //! #map-y-from, #map-y-to, #map-ny, #map-dir (up | down | both), #map-colour, #map-curves
 //! (checkbox: the bifurcation curves over the map; #map-curves-status says how far they are),
-//! #map-run, #map-cancel, #map-back,
-//! canvas #map (data-left/-top/-width/-height: the image in CSS px; data-nx, data-ny,
-//! data-drawn: pixels drawn, own or coarse; data-curves: bifurcation curves drawn over it), #map-status[data-state = idle | running | done |
-//! cancelled | error][data-pixels][data-coarse][data-coarse-ms][data-elapsed-ms],
+//! #map-run, #map-cancel, #map-back, canvas #map (data-left/-top/-width/-height: the image in
+//! CSS px; data-nx, data-ny, data-drawn: pixels drawn, own or coarse; data-curves: curves
+//! drawn over it), #map-status[data-state = idle | running | done | cancelled |
+//! error][data-pixels (over both ways of a both-ways map)][data-coarse][data-coarse-ms]
+//! [data-elapsed-ms],
 //! #map-hover, #map-picked, #map-msg, #map-export-png, #map-export-csv, presets
 //! [data-preset="map-omega-b" | "map-omega-fe" | "map-omega-zeta" | "map-omega-bearing"].
 
