@@ -659,6 +659,7 @@ impl App {
                 | Response::SweepChunk { .. }
                 | Response::SweepEvents { .. }
                 | Response::MapRows { .. }
+                | Response::MapCurves { .. }
                 | Response::Branch { .. }
                 | Response::Orbit { .. }
                 | Response::DesignStudy { .. }
