@@ -76,6 +76,7 @@ await t.run(async () => {
   check('the link holds the study', /ds=addendum&dsf=1&dst=1.6&dsn=7/.test(hash), hash);
 
   // A click on a valid value applies that geometry.
+  await page.locator('#study').scrollIntoViewIfNeeded();
   const pick = await page.evaluate(() => {
     const c = document.querySelector('#study');
     const d = c.dataset;

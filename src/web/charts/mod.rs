@@ -530,8 +530,10 @@ pub fn frame<'a>(
             .cloned()
             .unwrap_or_default()
     };
-    let plot_h = m.height.saturating_sub(top + bottom + x_area);
-    let plot_w = m.width.saturating_sub(left + right + y_area);
+    // The area's own size (a chart stacked in part of a canvas has less than the canvas).
+    let (area_w, area_h) = root.dim_in_pixel();
+    let plot_h = area_h.saturating_sub(top + bottom + x_area);
+    let plot_w = area_w.saturating_sub(left + right + y_area);
     let (x_desc, y_desc) = (fit(x_desc, plot_w), fit(y_desc, plot_h));
     let mut chart = ChartBuilder::on(root)
         .margin_top(top)

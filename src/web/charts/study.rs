@@ -66,17 +66,17 @@ pub fn draw(canvas: &HtmlCanvasElement, plot: &StudyPlot) -> Result<Option<Geom>
     };
     let panels = [
         Panel {
-            title: "K_v (solid: model, dashed: ISO 6336-1)",
+            title: "K_v",
             solid: (series(&|p| Some(p.kv)), MODEL),
             dashed: Some((series(&|p| p.iso_kv), ISO)),
         },
         Panel {
-            title: "DTE peak to peak (µm)",
+            title: "DTE p-p (µm)",
             solid: (series(&|p| Some(p.dte_pp_um)), DTE),
             dashed: None,
         },
         Panel {
-            title: "contact ratio ε",
+            title: "ε",
             solid: (series(&|p| Some(p.contact_ratio)), MODEL),
             dashed: None,
         },
@@ -182,7 +182,17 @@ pub fn draw_campbell(
         empty(&root, &m, "computing the Campbell diagram…")?;
         return Ok(());
     };
-    let rpm = (c.pinion_rpm[0], c.pinion_rpm[c.pinion_rpm.len() - 1]);
+    // The speeds up to a little past the last resonance (the diagram's file has them all).
+    let last_crossing = c.crossings.iter().map(|x| x.pinion_rpm).fold(0.0, f64::max);
+    let full = (c.pinion_rpm[0], c.pinion_rpm[c.pinion_rpm.len() - 1]);
+    let rpm = (
+        full.0,
+        if last_crossing > full.0 {
+            full.1.min(1.3 * last_crossing)
+        } else {
+            full.1
+        },
+    );
     let f_top = c.natural_frequencies_hz[2].max(1.0) * 1.25;
     let (upper, lower) = if kv.is_empty() {
         (root.clone(), None)
@@ -204,18 +214,25 @@ pub fn draw_campbell(
         &|v| tick(*v),
         Some(m.px(Y_AREA_CSS_PX)),
     )?;
+    // Each order k × z₁ n₁ / 60 is a straight line through the origin: drawn from the first
+    // speed to where it leaves the top of the plot.
     for k in 0..MESH_ORDERS as usize {
-        let pts: Vec<(f64, f64)> = c
-            .pinion_rpm
-            .iter()
-            .zip(&c.orders_hz)
-            .map(|(n, o)| (*n, o[k]))
-            .filter(|p| p.1 <= f_top * 1.5)
-            .collect();
+        let (Some(first), Some(last)) = (c.orders_hz.first(), c.orders_hz.last()) else {
+            break;
+        };
+        let (f0, f1) = (first[k], last[k]);
+        let at = |n: f64| f0 + (f1 - f0) * (n - full.0) / (full.1 - full.0);
+        let top = if f1 > f0 {
+            full.0 + (full.1 - full.0) * (f_top - f0) / (f1 - f0)
+        } else {
+            rpm.1
+        };
+        let n_end = top.min(rpm.1);
+        let end = (n_end, at(n_end));
         let shade = 60 + (k as u8) * 25;
         chart
             .draw_series(LineSeries::new(
-                pts,
+                [(rpm.0, f0), end],
                 RGBColor(shade, shade, shade).stroke_width(m.px(1.2)),
             ))
             .map_err(err)?;
