@@ -15,6 +15,9 @@ pub use crate::analysis::live::Summary;
 pub use crate::analysis::sweep::{ChunkPlan, Direction, SweepParam};
 pub use crate::analysis::Window;
 pub use crate::model::{Controls, State};
+pub use basins::{BasinAnswer, BasinAttractor, BasinLabel, FractionValue};
+
+pub mod basins;
 
 /// A page -> worker message.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -136,6 +139,32 @@ pub enum Request {
         window: Window,
         /// Indices into the y axis of the rows to solve.
         rows: Vec<usize>,
+    },
+    /// Label rows of a basins plane as `hcrg basins` does (`basins::prepare`, once per worker
+    /// and box, then `basins::label_rows`); answered by [`Response::BasinRows`].
+    BasinRows {
+        /// Request id, echoed by the answer.
+        id: u64,
+        /// The box of starts.
+        plane: crate::analysis::basins::Plane,
+        /// The controls.
+        base: Controls,
+        /// Integration window.
+        window: Window,
+        /// The rows (u0' indices) to label.
+        rows: Vec<usize>,
+    },
+    /// Basin fractions along a parameter (`basins::fractions`, `hcrg basins --param …
+    /// --fractions`); answered by [`Response::BasinFractions`].
+    BasinFractions {
+        /// Request id, echoed by the answer.
+        id: u64,
+        /// The parameter, its values, the box and the samples.
+        spec: crate::analysis::basins::FractionSpec,
+        /// Fixed values of the other controls.
+        base: Controls,
+        /// Integration window.
+        window: Window,
     },
 }
 
@@ -532,6 +561,20 @@ pub enum Response {
         /// The rows.
         rows: Vec<(usize, Vec<MapPixel>)>,
     },
+    /// Labelled rows of a basins plane ([`Request::BasinRows`]).
+    BasinRows {
+        /// Request id, echoed by the answer.
+        id: u64,
+        /// The rows, their starts' attractors, the catalogue and the saddle.
+        answer: BasinAnswer,
+    },
+    /// Basin fractions at every value of a [`Request::BasinFractions`].
+    BasinFractions {
+        /// Request id, echoed by the answer.
+        id: u64,
+        /// The values, ascending.
+        values: Vec<FractionValue>,
+    },
 }
 
 /// The input a refused request is about ([`Response::Error`]'s `field`); the page shows the
@@ -549,6 +592,8 @@ pub enum ErrorField {
     Power,
     /// An input of a [`Request::Branch`] or [`Request::Orbit`].
     Branch(BranchField),
+    /// An input of a [`Request::BasinRows`] or [`Request::BasinFractions`].
+    Basin(crate::analysis::basins::BasinField),
 }
 
 impl LiveResult {
@@ -724,6 +769,19 @@ pub fn serve(live: &mut crate::analysis::live::LiveSolver, request: &Request) ->
             Ok((u, du)) => Response::Orbit { id: *id, u, du },
             Err(e) => branch_error(*id, e),
         },
+        Request::BasinRows {
+            id,
+            plane,
+            base,
+            window,
+            rows,
+        } => basins::serve_rows(&live.params, *id, plane, base, window, rows),
+        Request::BasinFractions {
+            id,
+            spec,
+            base,
+            window,
+        } => basins::serve_fractions(&live.params, *id, spec, base, window),
     }
 }
 

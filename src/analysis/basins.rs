@@ -869,7 +869,7 @@ pub fn prepare(
 }
 
 /// Solve the rows `rows` (u0' indices) of a basins plane: the catalogue from the seeds, the
-/// saddle and the kicks ([`prepare`]), then every start's outcome ([`label_starts`]);
+/// saddle and the kicks ([`prepare`]), then every start's outcome ([`label_rows`]);
 /// `progress(n)` is called as each chunk of `n` starts is labelled.
 pub fn solve_plane(
     params: &GearPairParams,
@@ -880,12 +880,24 @@ pub fn solve_plane(
     progress: impl Fn(usize) + Sync,
 ) -> Result<PlaneResult, String> {
     plane.validate().map_err(|e| e.to_string())?;
-    let Prepared {
-        sys,
-        recogniser: rec,
-        saddle,
-        seeds,
-    } = prepare(params, base, window, plane)?;
+    let prepared = prepare(params, base, window, plane)?;
+    label_rows(&prepared, window, plane, rows, progress)
+}
+
+/// Label the rows `rows` (u0' indices) of `plane` against `prepared` (the [`prepare`] of the
+/// same controls, window and box): [`solve_plane`] after its preparation. A plane spread over
+/// several workers prepares once per worker and labels its rows here; since the preparation
+/// depends on the box and not on the counts, every row is labelled as [`solve_plane`] labels
+/// it.
+pub fn label_rows(
+    prepared: &Prepared,
+    window: &Window,
+    plane: &Plane,
+    rows: &[usize],
+    progress: impl Fn(usize) + Sync,
+) -> Result<PlaneResult, String> {
+    plane.validate().map_err(|e| e.to_string())?;
+    let rec = &prepared.recogniser;
     let us = plane.u.values();
     let dus = plane.du.values();
     let mut starts = Vec::with_capacity(rows.len() * us.len());
@@ -895,15 +907,15 @@ pub fn solve_plane(
             .ok_or_else(|| format!("row {r} is outside the plane's {} rows", dus.len()))?;
         starts.extend(us.iter().map(|u| start_state(*u, du)));
     }
-    let outcomes = label_starts_observed(&sys, window, &rec, &starts, &progress);
+    let outcomes = label_starts_observed(&prepared.sys, window, rec, &starts, &progress);
     Ok(PlaneResult {
         starts: outcomes
             .iter()
             .map(|o| RowAttractor::of(o, &rec.catalogue))
             .collect(),
-        catalogue: rec.catalogue,
-        seeds,
-        saddle,
+        catalogue: rec.catalogue.clone(),
+        seeds: prepared.seeds,
+        saddle: prepared.saddle,
         rows: rows.to_vec(),
     })
 }

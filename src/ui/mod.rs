@@ -57,5 +57,6 @@ pub fn input_id(field: &ErrorField) -> Option<&'static str> {
         ErrorField::Map(field) => map_panel::field_input(*field),
         ErrorField::Power => Some(oppoint::POWER_INPUT),
         ErrorField::Branch(field) => branch_panel::field_input(*field),
+        ErrorField::Basin(_) => None,
     }
 }

@@ -649,6 +649,8 @@ impl App {
                 | Response::SweepChunk { .. }
                 | Response::SweepEvents { .. }
                 | Response::MapRows { .. }
+                | Response::BasinRows { .. }
+                | Response::BasinFractions { .. }
                 | Response::Branch { .. }
                 | Response::Orbit { .. },
             ) => {}

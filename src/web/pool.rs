@@ -203,6 +203,8 @@ pub fn take(pool: Option<&mut Pool>, i: usize, event: WorkerEvent, what: &str) -
         Response::SweepChunk { id, .. }
         | Response::SweepEvents { id, .. }
         | Response::MapRows { id, .. }
+        | Response::BasinRows { id, .. }
+        | Response::BasinFractions { id, .. }
         | Response::Branch { id, .. }
         | Response::Orbit { id, .. }
         | Response::Error { id, .. } => Some(*id),

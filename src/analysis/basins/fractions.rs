@@ -54,11 +54,14 @@ pub struct ValueFractions {
     pub rest: usize,
 }
 
+/// The seed of a fractions run's starts unless another is asked for (`hcrg basins --seed`).
+pub const DEFAULT_SEED: u64 = 1;
+
 /// Seeds per side of the box in a fractions run (beside the rest start).
 pub const FRACTION_SEED_GRID: usize = 3;
 
 /// What a fractions run asks for.
-#[derive(Debug, Clone, Copy, PartialEq)]
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 pub struct FractionSpec {
     /// The varied control.
     pub param: SweepParam,
