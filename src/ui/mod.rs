@@ -20,7 +20,9 @@
 //! - [`stories`]: the guided tours through the paper's findings (data) and their panel.
 //! - [`mesh`]: the mesh picture's geometry (tooth outlines, rotation, pairs in contact).
 //! - [`oppoint`]: the operating point in rpm, kW and N·m beside Ω.
+//! - [`basins_panel`]: the basins of attraction of the live controls and their fractions.
 
+pub mod basins_panel;
 pub mod branch_panel;
 pub mod classroom;
 pub mod controls;
@@ -57,6 +59,6 @@ pub fn input_id(field: &ErrorField) -> Option<&'static str> {
         ErrorField::Map(field) => map_panel::field_input(*field),
         ErrorField::Power => Some(oppoint::POWER_INPUT),
         ErrorField::Branch(field) => branch_panel::field_input(*field),
-        ErrorField::Basin(_) => None,
+        ErrorField::Basin(field) => Some(basins_panel::field_input(*field)),
     }
 }

@@ -322,6 +322,7 @@ pub fn from_hash(hash: &str) -> (PageState, Vec<String>) {
             && !super::map_link::is_key(k)
             && !stories::KEYS.contains(&k)
             && !super::branch_panel::LINK_KEYS.contains(&k)
+            && !super::basins_panel::LINK_KEYS.contains(&k)
         {
             notices.push(format!("unknown setting “{}”", shown(k)));
         }

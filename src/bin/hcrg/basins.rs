@@ -67,7 +67,7 @@ pub struct BasinsArgs {
     #[arg(long, default_value_t = 2000)]
     pub samples: usize,
     /// Seed of the fractions run's starts (the same starts at every value).
-    #[arg(long, default_value_t = 1)]
+    #[arg(long, default_value_t = basins::DEFAULT_SEED)]
     pub seed: u64,
     /// Output CSV of the fractions run: value,attractor,fraction,motion,period,u_min,u_max
     /// (attractors matched across values by period and u range), with a `#` line where the
@@ -201,14 +201,7 @@ fn progress_bar(len: u64, template: &str) -> ProgressBar {
     bar
 }
 
-/// Colours of the basins by attractor number (1-based; cycled).
-const PALETTE: [&str; 8] = [
-    "#4e79a7", "#f28e2b", "#59a14f", "#e15759", "#b07aa1", "#76b7b2", "#edc948", "#9c755f",
-];
-
-fn colour(n: usize) -> &'static str {
-    PALETTE[(n.max(1) - 1) % PALETTE.len()]
-}
+use hcrg::ui::basins_panel::colour;
 
 fn xml_text(text: &str) -> String {
     text.replace('&', "&amp;")
