@@ -23,9 +23,10 @@ status=0
 # (typed values applied on Enter / blur / pause; banners), guided tours (stories) and mesh
 # canvas (the Ω drag at 4× CPU throttle is a speed target: it runs in scripts/bench-web.sh,
 # with the other speed targets); the operating-point rpm row under Ω (oppoint); the orbit
-# continuation (branch: the S-curve, parity with `hcrg branch`).
+# continuation (branch: the S-curve, parity with `hcrg branch`); the basins of attraction
+# (basins: parity with `hcrg basins --csv` and its fractions).
 for t in e2e sweep stiffness deploy offline hostile faults edges classroom design map kv \
-  stories mesh units oppoint branch; do
+  stories mesh units oppoint branch basins; do
   node "tests/e2e/$t.mjs" dist target/release/hcrg || status=1
 done
 exit $status

@@ -440,3 +440,43 @@ fn the_fractions_come_from_the_library_and_stale_ones_are_dropped() {
     }
     assert_eq!(p.status(3.0).fractions_state, "done");
 }
+
+#[test]
+fn the_page_has_every_element_the_panel_writes() {
+    let html = std::fs::read_to_string(concat!(env!("CARGO_MANIFEST_DIR"), "/index.html")).unwrap();
+    let basins = html
+        .find("id=\"basins-section\"")
+        .expect("the basins section");
+    let branch = html
+        .find("id=\"branch-section\"")
+        .expect("the branch section");
+    assert!(branch < basins, "the basins follow the orbit continuation");
+    let ids = hcrg::ui::basins_panel::FIELDS.map(|(_, id)| id);
+    let more = [
+        "basins-run",
+        "basins-cancel",
+        "basins",
+        "basins-status",
+        "basins-msg",
+        "basins-legend",
+        "basins-hover",
+        "basins-picked",
+        "basins-csv",
+        "basins-png",
+        "basins-fr-run",
+        "basins-fractions",
+        "basins-fr-status",
+        "basins-fr-legend",
+        "basins-fr-csv",
+    ];
+    for id in ids.iter().chain(&more) {
+        assert_eq!(
+            html.matches(&format!("id=\"{id}\"")).count(),
+            1,
+            "index.html has #{id} once"
+        );
+    }
+    for (field, _) in hcrg::ui::basins_panel::FIELDS {
+        assert!(ids.contains(&hcrg::ui::basins_panel::field_input(field)));
+    }
+}

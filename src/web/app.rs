@@ -34,6 +34,7 @@ use super::readout;
 use super::worker_client::{WorkerClient, WorkerEvent, WORKER_URL};
 use live_ui::{LiveDraw, Shown};
 
+mod basins_ui;
 mod branch_ui;
 mod live_ui;
 mod load_ui;
@@ -83,6 +84,8 @@ pub struct App {
     stories: stories_ui::StoriesUi,
     /// The orbit-continuation panel (its own worker, started at the first run).
     br: branch_ui::BranchUi,
+    /// The basins-of-attraction panel (its own worker pool, started at the first use).
+    bs: basins_ui::BasinsUi,
     /// Live charts drawn in slices, so a slow laptop's frames stay short: see [`LiveDraw`].
     ld: LiveDraw,
     /// The live-chart worker, where the browser can run it ([`paint_ui`]).
@@ -183,6 +186,7 @@ pub fn start() {
         mp: map_ui::MapUi::default(),
         stories: stories_ui::StoriesUi::default(),
         br: branch_ui::BranchUi::default(),
+        bs: basins_ui::BasinsUi::build(),
         ld: LiveDraw::default(),
         painter: None,
         paint: PaintQueue::default(),
@@ -217,6 +221,7 @@ pub fn start() {
         app.start_from_link(extras);
         app.start_map_from_link(&location_hash());
         app.start_branch_from_link(&location_hash());
+        app.start_basins_from_link(&location_hash());
         app.story(crate::ui::stories::Msg::FromLink(story));
         app.write_hash();
     });
@@ -230,6 +235,8 @@ pub fn start() {
         "tvms",
         "map",
         "branch",
+        "basins",
+        "basins-fractions",
     ]);
     charts::watch_sizes(&watched, || {
         super::mesh::refit();
@@ -238,6 +245,8 @@ pub fn start() {
             app.draw_sweep();
             app.draw_tvms();
             app.draw_branch();
+            app.draw_basins();
+            app.draw_basin_fractions();
         })
     });
 }
@@ -363,6 +372,8 @@ fn wire_page_events() {
                 app.draw_sweep();
                 app.draw_tvms();
                 app.draw_branch();
+                app.draw_basins();
+                app.draw_basin_fractions();
             })
         });
     }
@@ -552,6 +563,8 @@ impl App {
         self.draw_sweep();
         self.draw_tvms();
         self.draw_branch();
+        self.draw_basins();
+        self.draw_basin_fractions();
     }
 
     fn write_hash(&mut self) {
@@ -563,7 +576,8 @@ impl App {
         }
         .to_hash()
             + &self.mp.hash()
-            + &self.br.panel.hash();
+            + &self.br.panel.hash()
+            + &self.bs.panel.hash();
         if hash != self.written_hash {
             if let Some(w) = web_sys::window() {
                 if let Ok(h) = w.history() {

@@ -10,6 +10,7 @@
 //! commits them.
 
 pub mod app;
+pub mod basins_view;
 pub mod branch_view;
 pub mod charts;
 pub mod design;

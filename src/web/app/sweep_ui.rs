@@ -457,6 +457,7 @@ impl App {
             p.set_preamble(preamble);
         }
         self.set_branch_preamble();
+        self.set_basins_preamble();
     }
 
     fn on_pool(&mut self, i: usize, event: WorkerEvent) {

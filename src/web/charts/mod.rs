@@ -6,6 +6,7 @@
 //! the page measured it ([`live`]); fonts and line widths scale with it.
 
 pub mod backend;
+pub mod basins;
 pub mod bifurcation;
 pub mod branch;
 pub mod kv;
