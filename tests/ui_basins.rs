@@ -116,6 +116,11 @@ fn bad_form_input_names_its_field_and_never_starts_a_run() {
         let s = p.status(0.0);
         assert_eq!((s.state, s.invalid), ("idle", Some(field)));
         assert!(!s.message.is_empty());
+        assert!(
+            !s.message.contains("--"),
+            "in the page's words: {}",
+            s.message
+        );
     }
     let too_many = form(["-5", "15", "4000"], ["-10", "10", "4000"]);
     assert_eq!(too_many.plane().unwrap_err().0, BasinField::Nu);
@@ -305,7 +310,7 @@ fn a_refused_request_stops_the_run_with_its_message_beside_the_field() {
     let st = p.status(1.0);
     assert_eq!(
         (st.state, st.invalid, st.message.as_str()),
-        ("cancelled", Some(BasinField::UFrom), "--u-from: no")
+        ("cancelled", Some(BasinField::UFrom), "u₀ from: no")
     );
 }
 

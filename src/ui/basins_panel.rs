@@ -529,7 +529,7 @@ impl BasinsPanel {
             Msg::Failed { id, field, message } => {
                 if self.dealer.current(id) {
                     self.dealer.stop(Phase::Cancelled);
-                    self.message = message;
+                    self.message = refusal(field, &message);
                     self.invalid = field;
                     fx.push(Effect::StopWorkers);
                 }
@@ -621,9 +621,9 @@ impl BasinsPanel {
             }
             Msg::FractionsFailed { id, field, message } => {
                 if self.fractions_in_flight.take_if(|f| f.0 == id).is_some() {
-                    self.fractions_message = message.clone();
+                    self.fractions_message = refusal(field, &message);
                     if let Some(f) = field {
-                        self.message = message;
+                        self.message = self.fractions_message.clone();
                         self.invalid = Some(f);
                     }
                 }

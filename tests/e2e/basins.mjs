@@ -61,7 +61,7 @@ await t.run(async () => {
   await fillPlane({ 'u-from': 15, 'u-to': -5 });
   await page.click('#basins-run');
   const msg = (await page.textContent('#basins-msg')).trim();
-  check('bad box → message beside the field, nothing runs', /^u₀ from: need --u-from < --u-to/.test(msg)
+  check('bad box → message beside the field, nothing runs', /^u₀ from: need u₀ from < u₀ to/.test(msg)
     && (await state()) === 'idle' && (await page.getAttribute('#basins-u-from', 'aria-invalid')) === 'true', msg);
 
   // A 40 × 30 plane at the live panel's Ω: running, coarse first, done.

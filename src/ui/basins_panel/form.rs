@@ -122,7 +122,9 @@ impl Form {
                 count: count(Ndu, &self.ndu)?,
             },
         };
-        plane.validate().map_err(|e| (e.field, e.message))?;
+        plane
+            .validate()
+            .map_err(|e| (e.field, page_message(&e.message)))?;
         Ok(plane)
     }
 }
@@ -173,7 +175,8 @@ impl FractionsForm {
             samples: count(Samples, &self.samples)?,
             seed: basins::DEFAULT_SEED,
         };
-        spec.validate(base).map_err(|e| (e.field, e.message))?;
+        spec.validate(base)
+            .map_err(|e| (e.field, page_message(&e.message)))?;
         Ok(spec)
     }
 }
@@ -192,6 +195,31 @@ pub fn field_label(field: BasinField) -> &'static str {
         BasinField::To => "Ω to",
         BasinField::Points => "values",
         BasinField::Samples => "starts per value",
+    }
+}
+
+/// A library message about the basins inputs in the page's words: each CLI flag
+/// (`--u-from`) named as its box is (`u₀ from`).
+pub fn page_message(text: &str) -> String {
+    use BasinField::*;
+    let all = [
+        UFrom, UTo, Nu, DuFrom, DuTo, Ndu, Param, From, To, Points, Samples,
+    ];
+    all.iter().fold(text.to_string(), |t, f| {
+        t.replace(f.flag(), field_label(*f))
+    })
+}
+
+/// A refused request's message (`--flag: what`) beside its box: `label: what`.
+pub fn refusal(field: Option<BasinField>, message: &str) -> String {
+    match field {
+        Some(f) => {
+            let what = message
+                .strip_prefix(&format!("{}: ", f.flag()))
+                .unwrap_or(message);
+            format!("{}: {}", field_label(f), page_message(what))
+        }
+        None => page_message(message),
     }
 }
 
