@@ -87,9 +87,10 @@ fn action_error(action: &Action) -> Option<String> {
 }
 
 /// The tours are data (`src/ui/stories/stories.json`, included in the build): it parses into
-/// the five stories, in the paper's order, with their steps.
+/// the five stories of the paper's findings in its order, then the basins' story, with their
+/// steps.
 #[test]
-fn the_tours_data_parses_into_the_five_stories_and_their_steps() {
+fn the_tours_data_parses_into_the_stories_and_their_steps() {
     let got: Vec<(&str, usize)> = STORIES.iter().map(|s| (s.id, s.steps.len())).collect();
     assert_eq!(
         got,
@@ -98,7 +99,8 @@ fn the_tours_data_parses_into_the_five_stories_and_their_steps() {
             ("hopf", 4),
             ("doubling", 5),
             ("backlash", 5),
-            ("bearing", 4)
+            ("bearing", 4),
+            ("basin", 4)
         ]
     );
     let first = &STORIES[0].steps[0];
@@ -636,6 +638,12 @@ fn check(claim: &Claim) -> Result<(), String> {
                 "folds at {folds:?} (claimed {at:?} ± {within}), unstable between: {unstable_between}"
             ))
         }
+        Claim::RestBasin {
+            from,
+            to,
+            points,
+            between,
+        } => rest_basin(from, to, points, between),
         Claim::Jump {
             from,
             to,
@@ -657,6 +665,46 @@ fn check(claim: &Claim) -> Result<(), String> {
                 ))
         }
     }
+}
+
+/// [`Claim::RestBasin`]: the fractions run `hcrg basins --param omega --fractions` makes (a
+/// few seeded starts suffice: the rest start is the first seed, whatever the samples).
+fn rest_basin(from: f64, to: f64, points: usize, between: (f64, f64)) -> Result<(), String> {
+    use hcrg::analysis::basins::{self, FractionSpec, Span};
+    let spec = FractionSpec {
+        param: SweepParam::Omega,
+        values: Span {
+            from,
+            to,
+            count: points,
+        },
+        plane: hcrg::ui::basins_panel::DEFAULT_PLANE,
+        samples: 16,
+        seed: basins::DEFAULT_SEED,
+    };
+    let (params, base) = (GearPairParams::paper(), Controls::default());
+    let values = basins::fractions(&params, &base, &Window::default(), &spec, |_| {})?;
+    let ids = basins::match_across(&values);
+    let changes = hcrg::basins_csv::rest_changes(&values, &ids);
+    let [(a, b, _, _)] = changes[..] else {
+        return Err(format!("the rest start changes basin at {changes:?}"));
+    };
+    let at = |v: f64| values.iter().find(|x| x.value == v).unwrap();
+    let rest_span = |v: f64| {
+        let x = at(v);
+        let r = x.attractors[x.rest].attractor;
+        r.u_max - r.u_min
+    };
+    let near = (a - between.0).abs() < 1e-9 && (b - between.1).abs() < 1e-9;
+    let both = at(a).attractors.len() >= 2 && at(b).attractors.len() >= 2;
+    (near && both && rest_span(a) < rest_span(b))
+        .then_some(())
+        .ok_or(format!(
+            "the rest start changes basin between Ω = {a} and {b} (claimed {between:?}), its u \
+             span {} -> {}, both orbits on either side: {both}",
+            rest_span(a),
+            rest_span(b)
+        ))
 }
 
 /// Every claim a story's text makes, against the library (the claims run in parallel).
@@ -701,6 +749,13 @@ fn a_false_claim_is_refused() {
         points: 15,
         direction: Direction::Up,
         between: (0.9, 0.91),
+    })
+    .is_err());
+    assert!(check(&Claim::RestBasin {
+        from: 0.9,
+        to: 0.905,
+        points: 2,
+        between: (0.9, 0.905),
     })
     .is_err());
 }

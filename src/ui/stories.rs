@@ -232,6 +232,20 @@ pub enum Claim {
         /// Largest distance of a fold from its claimed value.
         within: f64,
     },
+    /// The basin fractions along Ω over [from, to] (`points` values, at the defaults, over
+    /// the basins panel's default box: `hcrg basins --param omega --fractions`) have the rest
+    /// start change basin once, between the neighbouring values `between`, from the orbit
+    /// with the smaller u range to the one with the larger, both orbits there on either side.
+    RestBasin {
+        /// Low end.
+        from: f64,
+        /// High end.
+        to: f64,
+        /// Values.
+        points: usize,
+        /// The two values either side of the change.
+        between: (f64, f64),
+    },
     /// A continuation of Ω over [from, to] in `direction` has its largest change of the
     /// Poincaré u between two neighbouring values inside `between` (the jump off a fold).
     Jump {
