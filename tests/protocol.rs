@@ -566,6 +566,12 @@ fn error_fields_serialise_as_tagged_enums_and_round_trip() {
             r#"{"kind":"error","id":3,"field":{"map":"nx"},"message":"m"}"#,
         ),
         (
+            Some(ErrorField::Basin(
+                hcrg::analysis::basins::BasinField::DuFrom,
+            )),
+            r#"{"kind":"error","id":3,"field":{"basin":"du_from"},"message":"m"}"#,
+        ),
+        (
             None,
             r#"{"kind":"error","id":3,"field":null,"message":"m"}"#,
         ),
@@ -806,4 +812,116 @@ fn bad_loads_are_refused_and_named() {
     let text = serde_json::to_string(&r).unwrap();
     assert!(text.contains("\"kind\":\"set_load\""), "{text}");
     assert_eq!(serde_json::from_str::<Request>(&text).unwrap(), r);
+}
+
+/// Basin rows on the wire: the request and answer survive JSON, the answer is the library's
+/// `solve_plane` for those rows bit for bit, a diverged start's missing u range comes back as
+/// NaN, and a bad box is refused naming its field.
+#[test]
+fn basin_rows_on_the_wire_are_the_clis_rows() {
+    use hcrg::analysis::basins::{self, BasinField, Plane, RowAttractor, Span};
+    use hcrg::protocol::BasinLabel;
+    let plane = Plane {
+        u: Span {
+            from: -2.0,
+            to: 8.0,
+            count: 4,
+        },
+        du: Span {
+            from: -4.0,
+            to: 4.0,
+            count: 5,
+        },
+    };
+    let base = Controls {
+        omega: 0.95,
+        ..Controls::default()
+    };
+    let request = Request::BasinRows {
+        id: 9,
+        plane,
+        base,
+        window: Window::default(),
+        rows: vec![4, 1],
+    };
+    let text = serde_json::to_string(&request).unwrap();
+    assert_eq!(serde_json::from_str::<Request>(&text).unwrap(), request);
+    let mut s = solver();
+    let r = serve(&mut s, &request);
+    let back: Response = serde_json::from_str(&serde_json::to_string(&r).unwrap()).unwrap();
+    assert_eq!(back, r);
+    let Response::BasinRows { id, answer } = r else {
+        panic!("{r:?}")
+    };
+    let lib = basins::solve_plane(
+        &GearPairParams::paper(),
+        &base,
+        &Window::default(),
+        &plane,
+        &[4, 1],
+        |_| {},
+    )
+    .unwrap();
+    assert_eq!((id, answer.result()), (9, lib));
+    // the same worker's next rows reuse its preparation and still equal the library's
+    let again = serve(
+        &mut s,
+        &Request::BasinRows {
+            id: 10,
+            plane,
+            base,
+            window: Window::default(),
+            rows: vec![0],
+        },
+    );
+    let Response::BasinRows { answer, .. } = again else {
+        panic!("{again:?}")
+    };
+    let lib0 = basins::solve_plane(
+        &GearPairParams::paper(),
+        &base,
+        &Window::default(),
+        &plane,
+        &[0],
+        |_| {},
+    )
+    .unwrap();
+    assert_eq!(answer.result(), lib0);
+    let diverged = RowAttractor {
+        catalogue: None,
+        motion: Motion::Diverged,
+        u_min: f64::NAN,
+        u_max: f64::NAN,
+    };
+    let wire = BasinLabel::of(&diverged);
+    let json = serde_json::to_string(&wire).unwrap();
+    let row = serde_json::from_str::<BasinLabel>(&json).unwrap().row();
+    assert!(row.u_min.is_nan() && row.u_max.is_nan() && row.motion == Motion::Diverged);
+    let bad = serve(
+        &mut s,
+        &Request::BasinRows {
+            id: 11,
+            plane: Plane {
+                du: Span {
+                    count: 0,
+                    ..plane.du
+                },
+                ..plane
+            },
+            base,
+            window: Window::default(),
+            rows: vec![0],
+        },
+    );
+    assert!(
+        matches!(
+            bad,
+            Response::Error {
+                id: 11,
+                field: Some(ErrorField::Basin(BasinField::Ndu)),
+                ..
+            }
+        ),
+        "{bad:?}"
+    );
 }
