@@ -487,6 +487,11 @@ impl BasinsPanel {
         self.dealer.phase()
     }
 
+    /// Whether a plane or a fractions run is being computed.
+    pub fn busy(&self) -> bool {
+        self.dealer.running() || self.fractions_in_flight.is_some()
+    }
+
     /// The picked pixel.
     pub fn picked(&self) -> Option<(usize, usize)> {
         self.picked
@@ -754,7 +759,7 @@ impl BasinsPanel {
             state: self.phase().name(),
             text,
             pixels,
-            can_cancel: self.dealer.running() || self.fractions_in_flight.is_some(),
+            can_cancel: self.busy(),
             can_export: self.run.as_ref().is_some_and(BasinRun::is_complete),
             message: self.message.clone(),
             invalid: self.invalid,

@@ -111,7 +111,8 @@ await t.run(async () => {
   check('the link holds the plane', /au=-5,15,40&av=-10,10,30/.test(hash), hash);
 
   // Hover names a start's attractor; a click starts the live panel from it.
-  let p = await pixelPoint(30, 20);
+  await page.locator('#basins').scrollIntoViewIfNeeded();
+  const p = await pixelPoint(30, 20);
   await page.mouse.move(p.x, p.y);
   const hover = (await page.textContent('#basins-hover')).trim();
   check('hover names the attractor of a start', /→ attractor \d: period-1/.test(hover), hover);

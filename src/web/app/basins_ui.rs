@@ -7,7 +7,6 @@ use std::rc::Rc;
 
 use crate::protocol::{ErrorField, Response};
 use crate::ui::basins_panel::{self, BasinsPanel, Effect, FractionsForm, Msg};
-use crate::ui::pool::Phase;
 
 use super::super::basins_view::{self, BasinsView};
 use super::super::dom::{self, show_banner};
@@ -24,6 +23,7 @@ pub struct BasinsUi {
     pool: Option<Pool>,
     fractions: Option<WorkerClient>,
     redraw_pending: bool,
+    clock_pending: bool,
 }
 
 impl BasinsUi {
@@ -165,11 +165,22 @@ impl App {
             }
         }
         self.render_basins();
-        let fractions_running = self.bs.panel.status(0.0).fractions_state == "running";
-        if self.bs.panel.phase() == Phase::Running || fractions_running {
-            // The status line's clock.
-            dom::after_ms(500.0, || with_app(|app| app.render_basins()));
+        self.basins_clock();
+    }
+
+    /// The status line's clock: every half second while a run is on.
+    fn basins_clock(&mut self) {
+        if self.bs.clock_pending || !self.bs.panel.busy() {
+            return;
         }
+        self.bs.clock_pending = true;
+        dom::after_ms(500.0, || {
+            with_app(|app| {
+                app.bs.clock_pending = false;
+                app.render_basins();
+                app.basins_clock();
+            })
+        });
     }
 
     fn on_basins_pool(&mut self, i: usize, event: WorkerEvent) {
