@@ -485,3 +485,23 @@ fn the_page_has_every_element_the_panel_writes() {
         assert!(ids.contains(&hcrg::ui::basins_panel::field_input(field)));
     }
 }
+
+proptest::proptest! {
+    /// Any hash, however garbled: the panel's link parser never panics, and what it accepts is
+    /// a plane and a fractions range the library takes.
+    #[test]
+    fn any_link_gives_a_valid_run_or_a_notice(
+        u in "[-0-9.,e a]{0,16}",
+        v in "[-0-9.,e a]{0,16}",
+        f in "[-0-9.,e a]{0,20}",
+    ) {
+        let (link, notices) = from_hash(&format!("#au={u}&av={v}&af={f}"));
+        if let Some(p) = link.plane {
+            proptest::prop_assert!(p.validate().is_ok());
+        }
+        if let Some((values, samples)) = link.fractions {
+            proptest::prop_assert!(values.from < values.to && values.count >= 1 && samples >= 1);
+        }
+        proptest::prop_assert!(link.plane.is_some() || !notices.is_empty());
+    }
+}
