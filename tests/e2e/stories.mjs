@@ -53,6 +53,12 @@ const STEPS = {
     { omega: 1.283, bearing: 1 },
     { omega: 1.08, bearing: 1, preset: 'fig19b', sweep: { param: 'bearing', from: 0, to: 3, dir: 'up' } },
   ],
+  basin: [
+    { omega: 0.905, hold: true },
+    { omega: 0.905, hold: true },
+    { omega: 0.906, hold: true },
+    { omega: 0.906, hold: true },
+  ],
 };
 
 const panelState = () => page.evaluate(() => {
@@ -170,7 +176,7 @@ try {
 
   // ---- Every story, every step, by keyboard.
   const ids = await page.$$eval('#story-list [data-story]', (bs) => bs.map((b) => b.dataset.story));
-  check('the list names the five stories of the paper', JSON.stringify(ids) === JSON.stringify(Object.keys(STEPS)), ids.join(','));
+  check('the list names the stories', JSON.stringify(ids) === JSON.stringify(Object.keys(STEPS)), ids.join(','));
   for (const id of ids) {
     await page.click('#stories'); // from a story: back to the list
     if (!(await page.isVisible('#story-menu'))) await page.click('#stories');
