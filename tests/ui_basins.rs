@@ -226,9 +226,13 @@ fn the_page_labels_the_plane_as_the_cli_does_coarse_first() {
             .find(|x| x.starts_with(&format!("# attractor {} =", l.number)))
             .unwrap();
         assert!(line.contains(&format!("fraction {}", l.fraction)), "{line}");
-        assert!(l.text.contains("m/s"), "{}", l.text);
+        assert!(
+            l.text.contains("m/s") && l.text.contains("Δu₀′"),
+            "{}",
+            l.text
+        );
     }
-    assert!(legend[0].text.contains("rest start"));
+    assert!(legend[0].text.contains("where the rest start ends"));
     // the hover read-out names the attractor of a start
     let said = p.describe(3, 4).unwrap();
     let n = p.attractor_at(3, 4).unwrap();

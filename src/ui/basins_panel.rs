@@ -853,11 +853,18 @@ impl BasinsPanel {
                     n.count as f64 / total as f64
                 };
                 let a = &n.attractor;
-                let rest = if i == 0 { " — the rest start's" } else { "" };
+                let rest = if i == 0 {
+                    " (where the rest start ends)"
+                } else {
+                    ""
+                };
                 let kick = run.catalogue().get(i).and_then(|c| c.kick.as_ref()).map_or(
                     String::new(),
                     |k| {
-                        let text = basins_csv::kick_text(k, scales);
+                        // The CLI's words, its shift components named as the plane's axes.
+                        let text = basins_csv::kick_text(k, scales)
+                            .replace("(du ", "(Δu₀ ")
+                            .replace(", ddu ", ", Δu₀′ ");
                         format!("; smallest kicks off it: {}", text.trim_start_matches(", "))
                     },
                 );
