@@ -34,6 +34,7 @@ use super::readout;
 use super::worker_client::{WorkerClient, WorkerEvent, WORKER_URL};
 use live_ui::{LiveDraw, Shown};
 
+mod basins_ui;
 mod branch_ui;
 mod live_ui;
 mod load_ui;
@@ -85,6 +86,8 @@ pub struct App {
     /// The orbit-continuation panel (its own worker, started at the first run).
     br: branch_ui::BranchUi,
     sy: study_ui::StudyUi,
+    /// The basins-of-attraction panel (its own worker pool, started at the first use).
+    bs: basins_ui::BasinsUi,
     /// Live charts drawn in slices, so a slow laptop's frames stay short: see [`LiveDraw`].
     ld: LiveDraw,
     /// The live-chart worker, where the browser can run it ([`paint_ui`]).
@@ -186,6 +189,7 @@ pub fn start() {
         stories: stories_ui::StoriesUi::default(),
         br: branch_ui::BranchUi::default(),
         sy: study_ui::StudyUi::default(),
+        bs: basins_ui::BasinsUi::build(),
         ld: LiveDraw::default(),
         painter: None,
         paint: PaintQueue::default(),
@@ -221,6 +225,7 @@ pub fn start() {
         app.start_map_from_link(&location_hash());
         app.start_branch_from_link(&location_hash());
         app.start_study_from_link(&location_hash());
+        app.start_basins_from_link(&location_hash());
         app.story(crate::ui::stories::Msg::FromLink(story));
         app.write_hash();
     });
@@ -236,6 +241,8 @@ pub fn start() {
         "branch",
         "study",
         "campbell",
+        "basins",
+        "basins-fractions",
     ]);
     charts::watch_sizes(&watched, || {
         super::mesh::refit();
@@ -245,6 +252,8 @@ pub fn start() {
             app.draw_tvms();
             app.draw_branch();
             app.draw_study();
+            app.draw_basins();
+            app.draw_basin_fractions();
         })
     });
 }
@@ -371,6 +380,8 @@ fn wire_page_events() {
                 app.draw_tvms();
                 app.draw_branch();
                 app.draw_study();
+                app.draw_basins();
+                app.draw_basin_fractions();
             })
         });
     }
@@ -561,6 +572,8 @@ impl App {
         self.draw_tvms();
         self.draw_branch();
         self.draw_study();
+        self.draw_basins();
+        self.draw_basin_fractions();
     }
 
     fn write_hash(&mut self) {
@@ -573,7 +586,8 @@ impl App {
         .to_hash()
             + &self.mp.hash()
             + &self.br.panel.hash()
-            + &self.sy.panel.hash();
+            + &self.sy.panel.hash()
+            + &self.bs.panel.hash();
         if hash != self.written_hash {
             if let Some(w) = web_sys::window() {
                 if let Ok(h) = w.history() {
@@ -660,6 +674,8 @@ impl App {
                 | Response::SweepEvents { .. }
                 | Response::MapRows { .. }
                 | Response::MapCurves { .. }
+                | Response::BasinRows { .. }
+                | Response::BasinFractions { .. }
                 | Response::Branch { .. }
                 | Response::Orbit { .. }
                 | Response::DesignStudy { .. }

@@ -204,6 +204,8 @@ pub fn take(pool: Option<&mut Pool>, i: usize, event: WorkerEvent, what: &str) -
         | Response::SweepEvents { id, .. }
         | Response::MapRows { id, .. }
         | Response::MapCurves { id, .. }
+        | Response::BasinRows { id, .. }
+        | Response::BasinFractions { id, .. }
         | Response::Branch { id, .. }
         | Response::Orbit { id, .. }
         | Response::DesignStudy { id, .. }

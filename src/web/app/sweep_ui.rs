@@ -459,6 +459,7 @@ impl App {
         }
         self.set_branch_preamble();
         self.set_study_preamble(load);
+        self.set_basins_preamble();
     }
 
     fn on_pool(&mut self, i: usize, event: WorkerEvent) {
