@@ -1,8 +1,8 @@
 #!/usr/bin/env bash
 # Trunk post_build hook (Trunk.toml [[hooks]]), also runnable by hand on a built folder:
 #   bash scripts/post-build.sh [DIR]      (DIR defaults to Trunk's $TRUNK_STAGING_DIR)
-# 1. Puts assets/worker-loader.js in place of Trunk's worker loader shim (same two calls, plus
-#    a clear error when the worker's wasm fails to load).
+# 1. Puts assets/worker-loader.js in place of Trunk's worker loader shims, the first worker's
+#    and the study worker's (same two calls, plus a clear error when the wasm fails to load).
 # 2. Writes DIR/sw.js: the service worker (assets/sw.js) preceded by its VERSION (a hash of
 #    every file's name and content) and FILES (every file of the build, relative paths), so
 #    each build caches exactly its own files and a new build is a new service worker.
@@ -11,18 +11,21 @@ here="$(cd "$(dirname "$0")/.." && pwd)"
 dir="${1:-${TRUNK_STAGING_DIR:?usage: post-build.sh DIR (or run as a Trunk hook)}}"
 cd "$dir"
 
-# What Trunk 0.21's data-loader-shim writes for the `worker` binary (quotes aside). If a Trunk update writes
-# something else, stop rather than guess.
-loader=worker_loader.js
-if [ -f "$loader" ]; then
-  trunk_shim="importScripts('./worker.js');wasm_bindgen('./worker_bg.wasm');"
+# What Trunk 0.21's data-loader-shim writes for a worker binary (quotes aside): the first
+# worker (`worker`) and the study worker (`study_worker`) each get assets/worker-loader.js with
+# their own file names. If a Trunk update writes something else, stop rather than guess.
+for name in worker study_worker; do
+  loader=${name}_loader.js
+  [ -f "$loader" ] || continue
+  ours=$(sed "s#\./worker\.js#./$name.js#; s#worker_bg\.wasm#${name}_bg.wasm#g" "$here/assets/worker-loader.js")
+  trunk_shim="importScripts('./$name.js');wasm_bindgen('./${name}_bg.wasm');"
   if [ "$(tr -d ' \n' < "$loader" | tr '"' "'")" = "$trunk_shim" ]; then
-    cp "$here/assets/worker-loader.js" "$loader"
-  elif ! cmp -s "$here/assets/worker-loader.js" "$loader"; then
+    printf '%s\n' "$ours" > "$loader"
+  elif [ "$(cat "$loader")" != "$ours" ]; then
     echo "post-build.sh: unexpected $loader from Trunk; update assets/worker-loader.js" >&2
     exit 1
   fi
-fi
+done
 
 files=$(find . -type f ! -name sw.js -printf '%P\n' | LC_ALL=C sort)
 [ -n "$files" ] || { echo "post-build.sh: $dir is empty" >&2; exit 1; }

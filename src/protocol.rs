@@ -688,9 +688,19 @@ impl Column {
     }
 }
 
-/// Serve one request of a worker. `live` carries the live panel's state between requests.
-/// Never panics on bad input: errors come back as [`Response::Error`].
+/// Serve one request of a worker: the studies' requests ([`serve_study`]) and the rest
+/// ([`serve_core`]). `live` carries the live panel's state between requests. Never panics on
+/// bad input: errors come back as [`Response::Error`].
 pub fn serve(live: &mut crate::analysis::live::LiveSolver, request: &Request) -> Response {
+    serve_study(live, request).unwrap_or_else(|| serve_core(live, request))
+}
+
+/// Serve what the page's first worker binary does: the live panel, the pair (stiffness,
+/// load), sweeps and maps (their rows and curves). A study's request (orbit continuation,
+/// basins, design study, Campbell diagram) is refused: the study worker, loaded when a study
+/// panel is first used, serves those ([`serve_study`]), so this binary does not carry their
+/// code.
+pub fn serve_core(live: &mut crate::analysis::live::LiveSolver, request: &Request) -> Response {
     match request {
         Request::Live {
             id,
@@ -817,6 +827,28 @@ pub fn serve(live: &mut crate::analysis::live::LiveSolver, request: &Request) ->
                 *curve,
             ),
         },
+        Request::Branch { id, .. }
+        | Request::Orbit { id, .. }
+        | Request::BasinRows { id, .. }
+        | Request::BasinFractions { id, .. }
+        | Request::DesignStudy { id, .. }
+        | Request::Campbell { id, .. } => Response::Error {
+            id: *id,
+            field: None,
+            message: "this worker serves the live panel, sweeps and maps; studies go to the \
+                      study worker"
+                .into(),
+        },
+    }
+}
+
+/// Serve a study's request (orbit continuation, basins, design study, Campbell diagram);
+/// `None` for the others ([`serve_core`] serves them).
+pub fn serve_study(
+    live: &mut crate::analysis::live::LiveSolver,
+    request: &Request,
+) -> Option<Response> {
+    Some(match request {
         Request::Branch {
             id,
             spec,
@@ -866,7 +898,8 @@ pub fn serve(live: &mut crate::analysis::live::LiveSolver, request: &Request) ->
             base,
             window,
         } => basins::serve_fractions(&live.params, *id, spec, base, window),
-    }
+        _ => return None,
+    })
 }
 
 /// A refused [`Request::Branch`] or [`Request::Orbit`]: the field when an input is at fault.

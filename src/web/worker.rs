@@ -19,10 +19,15 @@ use crate::protocol::{Request, Response};
 use super::wire;
 use crate::ui::queue::RequestQueue;
 
+/// How a worker binary serves a request ([`crate::protocol::serve_core`] in the first worker,
+/// [`crate::protocol::serve`] in the study worker).
+pub type Serve = fn(&mut LiveSolver, &Request) -> Response;
+
 /// The worker's solver state: the live panel's solver (which carries the last steady state
-/// from one request to the next). Requests are served by [`crate::protocol::serve`].
+/// from one request to the next) and how requests are served.
 pub struct Handler {
     live: LiveSolver,
+    serve: Serve,
 }
 
 impl Default for Handler {
@@ -34,14 +39,20 @@ impl Default for Handler {
 impl Handler {
     /// A handler whose live solver integrates the gear pair `params`.
     pub fn new(params: GearPairParams) -> Self {
+        Self::serving(params, crate::protocol::serve)
+    }
+
+    /// A handler that serves with `serve`.
+    pub fn serving(params: GearPairParams, serve: Serve) -> Self {
         Self {
             live: LiveSolver::new(params),
+            serve,
         }
     }
 
     /// Serve one request.
     pub fn handle(&mut self, request: Request) -> Response {
-        crate::protocol::serve(&mut self.live, &request)
+        (self.serve)(&mut self.live, &request)
     }
 }
 
@@ -202,9 +213,19 @@ pub(super) fn now_ms() -> f64 {
         .map_or(0.0, |p| p.now())
 }
 
-/// The worker's entry: install the panic hook, set the message handler, post `Ready`. A
-/// worker named [`super::painter::PAINTER_NAME`] is the live-chart worker instead.
+/// The first worker's entry (the live panel, the pair, sweeps and maps:
+/// [`crate::protocol::serve_core`]): install the panic hook, set the message handler, post
+/// `Ready`. A worker named [`super::painter::PAINTER_NAME`] is the live-chart worker instead.
 pub fn run() {
+    run_serving(crate::protocol::serve_core);
+}
+
+/// The study worker's entry: every request, the studies' included ([`crate::protocol::serve`]).
+pub fn run_studies() {
+    run_serving(crate::protocol::serve);
+}
+
+fn run_serving(serve: Serve) {
     super::panic::install_worker_hook();
     let scope: DedicatedWorkerGlobalScope = js_sys::global().unchecked_into();
     if scope.name() == super::painter::PAINTER_NAME {
@@ -214,7 +235,7 @@ pub fn run() {
     let worker = Rc::new(RefCell::new(Worker {
         scope: scope.clone(),
         queue: RequestQueue::default(),
-        handler: Handler::default(),
+        handler: Handler::serving(GearPairParams::paper(), serve),
         scheduled: false,
         serve: None,
         panic_next: false,

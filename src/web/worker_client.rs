@@ -30,6 +30,10 @@ use super::wire;
 /// The worker's loader script (Trunk's `data-loader-shim`; worker names are not hashed).
 pub const WORKER_URL: &str = "./worker_loader.js";
 
+/// The study worker's loader (the orbit continuation, basins, design study): started when a
+/// study panel is first used, so the page's first load does not fetch its code.
+pub const STUDY_WORKER_URL: &str = "./study_worker_loader.js";
+
 /// Label of the live panel's worker (the sweep pool's are `sweep-{i}`).
 pub const LIVE_LABEL: &str = "live";
 

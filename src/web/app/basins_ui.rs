@@ -12,7 +12,7 @@ use super::super::basins_view::{self, BasinsView};
 use super::super::dom::{self, show_banner};
 use super::super::export::{download_png, download_text, print_canvas};
 use super::super::pool::{self, pool_size, Pool, PoolEvent};
-use super::super::worker_client::{WorkerClient, WorkerEvent, WORKER_URL};
+use super::super::worker_client::{WorkerClient, WorkerEvent, STUDY_WORKER_URL};
 use super::{with_app, App};
 
 /// The panel's state, view and workers.
@@ -104,7 +104,7 @@ impl App {
             let sink = |i: usize| -> Rc<dyn Fn(WorkerEvent)> {
                 Rc::new(move |ev| with_app(move |a| a.on_basins_pool(i, ev)))
             };
-            match Pool::start(WORKER_URL, pool_size(), sink) {
+            match Pool::start(STUDY_WORKER_URL, pool_size(), sink) {
                 Ok(p) => self.bs.pool = Some(p),
                 Err(e) => show_banner(&format!("basins workers: {e}"), true),
             }
@@ -113,7 +113,7 @@ impl App {
 
     fn start_fractions_worker(&mut self) {
         let sink: Rc<dyn Fn(WorkerEvent)> = Rc::new(|ev| with_app(move |a| a.on_fractions(ev)));
-        match WorkerClient::start_labelled(WORKER_URL, "basin-fractions", sink) {
+        match WorkerClient::start_labelled(STUDY_WORKER_URL, "basin-fractions", sink) {
             Ok(mut c) => {
                 c.set_preamble(self.pool_preamble(), true);
                 self.bs.fractions = Some(c);

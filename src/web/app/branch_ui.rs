@@ -10,7 +10,7 @@ use crate::ui::units::SweepAxes;
 
 use super::super::branch_view::BranchView;
 use super::super::dom::{self, show_banner};
-use super::super::worker_client::{WorkerClient, WorkerEvent, WORKER_URL};
+use super::super::worker_client::{WorkerClient, WorkerEvent, STUDY_WORKER_URL};
 use super::{sweep_ui, with_app, App};
 
 /// Ids of the panel's requests start here (its answers come from its own worker, but the
@@ -110,7 +110,7 @@ impl App {
 
     fn start_branch_worker(&mut self) {
         let sink: Rc<dyn Fn(WorkerEvent)> = Rc::new(|ev| with_app(move |a| a.on_branch_worker(ev)));
-        match WorkerClient::start_labelled(WORKER_URL, "branch", sink) {
+        match WorkerClient::start_labelled(STUDY_WORKER_URL, "branch", sink) {
             Ok(mut c) => {
                 c.set_preamble(self.pool_preamble(), true);
                 self.br.client = Some(c);

@@ -12,7 +12,7 @@ use crate::ui::study_panel::{self, range_of_form, Effect, Msg, StudyPanel};
 
 use super::super::dom::{self, show_banner};
 use super::super::study_view::StudyView;
-use super::super::worker_client::{WorkerClient, WorkerEvent, WORKER_URL};
+use super::super::worker_client::{WorkerClient, WorkerEvent, STUDY_WORKER_URL};
 use super::{with_app, App};
 
 /// Ids of the panel's requests start here (after the orbit continuation's).
@@ -167,7 +167,7 @@ impl App {
 
     fn start_study_worker(&mut self) {
         let sink: Rc<dyn Fn(WorkerEvent)> = Rc::new(|ev| with_app(move |a| a.on_study_worker(ev)));
-        match WorkerClient::start_labelled(WORKER_URL, "study", sink) {
+        match WorkerClient::start_labelled(STUDY_WORKER_URL, "study", sink) {
             Ok(mut c) => {
                 c.set_preamble(self.pool_preamble(), true);
                 self.sy.client = Some(c);

@@ -314,6 +314,33 @@ fn draw_events(
     Ok(())
 }
 
+/// One sample's `dot` × `dot` square at pixel (x, y) (its top left), clipped to the `limit`
+/// (width, height) of the sample area, in `rgb`. The page's UI binary is optimised for size,
+/// so the diagram's hot loop is written out here (clipped once, indexed directly) rather than
+/// left to inlining.
+#[inline(always)]
+fn stamp(
+    data: &mut [u8],
+    stride: usize,
+    (x, y): (i32, i32),
+    dot: i32,
+    limit: (i32, i32),
+    rgb: [u8; 3],
+) {
+    let (x0, x1) = (x.max(0), (x + dot).min(limit.0));
+    let (y0, y1) = (y.max(0), (y + dot).min(limit.1));
+    for yy in y0..y1 {
+        let row = yy as usize * stride;
+        for xx in x0..x1 {
+            let i = row + xx as usize * 4;
+            data[i] = rgb[0];
+            data[i + 1] = rgb[1];
+            data[i + 2] = rgb[2];
+            data[i + 3] = 255;
+        }
+    }
+}
+
 /// Write the samples, the band and the marker as pixels into the plot area.
 fn paint(
     canvas: &HtmlCanvasElement,
@@ -371,13 +398,6 @@ fn paint(
             }
         }
     }
-    let mut put = |x: i32, y: i32, rgb: [u8; 3]| {
-        if x >= 0 && x < w && y >= 0 && y < band_top {
-            let i = y as usize * stride + x as usize * 4;
-            data[i..i + 3].copy_from_slice(&rgb);
-            data[i + 3] = 255;
-        }
-    };
     let down_first = columns
         .iter()
         .filter(|c| c.direction == Direction::Down)
@@ -401,11 +421,7 @@ fn paint(
                 continue;
             }
             let py = py as i32 - dot / 2;
-            for dy in 0..dot {
-                for dx in 0..dot {
-                    put(px + dx, py + dy, rgb);
-                }
-            }
+            stamp(&mut data, stride, (px, py), dot, (w, band_top), rgb);
         }
     }
     // The band: one span per column, up sweep over down sweep when both are shown.
