@@ -338,7 +338,7 @@ pub fn detect(
 /// The events between values i and i + 1 of a branch, for each i in `pairs`, refined, in sweep
 /// order; none for a pair where either value, or a value the refinement meets between them,
 /// gives no pair to solve ([`Motion::Invalid`]). The converged exponents the chaos onsets need
-/// are computed first, together on SIMD lanes ([`onset_exponents`]); natively the pairs are
+/// are computed first, together on SIMD lanes; natively the pairs are
 /// then refined in parallel (rayon). The result depends on neither.
 pub fn events_in(
     family: &impl Family,

@@ -245,7 +245,7 @@ pub fn converged_exponent_from(
 
 /// [`converged_exponent_from`] for many (system, state) pairs at once (no prior window), each
 /// estimate bit for bit the one that function gives: the tangent flows run on SIMD lanes
-/// ([`LaneSet`], whose periods equal the scalar RK4 periods), and a lane whose exponent has
+/// ([`LaneSet`](crate::integrate::lanes::LaneSet), whose periods equal the scalar RK4 periods), and a lane whose exponent has
 /// converged takes the next pair. Natively the pairs are shared among rayon's threads.
 pub fn converged_exponents_from(
     jobs: &[(&GearSystem, State)],

@@ -3,14 +3,15 @@
 //! read-out, the picked note and the export buttons), renders what
 //! [`crate::ui::basins_panel::BasinsPanel`] decides and forwards their events to it.
 //!
-//! Test contract: #basins-u-from, #basins-u-to, #basins-nu, #basins-du-from, #basins-du-to,
-//! #basins-ndu, #basins-run, #basins-cancel, canvas #basins (data-left/-top/-width/-height:
-//! the image in CSS px; data-nu, data-ndu, data-drawn), #basins-status[data-state = idle |
-//! running | done | cancelled][data-pixels][data-coarse-ms][data-elapsed-ms], #basins-msg,
-//! #basins-legend li[data-attractor][data-fraction], #basins-hover, #basins-picked,
-//! #basins-csv, #basins-png; #basins-fr-from, #basins-fr-to, #basins-fr-points,
-//! #basins-fr-samples, #basins-fr-run, canvas #basins-fractions, #basins-fr-status[data-state]
-//! [data-rest-change], #basins-fr-legend, #basins-fr-csv.
+//! Test contract: `#basins-u-from`, `#basins-u-to`, `#basins-nu`, `#basins-du-from`,
+//! `#basins-du-to`, `#basins-ndu`, `#basins-run`, `#basins-cancel`, canvas `#basins`
+//! (`data-left/-top/-width/-height`: the image in CSS px; `data-nu`, `data-ndu`, `data-drawn`),
+//! `#basins-status[data-state = idle | running | done | cancelled][data-pixels]
+//! [data-coarse-ms][data-elapsed-ms]`, `#basins-msg`,
+//! `#basins-legend li[data-attractor][data-fraction]`, `#basins-hover`, `#basins-picked`,
+//! `#basins-csv`, `#basins-png`; `#basins-fr-from`, `#basins-fr-to`, `#basins-fr-points`,
+//! `#basins-fr-samples`, `#basins-fr-run`, canvas `#basins-fractions`,
+//! `#basins-fr-status[data-state][data-rest-change]`, `#basins-fr-legend`, `#basins-fr-csv`.
 
 use wasm_bindgen::JsCast;
 use web_sys::{Element, HtmlCanvasElement, MouseEvent};
