@@ -22,6 +22,8 @@ pub struct BranchUi {
     pub panel: BranchPanel,
     pub view: Option<BranchView>,
     client: Option<WorkerClient>,
+    /// The status clock is scheduled.
+    ticking: bool,
     redraw_pending: bool,
 }
 
@@ -31,6 +33,7 @@ impl Default for BranchUi {
             panel: BranchPanel::new(FIRST_ID),
             view: BranchView::build(),
             client: None,
+            ticking: false,
             redraw_pending: false,
         }
     }
@@ -102,9 +105,18 @@ impl App {
             }
         }
         self.render_branch();
-        if self.br.panel.phase() == branch_panel::Phase::Running {
-            // The status line's clock.
-            dom::after_ms(500.0, || with_app(|app| app.render_branch()));
+        if !self.br.ticking && self.br.panel.phase() == branch_panel::Phase::Running {
+            self.br.ticking = true;
+            dom::after_ms(500.0, || with_app(|app| app.tick_branch()));
+        }
+    }
+
+    /// The status line's clock: rendered every 500 ms while a run is on.
+    fn tick_branch(&mut self) {
+        self.render_branch();
+        self.br.ticking = self.br.panel.phase() == branch_panel::Phase::Running;
+        if self.br.ticking {
+            dom::after_ms(500.0, || with_app(|app| app.tick_branch()));
         }
     }
 
