@@ -427,3 +427,71 @@ fn bad_input_names_the_field() {
         "kind: no period-doubling on the branch from Ω = 0.85 to 1 (at ζ_m = 0.04)"
     );
 }
+
+/// The Neimark–Sacker point of the period-1 branch near Ω = 1.0529 (the orbit the up sweep
+/// leaves for a torus), continued in (Ω, ζ_m): every point has a complex pair of multipliers
+/// within 1e-6 of the unit circle, the curve crosses ζ_m = 0.04 at the branch's own
+/// Neimark–Sacker point, and at another damping the one-parameter branch finds its
+/// Neimark–Sacker point where the curve says (two methods, one answer).
+#[test]
+fn the_neimark_sacker_curve_holds_a_complex_pair_on_the_unit_circle() {
+    let (from, to) = (1.02, 1.08);
+    let spec = CurveSpec::new(
+        CurveKind::NeimarkSacker,
+        (SweepParam::Omega, from, to),
+        (SweepParam::Zeta, 0.03, 0.06),
+    );
+    let r = bifurcation_curves(
+        &GearPairParams::paper(),
+        &Controls::default(),
+        &Window::default(),
+        &spec,
+    )
+    .unwrap();
+    assert!(!r.curves.is_empty());
+    let rows: Vec<_> = r.rows.iter().filter(|p| p.curve == 1).collect();
+    assert!(rows.len() > 5, "{} points", rows.len());
+    for row in &rows {
+        assert_eq!(row.kind, CurveKind::NeimarkSacker);
+        let on_circle = row
+            .floquet_multipliers
+            .iter()
+            .filter(|z| z[1].abs() > 1e-6)
+            .map(|z| (z[0].hypot(z[1]) - 1.0).abs())
+            .fold(f64::INFINITY, f64::min);
+        assert!(on_circle < 1e-6, "{row:?}");
+    }
+    assert!(
+        (r.curves[0].events[0] - 1.0529).abs() < 1e-3,
+        "{:?}",
+        r.curves[0]
+    );
+    let row = rows
+        .iter()
+        .min_by(|a, b| {
+            (a.params[1] - 0.05)
+                .abs()
+                .total_cmp(&(b.params[1] - 0.05).abs())
+        })
+        .unwrap();
+    let base = Controls::default().with(Control::Zeta, row.params[1]);
+    let branch = orbit_branches(
+        &GearPairParams::paper(),
+        &base,
+        &Window::default(),
+        &BranchSpec::new(SweepParam::Omega, from, to),
+    )
+    .unwrap();
+    let ns: Vec<f64> = branch
+        .events
+        .iter()
+        .filter(|e| e.kind == EventKind::NeimarkSacker)
+        .map(|e| e.value)
+        .collect();
+    assert!(
+        ns.iter().any(|v| (v - row.params[0]).abs() < 1e-4),
+        "curve at ζ_m = {}: Ω = {}; branch's Neimark–Sacker points {ns:?}",
+        row.params[1],
+        row.params[0]
+    );
+}

@@ -267,10 +267,12 @@ fn the_curves_toggle_asks_the_workers_for_every_kind_and_draws_the_answers() {
         .collect();
     assert_eq!(kinds, CurveKind::ALL);
     assert!(panel.deal(&[0, 1]).is_empty(), "each kind is asked once");
-    assert!(panel.curves_status().contains("0 of 3"));
+    assert!(panel
+        .curves_status()
+        .contains(&format!("0 of {}", CurveKind::ALL.len())));
 
     // A crash of the worker holding the grazing request asks for it again.
-    let grazing = &sends[2];
+    let grazing = &sends[3];
     assert_eq!(
         CurvesState::task_kind(grazing.index),
         Some(CurveKind::Grazing)
@@ -308,7 +310,11 @@ fn the_curves_toggle_asks_the_workers_for_every_kind_and_draws_the_answers() {
     assert!(fx.contains(&Effect::Redraw));
     let o = panel.overlay().expect("an overlay once an answer is in");
     assert_eq!(o.notes, vec!["no fold curve: no fold here".to_string()]);
-    for (s, why) in [(&sends[1], "none"), (&again[0], "none either")] {
+    for (s, why) in [
+        (&sends[1], "none"),
+        (&sends[2], "none here"),
+        (&again[0], "none either"),
+    ] {
         panel.update(
             Msg::CurvesAnswer {
                 id: s.id,
@@ -322,7 +328,7 @@ fn the_curves_toggle_asks_the_workers_for_every_kind_and_draws_the_answers() {
     }
     let status = panel.curves_status();
     assert!(status.starts_with("curves: 0 curves"), "{status}");
-    assert_eq!(panel.overlay().unwrap().notes.len(), 3);
+    assert_eq!(panel.overlay().unwrap().notes.len(), CurveKind::ALL.len());
 
     // Off: the overlay goes and late answers are dropped.
     panel.update(Msg::Curves(false), 9.0);
@@ -348,7 +354,7 @@ fn a_map_run_with_the_toggle_on_asks_for_its_curves_and_a_zoom_for_the_new_box()
     panel.set_curves(true);
     run_both(&mut panel);
     let curves = drive(&mut panel, 2);
-    assert_eq!(curves.len(), 3);
+    assert_eq!(curves.len(), CurveKind::ALL.len());
     panel.update(
         Msg::Zoom {
             x: (0.9, 1.0),
@@ -357,7 +363,7 @@ fn a_map_run_with_the_toggle_on_asks_for_its_curves_and_a_zoom_for_the_new_box()
         3.0,
     );
     let curves = drive(&mut panel, 2);
-    assert_eq!(curves.len(), 3);
+    assert_eq!(curves.len(), CurveKind::ALL.len());
     let Request::MapCurves { grid, .. } = &curves[0].request else {
         panic!()
     };

@@ -10,13 +10,15 @@
 //!   augmented: g = 0 exactly where M − I is singular, one multiplier at +1), b and c the left
 //!   and right null vectors of M − I at the last point, updated along the curve;
 //! - a period doubling: the same with M + I (a multiplier at −1);
-//! - a grazing: the grazing monitor ([`PlaneMap::monitors`]) of the grazed boundary.
+//! - a grazing: the grazing monitor ([`PlaneMap::monitors`]) of the grazed boundary;
+//! - a Neimark–Sacker point: |μ|² − 1 of the complex pair of multipliers nearest the unit
+//!   circle (the curve ends where that pair turns real, a strong resonance).
 //!
 //! M is the monodromy of the period-n map. The test function's gradient follows from the
 //! bordered system's adjoint: with [[M ∓ I]ᵀ, c], [bᵀ, 0]] [w; g] = [0; 1],
 //! ∂g/∂z_k = −wᵀ (∂M/∂z_k) v; its x-part is −wᵀ (M(x + εv) − M(x − εv)) / 2ε (the second
 //! derivative of P is symmetric), its p-part a mixed central difference of four maps. A
-//! grazing monitor's gradient is a central difference.
+//! grazing monitor's and the Neimark–Sacker test's gradients are central differences.
 //!
 //! **The continuation** is the orbit engine's ([`super::branch`]): predictor along the unit
 //! tangent of z, a chord corrector on [H(z); t·(z − z_k) − h] = 0 with the Jacobian of the last
@@ -117,13 +119,16 @@ pub enum CurveKind {
     PeriodDoubling,
     /// The orbit touches a clearance boundary (one grazing monitor at zero).
     Grazing,
+    /// A complex pair of multipliers on the unit circle (a torus is born).
+    NeimarkSacker,
 }
 
 impl CurveKind {
     /// Every kind, in the order the CLI lists them.
-    pub const ALL: [CurveKind; 3] = [
+    pub const ALL: [CurveKind; 4] = [
         CurveKind::Fold,
         CurveKind::PeriodDoubling,
+        CurveKind::NeimarkSacker,
         CurveKind::Grazing,
     ];
 
@@ -133,6 +138,7 @@ impl CurveKind {
             CurveKind::Fold => EventKind::Fold,
             CurveKind::PeriodDoubling => EventKind::PeriodDoubling,
             CurveKind::Grazing => EventKind::Grazing,
+            CurveKind::NeimarkSacker => EventKind::NeimarkSacker,
         }
     }
 
@@ -151,9 +157,22 @@ impl CurveKind {
         match self {
             CurveKind::Fold => Some(1.0),
             CurveKind::PeriodDoubling => Some(-1.0),
-            CurveKind::Grazing => None,
+            CurveKind::Grazing | CurveKind::NeimarkSacker => None,
         }
     }
+}
+
+/// A multiplier whose imaginary part is below this (relative to 1 + |re|) is real.
+const COMPLEX: f64 = 1e-8;
+
+/// The Neimark–Sacker test of a monodromy: |μ|² − 1 of its complex pair nearest the unit
+/// circle; `None` when no multiplier is complex.
+pub fn neimark_sacker_test(m: &DMatrix<f64>) -> Option<f64> {
+    let (_, mu) = multipliers_of(m);
+    mu.iter()
+        .filter(|z| z[1].abs() > COMPLEX * (1.0 + z[0].abs()))
+        .map(|z| z[0] * z[0] + z[1] * z[1] - 1.0)
+        .min_by(|a, b| a.abs().total_cmp(&b.abs()))
 }
 
 /// A codimension-two point: where a curve meets another event.
@@ -406,6 +425,7 @@ impl<M: PlaneMap> Defining<'_, M> {
     ) -> Option<f64> {
         match (self.kind.shift(), border) {
             (Some(sigma), Some(b)) => bordered_null(&shifted(m, sigma), b).map(|(_, g, _)| g),
+            _ if self.kind == CurveKind::NeimarkSacker => neimark_sacker_test(m),
             _ => self
                 .map
                 .monitors(x, p, self.period)
@@ -503,10 +523,10 @@ impl<M: PlaneMap> Defining<'_, M> {
             .then_some((grad, quadratic, next))
     }
 
-    /// The gradient of the grazing monitor by central differences.
+    /// The gradient of the grazing monitor, or of the Neimark–Sacker test, by central
+    /// differences.
     fn monitor_gradient(&self, z: &DVector<f64>) -> Option<DVector<f64>> {
         let d = self.dim();
-        let i = self.monitor?;
         let (x, p) = self.split(z);
         let mut grad = DVector::zeros(d + 2);
         for k in 0..d + 2 {
@@ -519,7 +539,14 @@ impl<M: PlaneMap> Defining<'_, M> {
                 let mut y = z.clone();
                 y[k] += s;
                 let (x, p) = self.split(&y);
-                self.map.monitors(x, p, self.period).get(i).copied()
+                if self.kind == CurveKind::NeimarkSacker {
+                    let (_, m) = self.map.flow_with_monodromy(x, p, self.period)?;
+                    return neimark_sacker_test(&m);
+                }
+                self.map
+                    .monitors(x, p, self.period)
+                    .get(self.monitor?)
+                    .copied()
             };
             grad[k] = (at(h)? - at(-h)?) / (2.0 * h);
         }
@@ -542,11 +569,13 @@ impl<M: PlaneMap> Defining<'_, M> {
                 out.push((CodimTwoKind::FoldGrazing, self.monitor, det(1.0)));
                 out.push((CodimTwoKind::FlipGrazing, self.monitor, det(-1.0)));
             }
+            // its ends at a strong resonance (the pair turns real) end the curve instead
+            CurveKind::NeimarkSacker => {}
         }
         let graze = match self.kind {
             CurveKind::Fold => Some(CodimTwoKind::FoldGrazing),
             CurveKind::PeriodDoubling => Some(CodimTwoKind::FlipGrazing),
-            CurveKind::Grazing => None,
+            CurveKind::Grazing | CurveKind::NeimarkSacker => None,
         };
         if let Some(kind) = graze {
             for (i, v) in self.map.monitors(x, p, self.period).into_iter().enumerate() {

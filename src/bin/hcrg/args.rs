@@ -571,7 +571,8 @@ pub fn curve_kind_parser() -> impl clap::builder::TypedValueParser<Value = Curve
 
 #[derive(Args, Clone)]
 pub struct CurveArgs {
-    /// The event continued: a fold (multiplier +1), a period doubling (−1) or a grazing.
+    /// The event continued: a fold (multiplier +1), a period doubling (−1), a Neimark–Sacker
+    /// point (a complex pair on the unit circle) or a grazing.
     #[arg(long, value_parser = curve_kind_parser())]
     pub kind: CurveKind,
     /// The branch's control p₁ (a control, as `branch` continues).

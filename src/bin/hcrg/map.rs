@@ -96,10 +96,10 @@ pub struct MapArgs {
     /// `lle_per_s`, `u_min_um`, `u_max_um`), as `bifurcation --units`.
     #[arg(long, default_value = "dimensionless", value_parser = units_parser())]
     pub units: Units,
-    /// Draw the fold, period-doubling and grazing curves in (--x, --y) over the PNG's pixels,
-    /// labelled by kind, with their codimension-two points (cusp, ...): `hcrg curve` over the
-    /// map's box, the branch started at --x-from and the fixed value of --y. Needs --png and
-    /// two controls as the axes.
+    /// Draw the fold, period-doubling, Neimark–Sacker and grazing curves in (--x, --y) over the
+    /// PNG's pixels, labelled by kind, with their codimension-two points (cusp, ...): `hcrg
+    /// curve` over the map's box, the branch started at --x-from and the fixed value of --y.
+    /// Needs --png and two controls as the axes.
     #[arg(long)]
     pub curves: bool,
     /// Compute only shard i of K (1-based): rows i, i+K, i+2K, ... (join with `hcrg merge`).

@@ -88,6 +88,7 @@ pub fn curve_rgb(kind: CurveKind) -> [u8; 3] {
         CurveKind::Fold => [0, 0, 0],
         CurveKind::PeriodDoubling => [255, 255, 255],
         CurveKind::Grazing => [230, 159, 0],
+        CurveKind::NeimarkSacker => [86, 180, 233],
     }
 }
 
