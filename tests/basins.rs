@@ -1,5 +1,6 @@
 //! Basins of attraction (`analysis::basins`): the recurrence labels equal the full transient's,
-//! two period-1 orbits share the plane inside the jump range and one takes it all outside,
+//! two period-1 orbits share the plane inside the jump range and one takes it all outside and
+//! in the linear limit,
 //! the rest start lands where a plain analysis from rest does, kicks and the saddle, fractions
 //! along Ω, and the numbering that shards and the whole plane share.
 
@@ -128,6 +129,30 @@ fn outside_the_jump_range_one_attractor_takes_every_start() {
     assert!(r.starts.iter().all(|a| a.catalogue == Some(0)));
     assert_eq!(r.catalogue[0].motion, Motion::Periodic(1));
     assert!(r.catalogue[0].kick.is_none() && r.saddle.is_none());
+}
+
+/// The linear limit: at F_e = 0.05 the error is too small to part the teeth (Ω = 0.95, inside
+/// the jump range at the paper's F_e = 0.5), so the model is linear there: its orbit keeps u
+/// above the backlash b throughout, and it is the one attractor, fraction 1, of every start.
+#[test]
+fn in_the_linear_limit_one_orbit_takes_every_start() {
+    let (params, base, window, _) = at(0.95);
+    let base = Controls { fe: 0.05, ..base };
+    let p = plane(12);
+    let rows: Vec<usize> = (0..12).collect();
+    let r = basins::solve_plane(&params, &base, &window, &p, &rows, |_| {}).unwrap();
+    assert_eq!(r.catalogue.len(), 1, "{:?}", r.catalogue);
+    assert!(r.starts.iter().all(|a| a.catalogue == Some(0)));
+    let orbit = &r.catalogue[0];
+    assert_eq!(orbit.motion, Motion::Periodic(1));
+    assert!(
+        orbit.u_min > base.b,
+        "u {}..{} against b = {}",
+        orbit.u_min,
+        orbit.u_max,
+        base.b
+    );
+    assert!(orbit.kick.is_none() && r.saddle.is_none());
 }
 
 /// The rest start is the catalogue's first seed, so its attractor is the one a plain analysis
