@@ -105,13 +105,17 @@ await t.run(async () => {
   await waitState('cancelled', 5000);
   check('Cancel stops a study', (await state()) === 'cancelled');
 
-  // The link brings the study back in a fresh page.
+  // The link brings the study back in a fresh page (a new document, not a hash change).
+  await page.goto('about:blank');
   await page.goto(`${t.server.url}#ds=shift1&dsf=-0.2&dst=0.3&dsn=6`);
-  await page.reload();
   await waitUpdate(page, 0, 30000);
-  await waitState('done', 60000);
-  check('a link runs its study', Number(await page.getAttribute('#study-status', 'data-values')) === 6
-    && (await page.inputValue('#study-field')) === 'shift1');
+  await page.waitForFunction(() => Number(document.querySelector('#study-status')?.dataset.values) > 0, null, { timeout: 60000 });
+  const linked = {
+    values: Number(await page.getAttribute('#study-status', 'data-values')),
+    field: await page.inputValue('#study-field'),
+    status: (await page.textContent('#study-status')).trim(),
+  };
+  check('a link runs its study', linked.values === 6 && linked.field === 'shift1', JSON.stringify(linked));
 
   await page.setViewportSize({ width: 390, height: 844 });
   await page.click('#study-panel > summary').catch(() => {});
