@@ -24,7 +24,9 @@ use crate::ui::basins_panel::{
 use super::app::{listen, with_app};
 use super::charts::basins::{self as chart, PlanePlot};
 use super::charts::map::Geom;
-use super::dom::{by_id, canvas, el, mark_invalid, put_attr, put_text, set_value, value_of};
+use super::dom::{
+    by_id, canvas, el, mark_invalid, put_attr, put_disabled, put_text, set_value, value_of,
+};
 
 /// The panel's elements.
 pub struct BasinsView {
@@ -50,14 +52,6 @@ pub struct BasinsView {
 fn offset(e: &web_sys::Event) -> Option<(f64, f64)> {
     e.dyn_ref::<MouseEvent>()
         .map(|m| (f64::from(m.offset_x()), f64::from(m.offset_y())))
-}
-
-fn enable(e: &Element, on: bool) {
-    if on {
-        let _ = e.remove_attribute("disabled");
-    } else {
-        put_attr(e, "disabled", "");
-    }
 }
 
 impl BasinsView {
@@ -176,10 +170,10 @@ impl BasinsView {
         let ms = |v: Option<f64>| v.map_or(String::new(), |v| format!("{v:.0}"));
         put_attr(&self.status, "data-elapsed-ms", &ms(timings.0));
         put_attr(&self.status, "data-coarse-ms", &ms(timings.1));
-        enable(&self.cancel, now.can_cancel);
-        enable(&self.exports[0], now.can_export);
-        enable(&self.exports[1], now.pixels > 0);
-        enable(&self.exports[2], now.fractions_state == "done");
+        put_disabled(&self.cancel, !now.can_cancel);
+        put_disabled(&self.exports[0], !now.can_export);
+        put_disabled(&self.exports[1], now.pixels == 0);
+        put_disabled(&self.exports[2], now.fractions_state != "done");
         if changed(&|o| o.message == now.message) {
             put_text(&self.message, &now.message);
         }

@@ -12,7 +12,7 @@ use crate::ui::units::SweepAxes;
 use super::app::{listen, with_app};
 use super::charts::bifurcation::Geom;
 use super::charts::branch::{self, BranchPlot};
-use super::dom::{by_id, canvas, el, put_attr, put_text};
+use super::dom::{by_id, canvas, el, put_attr, put_disabled, put_text};
 
 /// Picks farther than this from every point (CSS px) pick nothing.
 const PICK_RADIUS_CSS_PX: f64 = 24.0;
@@ -105,17 +105,9 @@ impl BranchView {
         put_attr(&self.canvas, "data-points", &now.points.to_string());
         put_attr(&self.canvas, "data-unstable", &now.unstable.to_string());
         for b in &self.exports {
-            if now.points > 0 {
-                let _ = b.remove_attribute("disabled");
-            } else {
-                put_attr(b, "disabled", "");
-            }
+            put_disabled(b, now.points == 0);
         }
-        if now.can_cancel {
-            let _ = self.cancel.remove_attribute("disabled");
-        } else {
-            put_attr(&self.cancel, "disabled", "");
-        }
+        put_disabled(&self.cancel, !now.can_cancel);
         if changed(&|o| o.message == now.message) {
             put_text(&self.message, &now.message);
         }

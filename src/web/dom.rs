@@ -220,10 +220,15 @@ pub fn set_value(id: &str, v: &str) {
 /// Disable or enable the element with this id.
 pub fn set_disabled(id: &str, disabled: bool) {
     if let Some(b) = by_id(id) {
-        if disabled {
-            let _ = b.set_attribute("disabled", "");
-        } else {
-            let _ = b.remove_attribute("disabled");
-        }
+        put_disabled(&b, disabled);
+    }
+}
+
+/// Disable or enable `e` (its `disabled` attribute), touching the DOM only on a change.
+pub fn put_disabled(e: &Element, disabled: bool) {
+    if disabled {
+        put_attr(e, "disabled", "");
+    } else if e.has_attribute("disabled") {
+        let _ = e.remove_attribute("disabled");
     }
 }

@@ -13,7 +13,7 @@ use crate::ui::study_panel::{field_input, points, Form, Msg, Status, StudyPanel}
 use super::app::{listen, with_app};
 use super::charts::bifurcation::Geom;
 use super::charts::study::{self, StudyPlot};
-use super::dom::{by_id, canvas, el, mark_invalid, put_attr, put_text};
+use super::dom::{by_id, canvas, el, mark_invalid, put_attr, put_disabled, put_text};
 
 /// The panel's elements.
 pub struct StudyView {
@@ -134,17 +134,9 @@ impl StudyView {
             put_attr(&self.status, "data-elapsed-ms", &format!("{ms:.0}"));
         }
         for b in &self.exports[..2] {
-            if now.values > 0 {
-                let _ = b.remove_attribute("disabled");
-            } else {
-                put_attr(b, "disabled", "");
-            }
+            put_disabled(b, now.values == 0);
         }
-        if now.can_cancel {
-            let _ = self.cancel.remove_attribute("disabled");
-        } else {
-            put_attr(&self.cancel, "disabled", "");
-        }
+        put_disabled(&self.cancel, !now.can_cancel);
         if changed(&|o| o.message == now.message) {
             put_text(&self.message, &now.message);
         }
@@ -190,8 +182,7 @@ impl StudyView {
                 let _ = self.crossings.append_child(&li);
             }
             put_attr(&self.crossings, "data-count", &texts.len().to_string());
-            let _ =
-                self.exports[2].toggle_attribute_with_force("disabled", panel.campbell().is_none());
+            put_disabled(&self.exports[2], panel.campbell().is_none());
             self.listed.1 = texts;
         }
     }
