@@ -44,7 +44,7 @@ fn plane(n: usize) -> Plane {
 fn recogniser(sys: &GearSystem, window: &Window) -> Recogniser {
     let seeds = basins::seed_starts(&plane(2), basins::SEED_GRID);
     let cat = basins::catalogue(sys, window, &seeds);
-    Recogniser::new(cat, &[], window.transient_periods as usize)
+    Recogniser::new(sys, cat, &[], window.transient_periods as usize)
 }
 
 /// 200 random starts of the box at Ω = 0.95 (two coexisting orbits) and 100 at Ω = 0.905
@@ -67,6 +67,74 @@ fn recurrence_labels_equal_the_full_transient_labels_for_random_starts() {
             }
         }
         assert!(seen.iter().all(|n| *n > 0), "Ω = {omega}: {seen:?}");
+    }
+}
+
+/// Points of each capture region, on its boundary V = c (where it is least sure) and inside,
+/// along directions the region was not built from: every one reaches the region's orbit by its
+/// full transient and classification. At Ω = 0.905 (near the fold, a thin basin), 0.95 and
+/// 1.0 (near the other fold), with the saddle among the other orbit points as `hcrg basins`
+/// has it.
+#[test]
+fn every_start_in_a_capture_region_reaches_its_orbit_by_the_full_transient() {
+    let mut rng = basins::SplitMix64::new(5);
+    let mut checked = 0;
+    for omega in [0.905, 0.95, 1.0] {
+        let (params, base, window, sys) = at(omega);
+        let prepared = basins::prepare(&params, &base, &window, &plane(2)).unwrap();
+        let rec = &prepared.recogniser;
+        for (i, c) in rec.captures.iter().enumerate() {
+            let Some(c) = c else { continue };
+            let q = c.forms[0];
+            let chol = q.cholesky().unwrap();
+            let l_t_inv = chol.l().transpose().try_inverse().unwrap();
+            for j in 0..24 {
+                let z = nalgebra::Vector6::from_fn(|_, _| rng.unit() - 0.5);
+                let r = if j % 2 == 0 { 1.0 } else { rng.unit() };
+                let d = l_t_inv * z.normalize() * (r * c.levels[0]).sqrt();
+                let x: hcrg::model::State = std::array::from_fn(|k| c.points[0][k] + d[k]);
+                let v = basins::form_value(&q, &c.points[0], &x);
+                assert!(v <= c.levels[0] * (1.0 + 1e-9), "{v} > {}", c.levels[0]);
+                let full = classify_start(&sys, &window, &rec.catalogue, &x);
+                assert_eq!(
+                    full,
+                    Outcome::Known(i),
+                    "Ω = {omega}, region {i}, point {x:?}"
+                );
+                checked += 1;
+            }
+        }
+    }
+    assert!(
+        checked >= 4 * 24,
+        "only {checked} points: too few capture regions"
+    );
+}
+
+/// The capture regions only stop starts earlier: a 24 × 24 plane at Ω = 0.905 and at 0.95
+/// labelled with them equals the plane labelled by the recognition tolerance alone.
+#[test]
+fn capture_regions_leave_every_label_of_a_plane_unchanged() {
+    for omega in [0.905, 0.95] {
+        let (params, base, window, sys) = at(omega);
+        let p = plane(24);
+        let prepared = basins::prepare(&params, &base, &window, &p).unwrap();
+        let rec = &prepared.recogniser;
+        assert!(rec.captures.iter().any(Option::is_some), "Ω = {omega}");
+        let mut plain = rec.clone();
+        plain.captures = vec![None; plain.captures.len()];
+        let starts: Vec<hcrg::model::State> =
+            p.du.values()
+                .iter()
+                .flat_map(|du| {
+                    p.u.values()
+                        .into_iter()
+                        .map(move |u| basins::start_state(u, *du))
+                })
+                .collect();
+        let fast = label_starts(&sys, &window, rec, &starts);
+        let slow = label_starts(&sys, &window, &plain, &starts);
+        assert_eq!(fast, slow, "Ω = {omega}");
     }
 }
 

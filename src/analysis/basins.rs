@@ -6,13 +6,16 @@
 //! is found first from a fixed set of seed starts ([`seed_starts`]: the rest start and a
 //! coarse grid of the box), each run through the full transient and the product's
 //! classification ([`point::analyse`](super::point::analyse), the exponent of non-periodic
-//! motion converged as `hcrg classify` does). Every other start is integrated period by period
+//! motion converged as `hcrg classify` does; a seed recognised by recurrence on the first
+//! seed's attractor is that attractor). Every other start is integrated period by period
 //! (several starts at once on SIMD lanes, refilled as starts finish) and stops as soon as its
 //! section points at τ = 0 mod T land within a tolerance ([`recognition_tolerance`]) of one
 //! catalogue attractor's section points for [`RECURRENCE_HITS`] consecutive periods (more for
-//! longer orbits). A start not recognised within the window's transient is run again from its
-//! start through the full transient and classification ([`classify_start`]) and matched to
-//! the catalogue ([`same_attractor`]); an attractor no seed found is kept as found.
+//! longer orbits), or as soon as it lies in a stable orbit's capture region ([`capture`]: a
+//! sublevel set of the orbit's Lyapunov form that the map was seen to shrink) and shrinks
+//! there as the region promises. A start not recognised within the window's transient is run
+//! again from its start through the full transient and classification ([`classify_start`])
+//! and matched to the catalogue ([`same_attractor`]); an attractor no seed found is kept as found.
 //!
 //! Every start's outcome depends on that start alone (the catalogue is the same for every
 //! row), so the plane is the same for any number of threads or shards.
@@ -39,6 +42,10 @@ pub const MAX_START: f64 = 1e3;
 
 /// Seed starts per side of the box ([`seed_starts`]): a 5 × 5 grid beside the rest start.
 pub const SEED_GRID: usize = 5;
+
+/// A seed after the first is run by recurrence for at most this fraction (1/n) of the
+/// transient before it is analysed in full ([`catalogue`]).
+const SEED_PATIENCE: usize = 3;
 
 /// Consecutive section points near one attractor that recognise a start on it (at least;
 /// a period-n orbit needs 2n).
@@ -69,18 +76,6 @@ const SAME_PERIODIC: f64 = 1e-3;
 
 /// The same for non-periodic attractors (u ranges over finite windows).
 const SAME_NONPERIODIC: f64 = 0.05;
-
-/// Directions in the (Δu, Δu') plane that a kick is searched along ([`kick`]).
-pub const KICK_DIRECTIONS: usize = 32;
-
-/// Largest kick |Δu, Δu'| searched.
-pub const KICK_MAX: f64 = 20.0;
-
-/// Radii scanned per direction, geometric from `KICK_MAX / 2^(KICK_SCAN - 1)` to `KICK_MAX`.
-const KICK_SCAN: usize = 14;
-
-/// Bisections of the first bracket found per direction (a radius to 2^-8 of its bracket).
-const KICK_BISECTIONS: usize = 8;
 
 /// The span above the basin's value over which the orbit branch is continued to find the
 /// saddle ([`saddle`]).
@@ -248,20 +243,6 @@ pub fn seed_starts(plane: &Plane, per_side: usize) -> Vec<State> {
         out.extend(us.iter().map(|u| start_state(*u, *du)));
     }
     out
-}
-
-/// How a kick that sends an orbit to another attractor was found: the smallest one over the
-/// directions searched, and the smallest velocity kick (Δu = 0).
-#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
-pub struct Kick {
-    /// Smallest |Δu, Δu'| found (`None`: none up to [`KICK_MAX`]).
-    pub radius: Option<f64>,
-    /// Its Δu.
-    pub du_shift: f64,
-    /// Its Δu'.
-    pub ddu_shift: f64,
-    /// Smallest |Δu'| with Δu = 0 (`None`: none up to [`KICK_MAX`]).
-    pub velocity: Option<f64>,
 }
 
 /// One attractor of a basins run.
@@ -445,16 +426,40 @@ pub struct Recogniser {
     pub catalogue: Vec<Attractor>,
     tolerances: Vec<f64>,
     hits: Vec<usize>,
+    /// The capture region of each confirmed stable orbit ([`capture`]).
+    pub captures: Vec<Option<Capture>>,
     /// Periods a start may run before it is given the full transient instead.
     pub max_periods: usize,
 }
 
 impl Recogniser {
-    /// The recogniser of `catalogue`, other known orbit points `others` (the saddle's)
-    /// narrowing the tolerances, a start running at most `max_periods` periods.
-    pub fn new(catalogue: Vec<Attractor>, others: &[State], max_periods: usize) -> Self {
+    /// The recogniser of `catalogue` on `sys`, other known orbit points `others` (the
+    /// saddle's) narrowing the tolerances and capture regions, a start running at most
+    /// `max_periods` periods.
+    pub fn new(
+        sys: &GearSystem,
+        catalogue: Vec<Attractor>,
+        others: &[State],
+        max_periods: usize,
+    ) -> Self {
         let tolerances = (0..catalogue.len())
             .map(|i| recognition_tolerance(&catalogue, i, others))
+            .collect();
+        let captures = (0..catalogue.len())
+            .map(|i| {
+                let a = &catalogue[i];
+                let (Some(x0), Some(n)) = (a.orbit, a.motion.period()) else {
+                    return None;
+                };
+                let away: Vec<State> = catalogue
+                    .iter()
+                    .enumerate()
+                    .filter(|(j, _)| *j != i)
+                    .flat_map(|(_, b)| b.section.iter().copied())
+                    .chain(others.iter().copied())
+                    .collect();
+                capture(sys, &x0, n as usize, &away)
+            })
             .collect();
         let hits = catalogue
             .iter()
@@ -467,6 +472,7 @@ impl Recogniser {
             catalogue,
             tolerances,
             hits,
+            captures,
             max_periods,
         }
     }
@@ -487,6 +493,14 @@ impl Recogniser {
         }
         best.map(|(i, _)| i)
     }
+
+    /// The capture region that holds `x`: (attractor, section point, V), if any.
+    fn captured(&self, x: &State) -> Option<(usize, usize, f64)> {
+        self.captures.iter().enumerate().find_map(|(i, c)| {
+            let (k, v) = c.as_ref()?.enters(x)?;
+            Some((i, k, v))
+        })
+    }
 }
 
 /// Where a start ended.
@@ -504,6 +518,38 @@ struct Track {
     periods: usize,
     candidate: usize,
     hits: usize,
+    /// Inside a capture region: (attractor, section point, V, the period of the next return
+    /// to that point, confirmations so far).
+    inside: Option<(usize, usize, f64, usize, usize)>,
+}
+
+impl Track {
+    /// Follow a capture: `Some(i)` once the start is confirmed in attractor `i`'s region.
+    fn follow_capture(&mut self, rec: &Recogniser, x: &State) -> Option<usize> {
+        if let Some((i, k, v, due, confirmed)) = self.inside {
+            if self.periods < due {
+                return None;
+            }
+            let Some(c) = rec.captures[i].as_ref() else {
+                self.inside = None;
+                return None;
+            };
+            let w = c.value(k, x);
+            if w <= c.ratio[k] * v {
+                if confirmed + 1 >= CAPTURE_CONFIRMATIONS {
+                    return Some(i);
+                }
+                self.inside = Some((i, k, w, due + c.periods, confirmed + 1));
+                return None;
+            }
+            self.inside = None;
+        }
+        if let Some((i, k, v)) = rec.captured(x) {
+            let n = rec.captures[i].as_ref().map_or(1, |c| c.periods);
+            self.inside = Some((i, k, v, self.periods + n, 0));
+        }
+        None
+    }
 }
 
 /// Recognise `starts` by recurrence on lanes: `Some(i)` for a start recognised on catalogue
@@ -525,6 +571,7 @@ pub fn recognise(sys: &GearSystem, rec: &Recogniser, starts: &[State]) -> Vec<Op
         periods: 0,
         candidate: usize::MAX,
         hits: 0,
+        inside: None,
     };
     for l in 0..lanes {
         if next < starts.len() {
@@ -551,8 +598,12 @@ pub fn recognise(sys: &GearSystem, rec: &Recogniser, starts: &[State]) -> Vec<Op
                     }
                     None => t.hits = 0,
                 }
+                let captured = t.follow_capture(rec, &xs[l]);
                 if t.hits > 0 && t.hits >= rec.hits[t.candidate] {
                     out[i] = Some(t.candidate);
+                    true
+                } else if let Some(j) = captured {
+                    out[i] = Some(j);
                     true
                 } else {
                     t.periods >= rec.max_periods
@@ -654,10 +705,25 @@ pub fn label_starts_observed(
 
 /// The catalogue of `seeds`: each seed's [`analyse_start`] attractor, kept when no earlier
 /// one is the same ([`same_attractor`]); in seed order, so the rest start's attractor is
-/// first when the rest start is the first seed.
+/// first when the rest start is the first seed. The first seed is analysed alone; the others
+/// are first run by recurrence against its attractor ([`recognise`]), and only those not
+/// recognised on it are analysed (a recognised seed's attractor is the first one, which the
+/// catalogue already holds).
 pub fn catalogue(sys: &GearSystem, window: &Window, seeds: &[State]) -> Vec<Attractor> {
-    let found = par_chunks(seeds, 1, |s| vec![analyse_start(sys, window, &s[0])]);
-    let mut out: Vec<Attractor> = Vec::new();
+    let Some((first, rest)) = seeds.split_first() else {
+        return Vec::new();
+    };
+    let mut out = vec![analyse_start(sys, window, first)];
+    let patience = (window.transient_periods as usize / SEED_PATIENCE).max(1);
+    let rec = Recogniser::new(sys, out.clone(), &[], patience);
+    let known = par_chunks(rest, CHUNK_STARTS, |chunk| recognise(sys, &rec, chunk));
+    let unknown: Vec<State> = rest
+        .iter()
+        .zip(&known)
+        .filter(|(_, k)| k.is_none())
+        .map(|(s, _)| *s)
+        .collect();
+    let found = par_chunks(&unknown, 1, |s| vec![analyse_start(sys, window, &s[0])]);
     for a in found {
         if !out.iter().any(|c| same_attractor(key(c), key(&a))) {
             out.push(a);
@@ -669,82 +735,6 @@ pub fn catalogue(sys: &GearSystem, window: &Window, seeds: &[State]) -> Vec<Attr
 /// Whether an outcome is on catalogue attractor `i`.
 fn is(outcome: &Outcome, i: usize) -> bool {
     matches!(outcome, Outcome::Known(j) if *j == i)
-}
-
-/// The smallest kick in the plane of (u, u') that sends catalogue orbit `i` to another
-/// attractor: its section point (y, y' of the orbit kept) moved by r (cos θ, sin θ) over
-/// [`KICK_DIRECTIONS`] directions θ (Δu = 0 among them), each scanned over `KICK_SCAN`
-/// geometric radii up to [`KICK_MAX`] and the first bracket where the outcome changes
-/// bisected `KICK_BISECTIONS` times. `None` for an attractor that is not a confirmed orbit.
-pub fn kick(sys: &GearSystem, window: &Window, rec: &Recogniser, i: usize) -> Option<Kick> {
-    let x0 = rec.catalogue[i].orbit?;
-    let dirs: Vec<[f64; 2]> = (0..KICK_DIRECTIONS)
-        .map(|j| {
-            let t = std::f64::consts::TAU * j as f64 / KICK_DIRECTIONS as f64;
-            [libm::cos(t), libm::sin(t)]
-        })
-        .collect();
-    let kicked = |d: [f64; 2], r: f64| {
-        let mut x = x0;
-        x[2] += r * d[0];
-        x[5] += r * d[1];
-        x
-    };
-    let radii: Vec<f64> = (0..KICK_SCAN)
-        .map(|k| KICK_MAX * 0.5f64.powi((KICK_SCAN - 1 - k) as i32))
-        .collect();
-    // [lo, hi]: lo stays on orbit i, hi leaves it
-    let mut bracket: Vec<Option<[f64; 2]>> = vec![None; dirs.len()];
-    let mut open: Vec<usize> = (0..dirs.len()).collect();
-    let mut below = vec![0.0; dirs.len()];
-    for r in &radii {
-        if open.is_empty() {
-            break;
-        }
-        let starts: Vec<State> = open.iter().map(|j| kicked(dirs[*j], *r)).collect();
-        let outcomes = label_starts(sys, window, rec, &starts);
-        let mut still = Vec::new();
-        for (j, o) in open.iter().zip(&outcomes) {
-            if is(o, i) {
-                below[*j] = *r;
-                still.push(*j);
-            } else {
-                bracket[*j] = Some([below[*j], *r]);
-            }
-        }
-        open = still;
-    }
-    for _ in 0..KICK_BISECTIONS {
-        let live: Vec<usize> = (0..dirs.len()).filter(|j| bracket[*j].is_some()).collect();
-        let starts: Vec<State> = live
-            .iter()
-            .map(|j| {
-                let [lo, hi] = bracket[*j].unwrap_or([0.0, 0.0]);
-                kicked(dirs[*j], 0.5 * (lo + hi))
-            })
-            .collect();
-        let outcomes = label_starts(sys, window, rec, &starts);
-        for (j, o) in live.iter().zip(&outcomes) {
-            if let Some([lo, hi]) = bracket[*j] {
-                let mid = 0.5 * (lo + hi);
-                bracket[*j] = Some(if is(o, i) { [mid, hi] } else { [lo, mid] });
-            }
-        }
-    }
-    let radius_of = |j: usize| bracket[j].map(|b| b[1]);
-    let best = (0..dirs.len())
-        .filter_map(|j| radius_of(j).map(|r| (j, r)))
-        .min_by(|a, b| a.1.total_cmp(&b.1));
-    let velocity = [KICK_DIRECTIONS / 4, 3 * KICK_DIRECTIONS / 4]
-        .iter()
-        .filter_map(|j| radius_of(*j))
-        .min_by(f64::total_cmp);
-    Some(Kick {
-        radius: best.map(|b| b.1),
-        du_shift: best.map_or(0.0, |(j, r)| r * dirs[j][0]),
-        ddu_shift: best.map_or(0.0, |(j, r)| r * dirs[j][1]),
-        velocity,
-    })
 }
 
 /// The unstable period-n orbit between two coexisting orbits at Ω = `value` (a saddle), from
@@ -851,7 +841,7 @@ pub fn prepare(
         None
     };
     let others: Vec<State> = saddle.iter().map(|s| s.state).collect();
-    let mut rec = Recogniser::new(cat, &others, window.transient_periods as usize);
+    let mut rec = Recogniser::new(&sys, cat, &others, window.transient_periods as usize);
     if rec.catalogue.len() > 1 {
         let kicks: Vec<Option<Kick>> = (0..rec.catalogue.len())
             .map(|i| kick(&sys, window, &rec, i))
@@ -920,7 +910,11 @@ pub fn label_rows(
     })
 }
 
+mod capture;
 mod fractions;
+mod kick;
 mod numbering;
+pub use capture::*;
 pub use fractions::*;
+pub use kick::*;
 pub use numbering::*;

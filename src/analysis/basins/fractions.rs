@@ -142,7 +142,7 @@ pub fn fractions(
         let sys = GearSystem::from_controls(params, &controls, window.steps_per_period as usize)
             .map_err(|e| e.to_string())?;
         let cat = catalogue(&sys, window, &seeds);
-        let rec = Recogniser::new(cat, &[], window.transient_periods as usize);
+        let rec = Recogniser::new(&sys, cat, &[], window.transient_periods as usize);
         let outcomes = label_starts(&sys, window, &rec, &samples);
         let listed: Vec<RowAttractor> = (0..rec.catalogue.len())
             .map(|i| RowAttractor::of(&Outcome::Known(i), &rec.catalogue))
