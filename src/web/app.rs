@@ -44,10 +44,9 @@ mod pool_panel;
 mod stiffness_ui;
 mod stories_ui;
 mod study_ui;
-mod sweep_charts;
 mod sweep_ui;
 mod units_ui;
-pub use sweep_ui::synthetic_columns;
+pub use super::sweep_view::synthetic_columns;
 
 /// Crash restarts allowed within [`RESTART_WINDOW_MS`] before the page gives up.
 const MAX_RESTARTS: usize = 3;
@@ -181,7 +180,7 @@ pub fn start() {
         crashes: Vec::new(),
         restarting: false,
         redraw_pending: false,
-        sw: sweep_ui::SweepUi::default(),
+        sw: sweep_ui::SweepUi::build(),
         st: stiffness_ui::StiffUi::default(),
         rpm_draft: TypedDraft::default(),
         load: load_ui::LoadUi::default(),
@@ -200,7 +199,6 @@ pub fn start() {
         charts_drawn: 0,
         input_refresh: Refresh::default(),
     };
-    sweep_ui::build();
     units_ui::build();
     map_ui::build();
     stories_ui::build();

@@ -232,3 +232,74 @@ pub fn put_disabled(e: &Element, disabled: bool) {
         let _ = e.remove_attribute("disabled");
     }
 }
+
+/// The elements a pool panel's (sweep, map) [`crate::ui::pool::PanelStatus`] is written to.
+pub struct PanelStatusView {
+    /// The status line: its text, `data-state` and `data-elapsed-ms`.
+    pub status: Element,
+    /// The Cancel button.
+    pub cancel: Element,
+    /// The buttons enabled while zoomed in (Back, Reset).
+    pub back: Vec<Element>,
+    /// The message beside the form.
+    pub message: Element,
+    /// The note of the point set on the live panel.
+    pub picked: Element,
+    /// The form inputs that can be marked invalid, by the panel's name for them.
+    pub inputs: Vec<(&'static str, Element)>,
+}
+
+impl PanelStatusView {
+    /// Write what changed from `old` (None: nothing written yet) to `now`.
+    pub fn render(
+        &self,
+        old: Option<&crate::ui::pool::PanelStatus>,
+        now: &crate::ui::pool::PanelStatus,
+    ) {
+        let changed = |f: &dyn Fn(&crate::ui::pool::PanelStatus) -> bool| old.is_none_or(|o| !f(o));
+        if changed(&|o| o.text == now.text) {
+            put_text(&self.status, &now.text);
+        }
+        if changed(&|o| o.state == now.state) {
+            put_attr(&self.status, "data-state", now.state);
+        }
+        if let Some(ms) = now
+            .elapsed_ms
+            .filter(|_| changed(&|o| o.elapsed_ms == now.elapsed_ms))
+        {
+            put_attr(&self.status, "data-elapsed-ms", &format!("{ms:.0}"));
+        }
+        if changed(&|o| o.can_cancel == now.can_cancel) {
+            put_disabled(&self.cancel, !now.can_cancel);
+        }
+        if changed(&|o| o.zoom_depth == now.zoom_depth) {
+            for b in &self.back {
+                put_disabled(b, now.zoom_depth == 0);
+            }
+        }
+        if changed(&|o| o.message == now.message) {
+            put_text(&self.message, &now.message);
+        }
+        if changed(&|o| o.invalid == now.invalid) {
+            for (name, e) in &self.inputs {
+                mark_invalid(e, now.invalid == Some(*name));
+            }
+        }
+        if changed(&|o| o.picked == now.picked) {
+            put_text(&self.picked, &now.picked);
+        }
+    }
+}
+
+/// Record the titles a chart was drawn with on its canvas (`data-x-title`, `data-y-title`,
+/// `data-units`: every chart canvas carries them, the tests read them).
+pub fn mark_titles(
+    canvas: &HtmlCanvasElement,
+    x: &str,
+    y: &str,
+    units: crate::model::units::Units,
+) {
+    put_attr(canvas, "data-x-title", x);
+    put_attr(canvas, "data-y-title", y);
+    put_attr(canvas, "data-units", units.key());
+}

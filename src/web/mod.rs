@@ -24,6 +24,7 @@ pub mod panic;
 pub mod pool;
 pub mod readout;
 pub mod study_view;
+pub mod sweep_view;
 pub mod wire;
 pub mod worker;
 pub mod worker_client;

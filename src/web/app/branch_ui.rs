@@ -11,7 +11,7 @@ use crate::ui::units::SweepAxes;
 use super::super::branch_view::BranchView;
 use super::super::dom::{self, show_banner};
 use super::super::worker_client::{WorkerClient, WorkerEvent, STUDY_WORKER_URL};
-use super::{sweep_ui, with_app, App};
+use super::{with_app, App};
 
 /// Ids of the panel's requests start here (its answers come from its own worker, but the
 /// test hook logs every worker's requests by id).
@@ -43,7 +43,7 @@ impl App {
     /// "Continue orbits": the sweep form's parameter and range, the live controls.
     pub(in crate::web) fn run_branch(&mut self) {
         let base = self.state().controls;
-        let msg = match branch_panel::spec_of_form(&sweep_ui::read_form(), &base) {
+        let msg = match branch_panel::spec_of_form(&self.sweep_form(), &base) {
             Ok(spec) => Msg::Run { spec, base },
             Err((field, message)) => Msg::FormError { field, message },
         };

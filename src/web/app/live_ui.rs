@@ -63,7 +63,7 @@ pub(super) fn draw_live(
     if chart == Chart::Waveform {
         units_ui::mark_waveform(canvas, v);
     }
-    units_ui::mark_titles(canvas, x, y, v.units);
+    super::super::dom::mark_titles(canvas, x, y, v.units);
     Ok(())
 }
 

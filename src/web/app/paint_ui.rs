@@ -64,7 +64,7 @@ impl App {
                 units_ui::mark_waveform(&canvas, &view);
             }
             if let Some((x, y)) = live::titles(chart, &view, spectrum) {
-                units_ui::mark_titles(&canvas, x, y, view.units);
+                super::super::dom::mark_titles(&canvas, x, y, view.units);
             }
             charts_now.push((chart, size));
         }

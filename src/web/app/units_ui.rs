@@ -77,13 +77,6 @@ pub(super) fn mark_waveform(canvas: &HtmlCanvasElement, v: &LiveView) {
     }
 }
 
-/// Record the titles a chart was drawn with on its canvas (the test contract above).
-pub(super) fn mark_titles(canvas: &HtmlCanvasElement, x: &str, y: &str, units: Units) {
-    put_attr(canvas, "data-x-title", x);
-    put_attr(canvas, "data-y-title", y);
-    put_attr(canvas, "data-units", units.key());
-}
-
 impl App {
     /// The live result `r` as the charts draw it in the page's units.
     pub(super) fn live_view(&self, r: &LiveResult) -> LiveView {
@@ -120,8 +113,10 @@ impl App {
         for (id, text) in crate::ui::units::captions(self.state().units) {
             set_text(id, text);
         }
-        set_select("sweep-kv-x", self.state().kv_axis.key());
-        super::super::dom::set_value("iso-grade", &self.state().iso_grade.to_string());
+        if let Some(v) = self.sw.view.as_ref() {
+            v.show_kv_axis(self.state().kv_axis);
+            v.show_grade(self.state().iso_grade);
+        }
         set_attr("units", "data-units", self.state().units.key());
     }
 
@@ -134,7 +129,9 @@ impl App {
             s.kv_axis = crate::ui::kv::KvAxis::of_units(units);
         });
         // The K_v chart's x axis follows the switch (its own select can still change it).
-        set_select("sweep-kv-x", self.state().kv_axis.key());
+        if let Some(v) = self.sw.view.as_ref() {
+            v.show_kv_axis(self.state().kv_axis);
+        }
         self.units_changed();
     }
 
