@@ -40,7 +40,6 @@ mod live_ui;
 mod load_ui;
 mod map_ui;
 mod paint_ui;
-mod pool_panel;
 mod stiffness_ui;
 mod stories_ui;
 mod study_ui;
@@ -140,13 +139,6 @@ pub(super) fn listen(target: &web_sys::EventTarget, kind: &str, f: impl FnMut(Ev
     cb.forget();
 }
 
-/// Listen for clicks on element `id`, if the page has it.
-fn on_click(id: &str, f: impl FnMut(Event) + 'static) {
-    if let Some(b) = by_id(id) {
-        listen(&b, "click", f);
-    }
-}
-
 fn checkbox(id: &str) -> Option<HtmlInputElement> {
     input(id)
 }
@@ -184,7 +176,7 @@ pub fn start() {
         st: stiffness_ui::StiffUi::default(),
         rpm_draft: TypedDraft::default(),
         load: load_ui::LoadUi::default(),
-        mp: map_ui::MapUi::default(),
+        mp: map_ui::MapUi::build(),
         stories: stories_ui::StoriesUi::default(),
         br: branch_ui::BranchUi::default(),
         sy: study_ui::StudyUi::default(),
@@ -200,7 +192,6 @@ pub fn start() {
         input_refresh: Refresh::default(),
     };
     units_ui::build();
-    map_ui::build();
     stories_ui::build();
     super::mesh::init(GearPairParams::paper().nominal_dimension_m);
     APP.with(|slot| *slot.borrow_mut() = Some(app));

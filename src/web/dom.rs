@@ -202,17 +202,31 @@ pub fn select(id: &str) -> Option<web_sys::HtmlSelectElement> {
 
 /// The value of the `<select>` or `<input>` with this id ("" if there is none).
 pub fn value_of(id: &str) -> String {
-    if let Some(s) = select(id) {
-        return s.value();
-    }
-    input(id).map(|i| i.value()).unwrap_or_default()
+    by_id(id).map(|e| element_value(&e)).unwrap_or_default()
 }
 
 /// Set the value of the `<select>` or `<input>` with this id.
 pub fn set_value(id: &str, v: &str) {
-    if let Some(s) = select(id) {
+    if let Some(e) = by_id(id) {
+        set_element_value(&e, v);
+    }
+}
+
+/// The value of `e`, a `<select>` or an `<input>` ("" if it is neither).
+pub fn element_value(e: &Element) -> String {
+    if let Some(s) = e.dyn_ref::<web_sys::HtmlSelectElement>() {
+        return s.value();
+    }
+    e.dyn_ref::<HtmlInputElement>()
+        .map(|i| i.value())
+        .unwrap_or_default()
+}
+
+/// Set the value of `e`, a `<select>` or an `<input>`.
+pub fn set_element_value(e: &Element, v: &str) {
+    if let Some(s) = e.dyn_ref::<web_sys::HtmlSelectElement>() {
         s.set_value(v);
-    } else if let Some(i) = input(id) {
+    } else if let Some(i) = e.dyn_ref::<HtmlInputElement>() {
         i.set_value(v);
     }
 }

@@ -17,6 +17,7 @@ pub mod design;
 pub mod dom;
 pub mod export;
 pub mod live_view;
+pub mod map_view;
 pub mod mesh;
 pub mod painter;
 pub mod painter_client;
