@@ -173,7 +173,7 @@ pub fn start() {
         restarting: false,
         redraw_pending: false,
         sw: sweep_ui::SweepUi::build(),
-        st: stiffness_ui::StiffUi::default(),
+        st: stiffness_ui::StiffUi::build(),
         rpm_draft: TypedDraft::default(),
         load: load_ui::LoadUi::default(),
         mp: map_ui::MapUi::build(),
@@ -331,7 +331,6 @@ fn wire_page_events() {
     // Before the banner's: an Escape that dismisses a banner does not also close the story.
     stories_ui::wire_escape();
     wire_banner();
-    stiffness_ui::wire();
     if let Some(c) = checkbox("hold") {
         listen(&c, "change", move |e| {
             if let Some(t) = e

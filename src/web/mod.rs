@@ -24,6 +24,7 @@ pub mod painter_client;
 pub mod panic;
 pub mod pool;
 pub mod readout;
+pub mod stiffness_view;
 pub mod study_view;
 pub mod sweep_view;
 pub mod wire;

@@ -92,6 +92,16 @@ impl StudyView {
                 with_app(move |app| app.export_study(i))
             });
         }
+        // The Campbell diagram is asked for (and the charts drawn at their size) when the
+        // panel opens.
+        if let Some(d) = by_id("study-panel") {
+            listen(&d, "toggle", |_| {
+                with_app(|app| {
+                    app.ask_campbell();
+                    app.draw_study();
+                })
+            });
+        }
         listen(&view.canvas, "click", |e| {
             let Some(m) = e.dyn_ref::<MouseEvent>() else {
                 return;

@@ -1,21 +1,21 @@
-//! The mesh-stiffness panel: Table 2 or the TVMS of a gear geometry, applied to the live
-//! worker and (once the live worker accepted it) to every sweep worker, also respawned ones.
-
-use wasm_bindgen::JsCast;
-use web_sys::HtmlInputElement;
+//! The mesh-stiffness panel on the page: Table 2 or the TVMS of a gear geometry, applied to
+//! the live worker and (once the live worker accepted it) to every sweep worker, also
+//! respawned ones; its view ([`StiffnessView`]) kept current.
 
 use crate::protocol::{Request, StiffnessResult, StiffnessSource};
 
-use super::super::charts::tvms;
-use super::super::dom::{self, by_id, input, set_attr, set_disabled, set_text, show_banner};
-use super::{listen, with_app, App};
+use super::super::dom;
+use super::super::stiffness_view::StiffnessView;
+use super::App;
 use crate::gear::PairGeometry;
 use crate::model::GearPairParams;
-use crate::ui::stiffness::{check_form, error_message, geometry_texts, readout_text, FIELDS};
+use crate::ui::stiffness::{check_form, error_message};
 
-/// The panel's state.
+/// The panel's state and view.
 #[derive(Default)]
 pub struct StiffUi {
+    /// The panel's elements.
+    pub view: Option<StiffnessView>,
     /// The stiffness the workers use.
     pub applied: StiffnessSource,
     /// The id of the request that applied it (a restarted live worker answers it again).
@@ -33,6 +33,14 @@ pub struct StiffUi {
 }
 
 impl StiffUi {
+    /// The panel's state with its view (after the page's elements exist).
+    pub fn build() -> Self {
+        Self {
+            view: StiffnessView::build(),
+            ..Self::default()
+        }
+    }
+
     /// The pair the applied stiffness describes ([`crate::ui::stiffness::applied_pair`]):
     /// Table 1's for Table 2, else the applied geometry.
     pub fn applied_pair(&self) -> Result<(GearPairParams, PairGeometry), String> {
@@ -47,62 +55,6 @@ impl StiffUi {
     pub fn pair_params(&self) -> Option<&GearPairParams> {
         self.pair.as_ref().map(|(p, _)| p)
     }
-}
-
-/// Wire the panel's buttons.
-pub fn wire() {
-    // The labels from their one definition; each input checked as it is typed.
-    for f in FIELDS {
-        if let Ok(Some(l)) = dom::document().query_selector(&format!("label[for=\"{}\"]", f.id)) {
-            l.set_text_content(Some(f.label));
-        }
-        if let Some(i) = input(f.id) {
-            listen(&i, "input", |_| {
-                with_app(|app| {
-                    app.check_geometry_form();
-                })
-            });
-        }
-    }
-    if let Some(b) = by_id("geo-apply") {
-        listen(&b, "click", |_| with_app(|app| app.apply_geometry_form()));
-    }
-    for (id, table2) in [("stiff-table2", true), ("stiff-geometry", false)] {
-        if let Some(r) = input(id) {
-            listen(&r, "change", move |_| {
-                with_app(move |app| {
-                    if table2 {
-                        app.set_stiffness(StiffnessSource::Table2);
-                    } else {
-                        app.apply_geometry_form();
-                    }
-                })
-            });
-        }
-    }
-    if let Some(d) = by_id("study-panel") {
-        listen(&d, "toggle", |_| {
-            with_app(|app| {
-                app.ask_campbell();
-                app.draw_study();
-            })
-        });
-    }
-    if let Some(d) = by_id("stiffness-panel") {
-        listen(&d, "toggle", |_| with_app(|app| app.draw_tvms()));
-    }
-}
-
-fn set_field_message(id: &str, message: &str) {
-    set_text(&format!("{id}-msg"), message);
-    if let Some(i) = by_id(id).and_then(|e| e.dyn_into::<HtmlInputElement>().ok()) {
-        super::super::dom::mark_invalid(&i, !message.is_empty());
-    }
-}
-
-/// The inputs' texts in [`FIELDS`] order.
-fn form_texts() -> [String; crate::ui::stiffness::N_FIELDS] {
-    FIELDS.map(|f| input(f.id).map(|i| i.value()).unwrap_or_default())
 }
 
 impl App {
@@ -128,10 +80,8 @@ impl App {
     /// Put a geometry into the inputs and the radio buttons to `source`.
     pub(super) fn sync_geo_inputs(&self, source: &StiffnessSource) {
         if let StiffnessSource::Geometry { geometry } = source {
-            for (text, f) in geometry_texts(geometry).iter().zip(FIELDS) {
-                if let Some(i) = input(f.id) {
-                    i.set_value(text);
-                }
+            if let Some(v) = self.st.view.as_ref() {
+                v.show_geometry(geometry);
             }
         }
         self.check_geometry_form();
@@ -141,20 +91,10 @@ impl App {
     /// Check every input as typed ([`check_form`]): each message beside its input (cleared
     /// once right), the pair's beside Apply, the derived values as placeholders, and Apply
     /// enabled only while nothing is wrong. Returns the geometry when right.
-    pub(super) fn check_geometry_form(&self) -> Option<crate::gear::GearPairGeometry> {
-        let check = check_form(&form_texts());
-        for ((f, m), p) in FIELDS.iter().zip(&check.messages).zip(&check.placeholders) {
-            set_field_message(f.id, m);
-            if f.optional {
-                set_attr(f.id, "placeholder", p);
-            }
-        }
-        if !check.pair_message.is_empty() {
-            set_text("geo-apply-msg", &check.pair_message);
-        } else if self.st.pending.is_none() {
-            set_text("geo-apply-msg", "");
-        }
-        set_disabled("geo-apply", !check.ok());
+    pub(in crate::web) fn check_geometry_form(&self) -> Option<crate::gear::GearPairGeometry> {
+        let v = self.st.view.as_ref()?;
+        let check = check_form(&v.form_texts());
+        v.show_check(&check, self.st.pending.is_some());
         check.geometry
     }
 
@@ -167,24 +107,19 @@ impl App {
             .map(|(_, s)| s)
             .unwrap_or(&self.st.applied);
         let geometry = matches!(shown, StiffnessSource::Geometry { .. });
-        if let Some(r) = input("stiff-geometry") {
-            r.set_checked(geometry);
-        }
-        if let Some(r) = input("stiff-table2") {
-            r.set_checked(!geometry);
+        if let Some(v) = self.st.view.as_ref() {
+            v.show_source(geometry);
         }
     }
 
     /// Read the geometry inputs; a bad one gets its message and nothing is sent.
-    pub(super) fn apply_geometry_form(&mut self) {
+    pub(in crate::web) fn apply_geometry_form(&mut self) {
         let Some(geometry) = self.check_geometry_form() else {
             self.sync_radio();
-            if dom::by_id("geo-apply-msg")
-                .and_then(|e| e.text_content())
-                .unwrap_or_default()
-                .is_empty()
-            {
-                set_text("geo-apply-msg", "not applied; the previous stiffness stays");
+            if let Some(v) = self.st.view.as_ref() {
+                if v.apply_message().is_empty() {
+                    v.show_apply_message("not applied; the previous stiffness stays");
+                }
             }
             return;
         };
@@ -192,13 +127,15 @@ impl App {
     }
 
     /// Send a stiffness choice to the live worker; the sweep workers get it once accepted.
-    pub(super) fn set_stiffness(&mut self, source: StiffnessSource) {
+    pub(in crate::web) fn set_stiffness(&mut self, source: StiffnessSource) {
         let id = self.live.issue_id();
         self.st.pending = Some((id, source.clone()));
         self.st.from_link = false;
         self.sync_radio();
-        set_text("geo-apply-msg", "computing the mesh stiffness…");
-        set_attr("tvms-readout", "aria-busy", "true");
+        if let Some(v) = self.st.view.as_ref() {
+            v.show_apply_message("computing the mesh stiffness…");
+            v.show_busy(true);
+        }
         let request = Request::SetStiffness { id, source };
         let preamble = self.live_preamble();
         if let Some(c) = self.client.as_mut() {
@@ -237,9 +174,13 @@ impl App {
                 self.st.applied = source;
                 self.st.applied_id = Some(id);
                 self.sync_pair_texts();
-                set_text("geo-apply-msg", "");
+                if let Some(v) = self.st.view.as_ref() {
+                    v.show_apply_message("");
+                }
                 self.check_geometry_form();
-                let _ = dom::by_id("tvms-readout").map(|e| e.remove_attribute("aria-busy"));
+                if let Some(v) = self.st.view.as_ref() {
+                    v.show_busy(false);
+                }
                 self.st.last = Some(result);
                 self.show_stiffness();
                 self.sync_radio();
@@ -271,8 +212,11 @@ impl App {
             return false;
         }
         let refused = self.st.pending.take().map(|(_, s)| s);
-        let _ = dom::by_id("tvms-readout").map(|e| e.remove_attribute("aria-busy"));
-        set_text("geo-apply-msg", "");
+        let view = self.st.view.as_ref();
+        if let Some(v) = view {
+            v.show_busy(false);
+            v.show_apply_message("");
+        }
         // The message in the panel's words: the library's error of the refused geometry
         // again (the worker's text names the library's fields).
         let local = match &refused {
@@ -283,17 +227,20 @@ impl App {
         };
         let message = local.as_deref().unwrap_or(message);
         let target = field.and_then(crate::ui::input_id).unwrap_or("geo-apply");
-        if target == "geo-apply" {
-            set_text(
-                "geo-apply-msg",
-                &format!("{message} — not applied; the previous stiffness stays"),
-            );
-        } else {
-            set_field_message(target, message);
-            set_text("geo-apply-msg", "not applied; the previous stiffness stays");
+        if let Some(v) = view {
+            if target == "geo-apply" {
+                v.show_apply_message(&format!(
+                    "{message} — not applied; the previous stiffness stays"
+                ));
+            } else {
+                v.show_field_message(target, message);
+                v.show_apply_message("not applied; the previous stiffness stays");
+            }
         }
         if std::mem::take(&mut self.st.from_link) {
-            let _ = dom::by_id("stiffness-panel").map(|d| d.set_attribute("open", ""));
+            if let Some(v) = self.st.view.as_ref() {
+                v.open();
+            }
             dom::show_banner(
                 &format!("The link's gear geometry was not applied: {message}. The previous stiffness stays."),
                 false,
@@ -308,46 +255,16 @@ impl App {
     }
 
     fn show_stiffness(&self) {
-        let Some(r) = self.st.last.as_ref() else {
+        let (Some(r), Some(v)) = (self.st.last.as_ref(), self.st.view.as_ref()) else {
             return;
         };
-        let text = readout_text(r);
-        set_text("tvms-readout", &text);
-        set_attr("tvms-readout", "data-source", r.source.label());
-        set_attr(
-            "tvms-readout",
-            "data-contact-ratio",
-            &r.contact_ratio.map(|e| e.to_string()).unwrap_or_default(),
-        );
-        set_attr("tvms-readout", "data-k0", &r.k0_n_per_m.to_string());
-        set_text(
-            "stiff-summary",
-            &match r.contact_ratio {
-                Some(e) => format!("from geometry · ε = {e:.2}"),
-                None => "Table 2 (paper)".to_string(),
-            },
-        );
-        self.draw_tvms();
+        v.show(r);
     }
 
     /// Draw the curve (only while the panel is open: a closed canvas has no size).
-    pub(super) fn draw_tvms(&self) {
-        let open = by_id("stiffness-panel")
-            .map(|d| d.has_attribute("open"))
-            .unwrap_or(false);
-        let (Some(r), true) = (self.st.last.as_ref(), open) else {
-            return;
-        };
-        if let Some(cv) = dom::canvas("tvms") {
-            if let Err(e) = tvms::draw(
-                &cv,
-                &r.pinion_angle_deg,
-                &r.total_n_per_m,
-                &r.fourier_n_per_m,
-                &r.pairs_in_contact,
-            ) {
-                show_banner(&e, true);
-            }
+    pub(in crate::web) fn draw_tvms(&self) {
+        if let Some(v) = self.st.view.as_ref() {
+            v.draw(self.st.last.as_ref());
         }
     }
 }

@@ -43,17 +43,17 @@ impl Default for StudyUi {
     }
 }
 
-/// Which derived inputs the geometry form leaves to be derived (its optional boxes empty), as
-/// `hcrg design` derives them when their flags are not given.
-fn derived_of_form() -> Derived {
-    let empty = |id: &str| dom::input(id).is_none_or(|i| i.value().trim().is_empty());
-    Derived {
-        hub_bore: empty("geo-bore1") && empty("geo-bore2"),
-        center_distance: empty("geo-center"),
-    }
-}
-
 impl App {
+    /// Which derived inputs the geometry form leaves to be derived (its optional boxes
+    /// empty), as `hcrg design` derives them when their flags are not given.
+    fn derived_of_form(&self) -> Derived {
+        let empty = |id: &str| self.st.view.as_ref().is_none_or(|v| v.is_empty(id));
+        Derived {
+            hub_bore: empty("geo-bore1") && empty("geo-bore2"),
+            center_distance: empty("geo-center"),
+        }
+    }
+
     /// "Run study": the panel's input and range, the geometry form's pair, the live
     /// operating point.
     pub(in crate::web) fn run_study(&mut self) {
@@ -71,7 +71,7 @@ impl App {
                 let rpm = PhysicalScales::of(self.op_params()).pinion_rpm(s.controls.omega);
                 Msg::Run(StudyRequest {
                     geometry,
-                    derived: derived_of_form(),
+                    derived: self.derived_of_form(),
                     field,
                     from,
                     to,
@@ -99,7 +99,7 @@ impl App {
     }
 
     /// The Campbell diagram of the applied pair over Ω's range, when not shown or asked for.
-    pub(super) fn ask_campbell(&mut self) {
+    pub(in crate::web) fn ask_campbell(&mut self) {
         if !self.sy.panel.needs_campbell() {
             return;
         }
@@ -149,7 +149,9 @@ impl App {
                         .iter()
                         .find(|f| f.field == field)
                     {
-                        dom::set_value(f.id, &value.to_string());
+                        if let Some(v) = self.st.view.as_ref() {
+                            v.set_field(f.id, &value.to_string());
+                        }
                     }
                     self.apply_geometry_form();
                 }
