@@ -177,7 +177,7 @@ pub fn start() {
         rpm_draft: TypedDraft::default(),
         load: load_ui::LoadUi::default(),
         mp: map_ui::MapUi::build(),
-        stories: stories_ui::StoriesUi::default(),
+        stories: stories_ui::StoriesUi::build(),
         br: branch_ui::BranchUi::default(),
         sy: study_ui::StudyUi::default(),
         bs: basins_ui::BasinsUi::build(),
@@ -192,7 +192,6 @@ pub fn start() {
         input_refresh: Refresh::default(),
     };
     units_ui::build();
-    stories_ui::build();
     super::mesh::init(GearPairParams::paper().nominal_dimension_m);
     APP.with(|slot| *slot.borrow_mut() = Some(app));
     with_app(move |app| {
@@ -291,7 +290,11 @@ fn wire_banner() {
     });
 }
 
-fn listen_capture(target: &web_sys::EventTarget, kind: &str, f: impl FnMut(Event) + 'static) {
+pub(super) fn listen_capture(
+    target: &web_sys::EventTarget,
+    kind: &str,
+    f: impl FnMut(Event) + 'static,
+) {
     let cb = Closure::<dyn FnMut(Event)>::new(f);
     let _ =
         target.add_event_listener_with_callback_and_bool(kind, cb.as_ref().unchecked_ref(), true);
@@ -328,8 +331,8 @@ fn select_chart_tab(tab: &str) {
 }
 
 fn wire_page_events() {
-    // Before the banner's: an Escape that dismisses a banner does not also close the story.
-    stories_ui::wire_escape();
+    // After the story view's (built with the app): an Escape that dismisses a banner does not
+    // also close the story.
     wire_banner();
     if let Some(c) = checkbox("hold") {
         listen(&c, "change", move |e| {

@@ -25,6 +25,7 @@ pub mod panic;
 pub mod pool;
 pub mod readout;
 pub mod stiffness_view;
+pub mod stories_view;
 pub mod study_view;
 pub mod sweep_view;
 pub mod wire;
