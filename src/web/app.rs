@@ -27,6 +27,7 @@ use crate::ui::paint::{PaintQueue, Refresh};
 use crate::ui::url_state::{self, Link, PageState, View};
 
 use super::charts;
+use super::classroom_view::ClassroomView;
 use super::dom::{self, after_ms, by_id, input, next_frame, show_banner};
 use super::live_view::LivePanelView;
 use super::painter_client::PainterClient;
@@ -81,6 +82,8 @@ pub struct App {
     mp: map_ui::MapUi,
     /// The guided tours (stories) through the paper's findings.
     stories: stories_ui::StoriesUi,
+    /// The projector toggle and the phone's chart tabs.
+    classroom: Option<ClassroomView>,
     /// The orbit-continuation panel (its own worker, started at the first run).
     br: branch_ui::BranchUi,
     sy: study_ui::StudyUi,
@@ -178,6 +181,7 @@ pub fn start() {
         load: load_ui::LoadUi::default(),
         mp: map_ui::MapUi::build(),
         stories: stories_ui::StoriesUi::build(),
+        classroom: ClassroomView::build(),
         br: branch_ui::BranchUi::default(),
         sy: study_ui::StudyUi::default(),
         bs: basins_ui::BasinsUi::build(),
@@ -301,35 +305,6 @@ pub(super) fn listen_capture(
     cb.forget();
 }
 
-/// The live charts' tabs on a phone (`#tab-{name}`, in page order).
-const CHART_TABS: [&str; 4] = ["waveform", "phase", "poincare", "spectrum"];
-
-/// The phone's chart tabs (`.chart-tabs`, shown at ≤ 640 px only): a tab shows its chart
-/// (`#charts[data-tab]`, CSS hides the others) and redraws it at its size.
-fn wire_chart_tabs() {
-    for name in CHART_TABS {
-        if let Some(t) = by_id(&format!("tab-{name}")) {
-            listen(&t, "click", move |_| {
-                select_chart_tab(name);
-                with_app(|app| app.schedule_redraw());
-            });
-        }
-    }
-}
-
-/// Show chart tab `tab` (a live chart's name).
-fn select_chart_tab(tab: &str) {
-    dom::set_attr("charts", "data-tab", tab);
-    for name in CHART_TABS {
-        let on = name == tab;
-        dom::set_attr(
-            &format!("tab-{name}"),
-            "aria-selected",
-            if on { "true" } else { "false" },
-        );
-    }
-}
-
 fn wire_page_events() {
     // After the story view's (built with the app): an Escape that dismisses a banner does not
     // also close the story.
@@ -347,10 +322,6 @@ fn wire_page_events() {
                 });
             }
         });
-    }
-    wire_chart_tabs();
-    if let Some(b) = by_id("projector") {
-        listen(&b, "click", |_| with_app(|app| app.toggle_projector()));
     }
     if let Some(b) = by_id("reset") {
         listen(&b, "click", |_| with_app(|app| app.request(true)));
@@ -537,19 +508,14 @@ impl App {
     /// state and the charts' [`charts::Style`].
     fn apply_view(&self) {
         let on = self.state().view == View::Projector;
-        if let Some(root) = dom::document().document_element() {
-            let _ = root.class_list().toggle_with_force("projector", on);
+        if let Some(v) = self.classroom.as_ref() {
+            v.show_projector(on);
         }
-        dom::set_attr(
-            "projector",
-            "aria-pressed",
-            if on { "true" } else { "false" },
-        );
         charts::set_style(charts::Style::of(self.state().view));
         super::mesh::refit();
     }
 
-    fn toggle_projector(&mut self) {
+    pub(super) fn toggle_projector(&mut self) {
         self.live.settings(|s| {
             s.view = match s.view {
                 View::Standard => View::Projector,
@@ -618,6 +584,14 @@ impl App {
         self.map_from_hashchange(&hash);
         self.written_hash.clear();
         self.write_hash();
+    }
+
+    /// Show chart tab `tab` (a live chart's name) and redraw it at its size.
+    pub(super) fn select_chart_tab(&mut self, tab: &str) {
+        if let Some(v) = self.classroom.as_ref() {
+            v.select_tab(tab);
+        }
+        self.schedule_redraw();
     }
 
     /// Solve the current controls (from rest when `reset`).

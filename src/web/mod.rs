@@ -13,6 +13,7 @@ pub mod app;
 pub mod basins_view;
 pub mod branch_view;
 pub mod charts;
+pub mod classroom_view;
 pub mod design;
 pub mod dom;
 pub mod export;

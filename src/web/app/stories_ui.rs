@@ -11,7 +11,7 @@ use crate::ui::url_state::{Extras, SweepLink};
 
 use super::super::dom::show_banner;
 use super::super::stories_view::{scroll_into_view, StoryView};
-use super::{after_ms, checkbox, select_chart_tab, with_app, App, CHART_TABS};
+use super::{after_ms, checkbox, with_app, App};
 
 /// How often the pointer follows its target while a story is open [ms]: the diagram is
 /// redrawn as a sweep's columns stream in and the page scrolls; a layout read this often
@@ -167,14 +167,8 @@ impl App {
     /// On a phone the live charts are tabs (one shown): a pointed element in a live chart
     /// selects that chart's tab first, so the pointer is never on a hidden chart.
     fn show_chart_tab_of(&mut self, e: &Element) {
-        let fig = e.closest("#charts > .chart").ok().flatten();
-        let id = fig.map(|f| f.id()).unwrap_or_default();
-        let tab = id
-            .strip_prefix("fig-")
-            .and_then(|n| CHART_TABS.into_iter().find(|t| *t == n));
-        if let Some(tab) = tab {
-            select_chart_tab(tab);
-            self.schedule_redraw();
+        if let Some(tab) = self.classroom.as_ref().and_then(|v| v.tab_of(e)) {
+            self.select_chart_tab(tab);
         }
     }
 
