@@ -27,6 +27,7 @@ use crate::ui::paint::{PaintQueue, Refresh};
 use crate::ui::url_state::{self, Link, PageState, View};
 
 use super::charts;
+use super::classroom_view::ClassroomView;
 use super::dom::{self, after_ms, by_id, input, next_frame, show_banner};
 use super::live_view::LivePanelView;
 use super::painter_client::PainterClient;
@@ -40,14 +41,12 @@ mod live_ui;
 mod load_ui;
 mod map_ui;
 mod paint_ui;
-mod pool_panel;
 mod stiffness_ui;
 mod stories_ui;
 mod study_ui;
-mod sweep_charts;
 mod sweep_ui;
 mod units_ui;
-pub use sweep_ui::synthetic_columns;
+pub use super::sweep_view::synthetic_columns;
 
 /// Crash restarts allowed within [`RESTART_WINDOW_MS`] before the page gives up.
 const MAX_RESTARTS: usize = 3;
@@ -83,6 +82,8 @@ pub struct App {
     mp: map_ui::MapUi,
     /// The guided tours (stories) through the paper's findings.
     stories: stories_ui::StoriesUi,
+    /// The projector toggle and the phone's chart tabs.
+    classroom: Option<ClassroomView>,
     /// The orbit-continuation panel (its own worker, started at the first run).
     br: branch_ui::BranchUi,
     sy: study_ui::StudyUi,
@@ -141,13 +142,6 @@ pub(super) fn listen(target: &web_sys::EventTarget, kind: &str, f: impl FnMut(Ev
     cb.forget();
 }
 
-/// Listen for clicks on element `id`, if the page has it.
-fn on_click(id: &str, f: impl FnMut(Event) + 'static) {
-    if let Some(b) = by_id(id) {
-        listen(&b, "click", f);
-    }
-}
-
 fn checkbox(id: &str) -> Option<HtmlInputElement> {
     input(id)
 }
@@ -181,12 +175,13 @@ pub fn start() {
         crashes: Vec::new(),
         restarting: false,
         redraw_pending: false,
-        sw: sweep_ui::SweepUi::default(),
-        st: stiffness_ui::StiffUi::default(),
+        sw: sweep_ui::SweepUi::build(),
+        st: stiffness_ui::StiffUi::build(),
         rpm_draft: TypedDraft::default(),
         load: load_ui::LoadUi::default(),
-        mp: map_ui::MapUi::default(),
-        stories: stories_ui::StoriesUi::default(),
+        mp: map_ui::MapUi::build(),
+        stories: stories_ui::StoriesUi::build(),
+        classroom: ClassroomView::build(),
         br: branch_ui::BranchUi::default(),
         sy: study_ui::StudyUi::default(),
         bs: basins_ui::BasinsUi::build(),
@@ -200,10 +195,7 @@ pub fn start() {
         charts_drawn: 0,
         input_refresh: Refresh::default(),
     };
-    sweep_ui::build();
     units_ui::build();
-    map_ui::build();
-    stories_ui::build();
     super::mesh::init(GearPairParams::paper().nominal_dimension_m);
     APP.with(|slot| *slot.borrow_mut() = Some(app));
     with_app(move |app| {
@@ -302,47 +294,21 @@ fn wire_banner() {
     });
 }
 
-fn listen_capture(target: &web_sys::EventTarget, kind: &str, f: impl FnMut(Event) + 'static) {
+pub(super) fn listen_capture(
+    target: &web_sys::EventTarget,
+    kind: &str,
+    f: impl FnMut(Event) + 'static,
+) {
     let cb = Closure::<dyn FnMut(Event)>::new(f);
     let _ =
         target.add_event_listener_with_callback_and_bool(kind, cb.as_ref().unchecked_ref(), true);
     cb.forget();
 }
 
-/// The live charts' tabs on a phone (`#tab-{name}`, in page order).
-const CHART_TABS: [&str; 4] = ["waveform", "phase", "poincare", "spectrum"];
-
-/// The phone's chart tabs (`.chart-tabs`, shown at ≤ 640 px only): a tab shows its chart
-/// (`#charts[data-tab]`, CSS hides the others) and redraws it at its size.
-fn wire_chart_tabs() {
-    for name in CHART_TABS {
-        if let Some(t) = by_id(&format!("tab-{name}")) {
-            listen(&t, "click", move |_| {
-                select_chart_tab(name);
-                with_app(|app| app.schedule_redraw());
-            });
-        }
-    }
-}
-
-/// Show chart tab `tab` (a live chart's name).
-fn select_chart_tab(tab: &str) {
-    dom::set_attr("charts", "data-tab", tab);
-    for name in CHART_TABS {
-        let on = name == tab;
-        dom::set_attr(
-            &format!("tab-{name}"),
-            "aria-selected",
-            if on { "true" } else { "false" },
-        );
-    }
-}
-
 fn wire_page_events() {
-    // Before the banner's: an Escape that dismisses a banner does not also close the story.
-    stories_ui::wire_escape();
+    // After the story view's (built with the app): an Escape that dismisses a banner does not
+    // also close the story.
     wire_banner();
-    stiffness_ui::wire();
     if let Some(c) = checkbox("hold") {
         listen(&c, "change", move |e| {
             if let Some(t) = e
@@ -356,10 +322,6 @@ fn wire_page_events() {
                 });
             }
         });
-    }
-    wire_chart_tabs();
-    if let Some(b) = by_id("projector") {
-        listen(&b, "click", |_| with_app(|app| app.toggle_projector()));
     }
     if let Some(b) = by_id("reset") {
         listen(&b, "click", |_| with_app(|app| app.request(true)));
@@ -546,19 +508,14 @@ impl App {
     /// state and the charts' [`charts::Style`].
     fn apply_view(&self) {
         let on = self.state().view == View::Projector;
-        if let Some(root) = dom::document().document_element() {
-            let _ = root.class_list().toggle_with_force("projector", on);
+        if let Some(v) = self.classroom.as_ref() {
+            v.show_projector(on);
         }
-        dom::set_attr(
-            "projector",
-            "aria-pressed",
-            if on { "true" } else { "false" },
-        );
         charts::set_style(charts::Style::of(self.state().view));
         super::mesh::refit();
     }
 
-    fn toggle_projector(&mut self) {
+    pub(super) fn toggle_projector(&mut self) {
         self.live.settings(|s| {
             s.view = match s.view {
                 View::Standard => View::Projector,
@@ -627,6 +584,14 @@ impl App {
         self.map_from_hashchange(&hash);
         self.written_hash.clear();
         self.write_hash();
+    }
+
+    /// Show chart tab `tab` (a live chart's name) and redraw it at its size.
+    pub(super) fn select_chart_tab(&mut self, tab: &str) {
+        if let Some(v) = self.classroom.as_ref() {
+            v.select_tab(tab);
+        }
+        self.schedule_redraw();
     }
 
     /// Solve the current controls (from rest when `reset`).
