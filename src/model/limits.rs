@@ -15,6 +15,14 @@ pub const POSITIVE: Range = Range::open_closed(0.0, f64::INFINITY);
 /// that overlap).
 pub const NON_NEGATIVE: Range = Range::closed(0.0, f64::INFINITY);
 
+/// Teeth of each gear of the pair the model accepts: at least 5, where the involute pair still
+/// meshes at all (the geometry's TVMS asks for more, `gear::geometry::MIN_TEETH`).
+pub const MODEL_TEETH: Range = Range::counts(5, u32::MAX as usize);
+
+/// Pressure angle α, rad: (0, 1) (up to about 57°). Its cosine sets the base circle and the
+/// line of action (Eq. 1); at 0 there is no base circle, and past 1 rad no spur pair meshes.
+pub const PRESSURE_ANGLE_RAD: Range = Range::open(0.0, 1.0);
+
 /// RK4 steps per mesh period N. At least 8: fewer cannot follow the mesh period's own
 /// harmonics; at most 65536: beyond it round-off in τ = kh outgrows the truncation error.
 pub const STEPS_PER_PERIOD: Range = Range::counts(8, 65_536);

@@ -69,6 +69,16 @@ impl Range {
         }
     }
 
+    /// `(low, high)`.
+    pub const fn open(low: f64, high: f64) -> Self {
+        Self {
+            low,
+            low_end: End::Open,
+            high,
+            high_end: End::Open,
+        }
+    }
+
     /// `[low, high]` over counts (integers are exact in f64 up to 2^53).
     pub const fn counts(low: usize, high: usize) -> Self {
         Self::closed(low as f64, high as f64)

@@ -17,7 +17,7 @@ use std::f64::consts::TAU;
 use serde::{Deserialize, Serialize};
 
 use super::clearance::{dead_zone, dead_zone_slope};
-use super::limits::{NON_NEGATIVE, POSITIVE};
+use super::limits::{MODEL_TEETH, NON_NEGATIVE, POSITIVE, PRESSURE_ANGLE_RAD};
 use super::params::GearPairParams;
 
 /// Dimension of the state vector.
@@ -182,14 +182,14 @@ pub enum ModelError {
         /// The input.
         field: ModelField,
     },
-    /// A gear with fewer than 5 teeth.
+    /// A gear with fewer teeth than [`MODEL_TEETH`] allows.
     TooFewTeeth {
         /// Which gear: 0 the pinion, 1 the wheel.
         gear: usize,
         /// Its teeth.
         teeth: u32,
     },
-    /// A pressure angle outside (0, 1) rad.
+    /// A pressure angle outside [`PRESSURE_ANGLE_RAD`].
     PressureAngle {
         /// The angle, rad.
         value_rad: f64,
@@ -221,10 +221,17 @@ impl std::fmt::Display for ModelError {
             }
             ModelError::NotFinite { .. } => write!(f, "{name} must be finite"),
             ModelError::TooFewTeeth { gear, teeth } => {
-                write!(f, "{name} z{} must be >= 5, got {teeth}", gear + 1)
+                let min = MODEL_TEETH.low;
+                write!(f, "{name} z{} must be >= {min}, got {teeth}", gear + 1)
             }
             ModelError::PressureAngle { value_rad } => {
-                write!(f, "{name} must be in (0, 57°), got {value_rad} rad")
+                let r = PRESSURE_ANGLE_RAD;
+                let deg = r.high.to_degrees().floor();
+                write!(
+                    f,
+                    "{name} must be in ({}, {deg}°), got {value_rad} rad",
+                    r.low
+                )
             }
         }
     }
@@ -258,12 +265,12 @@ impl DimensionlessSystem {
         use ModelField::*;
         positive(Omega, omega)?;
         for (gear, &teeth) in p.teeth.iter().enumerate() {
-            if teeth < 5 {
+            if !MODEL_TEETH.contains(f64::from(teeth)) {
                 return Err(ModelError::TooFewTeeth { gear, teeth });
             }
         }
         positive(Module, p.module_m)?;
-        if !(p.pressure_angle_rad > 0.0 && p.pressure_angle_rad < 1.0) {
+        if !PRESSURE_ANGLE_RAD.contains(p.pressure_angle_rad) {
             return Err(ModelError::PressureAngle {
                 value_rad: p.pressure_angle_rad,
             });
