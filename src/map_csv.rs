@@ -10,21 +10,31 @@
 //! different units never merge), x and y are in their controls' units ([`axis_column`]), the
 //! exponent is per second and the u range is δ in µm ([`header`]).
 //!
+//! The last column, `iso_kv`, is the ISO 6336-1 Method B K_v at each pixel's operating point,
+//! of that pixel's pair ([`MapSettings::design_pair`] with its x and y set: its geometry and Ω),
+//! empty where the pixel gives no pair or the standard's inputs leave its range; the choices
+//! it was computed with are the `# iso:` settings line, the pair's geometry the `# pair:` one.
+//!
 //! A map solved both ways ([`write_both`]) says `# direction: both`, starts its header and
 //! every data line with the pixel's way ([`WAY_COLUMN`]: `up` or `down`), and holds each row
 //! twice, up then down; a shard holds whole rows, so its shards merge like a one-way map's.
 
+use serde::Serialize;
+
+use crate::analysis::design::{Derived, DesignPair, SharedTvms, Speed};
+use crate::analysis::engineering::IsoOptions;
 use crate::analysis::map::{MapSpec, Pixel, Shard, Ways};
 use crate::analysis::sweep::SweepParam;
 use crate::analysis::Window;
 use crate::export::{param_quantity, value_column, CsvUnits};
-use crate::model::units::{column_name, units_line, Quantity, Units};
+use crate::gear::GearPairGeometry;
+use crate::model::units::{column_name, units_line, PhysicalScales, Quantity, Units};
 use crate::model::{Controls, GearPairParams};
 
 /// First line of every map file.
 pub const MAGIC: &str = "# hcrg map";
 /// Column header (dimensionless units; [`header`] for either).
-pub const HEADER: &str = "x,y,motion,period,lle,impact,u_min,u_max,dynamic_factor";
+pub const HEADER: &str = "x,y,motion,period,lle,impact,u_min,u_max,dynamic_factor,iso_kv";
 /// First column of a map solved both ways: the direction of the pixel's continuation.
 pub const WAY_COLUMN: &str = "direction";
 /// Prefix of the [`units_line`] of a physical file.
@@ -45,6 +55,121 @@ pub struct MapSettings {
     pub spec: MapSpec,
     /// Integration window.
     pub window: Window,
+    /// The pair's geometry and how a design axis sets it (with `params` and `base` the
+    /// [`DesignPair`] of [`MapSettings::design_pair`]).
+    pub pair: MapPair,
+    /// ISO 6336-1 Method B choices of the `iso_kv` column.
+    pub iso: IsoOptions,
+}
+
+/// What a map's pair is besides its parameters and controls: the gear geometry (the ISO
+/// K_v's, and a design map's base pair), the derived inputs, whose stiffness, how the speed
+/// and the load are held ([`DesignPair`]'s other fields).
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct MapPair {
+    /// The pair's gear geometry (`None`: no valid geometry was given; `iso_kv` is then empty).
+    pub geometry: Option<GearPairGeometry>,
+    /// The derived inputs derived again at each value of a geometry axis.
+    pub derived: Derived,
+    /// Whether each pixel's mesh stiffness is its geometry's TVMS, else `params`'.
+    pub geometry_stiffness: bool,
+    /// How the speed is held.
+    pub speed: Speed,
+    /// T₁, pinion torque, N·m, held at every pixel; `None`: the params' input power.
+    pub torque_nm: Option<f64>,
+}
+
+impl MapPair {
+    /// A map over two controls of the pair with `geometry` (its stiffness `params`' own, Ω
+    /// and the load as the controls and `params` hold them).
+    pub fn over_controls(geometry: Option<GearPairGeometry>) -> Self {
+        Self {
+            geometry,
+            derived: Derived::default(),
+            geometry_stiffness: false,
+            speed: Speed::Omega,
+            torque_nm: None,
+        }
+    }
+
+    /// The map of a design pair (its params and controls are the map's `params` and `base`).
+    pub fn of(pair: &DesignPair) -> Self {
+        Self {
+            geometry: pair.geometry.clone(),
+            derived: pair.derived,
+            geometry_stiffness: pair.geometry_stiffness,
+            speed: pair.speed,
+            torque_nm: pair.torque_nm,
+        }
+    }
+}
+
+impl MapSettings {
+    /// The pair every pixel is, with its x and y set ([`DesignPair::with`]).
+    pub fn design_pair(&self) -> DesignPair {
+        DesignPair {
+            geometry: self.pair.geometry.clone(),
+            derived: self.pair.derived,
+            geometry_stiffness: self.pair.geometry_stiffness,
+            params: self.params.clone(),
+            controls: self.base,
+            speed: self.pair.speed,
+            torque_nm: self.pair.torque_nm,
+        }
+    }
+}
+
+/// What a pixel's line reads of its pair besides the pixel: the ISO K_v and the pair's scales.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct PixelPair {
+    /// ISO 6336-1 Method B K_v (`None`: empty).
+    pub iso_kv: Option<f64>,
+    /// The pixel's pair's scales (a geometry axis moves ω_n and z_1 with it).
+    pub scales: PhysicalScales,
+}
+
+/// The pair of each pixel of one row (y fixed) of `settings`' map, solved once per pixel from
+/// the row's pair ([`DesignPair::with`], [`DesignPair::solved_with`], the TVMS of each
+/// geometry from `tvms`, computed there once).
+pub struct RowPairs<'a> {
+    settings: &'a MapSettings,
+    row: Option<DesignPair>,
+    tvms: &'a SharedTvms,
+}
+
+impl<'a> RowPairs<'a> {
+    /// Row `y` of `settings`' map.
+    pub fn new(settings: &'a MapSettings, y: f64, tvms: &'a SharedTvms) -> Self {
+        let row = settings.design_pair().with(settings.spec.y.param, y).ok();
+        Self {
+            settings,
+            row,
+            tvms,
+        }
+    }
+
+    /// The pixel at `x`: its ISO K_v and scales (the map's `params`' scales where it gives no
+    /// pair).
+    pub fn at(&self, x: f64) -> PixelPair {
+        let s = self.settings;
+        let solved = self.row.as_ref().and_then(|row| {
+            let pair = row.with(s.spec.x.param, x).ok()?;
+            let (params, controls) = pair.solved_with(self.tvms).ok()?;
+            Some((pair, params, controls))
+        });
+        match solved {
+            Some((pair, params, controls)) => PixelPair {
+                iso_kv: pair
+                    .iso_kv(&params, &controls, &s.iso)
+                    .filter(|k| k.is_finite()),
+                scales: PhysicalScales::of(&params),
+            },
+            None => PixelPair {
+                iso_kv: None,
+                scales: PhysicalScales::of(&s.params),
+            },
+        }
+    }
 }
 
 fn json<T: serde::Serialize>(v: &T) -> String {
@@ -70,13 +195,16 @@ pub fn settings_lines_of(s: &MapSettings, ways: Ways) -> String {
         )
     };
     format!(
-        "{MAGIC}\n{}{}{DIRECTION_PREFIX}{}\n# window: {}\n# controls: {}\n# params: {}\n",
+        "{MAGIC}\n{}{}{DIRECTION_PREFIX}{}\n# window: {}\n# controls: {}\n# params: {}\n\
+         # pair: {}\n# iso: {}\n",
         axis("x", "nx", &s.spec.x),
         axis("y", "ny", &s.spec.y),
         ways.name(),
         json(&s.window),
         json(&s.base),
         json(&s.params),
+        json(&s.pair),
+        json(&s.iso),
     )
 }
 
@@ -96,14 +224,15 @@ pub fn axis_column(param: SweepParam, units: Units, dimensionless: &str) -> Stri
 }
 
 /// The column header of a map over `x` × `y` in `units` ([`HEADER`] when dimensionless;
-/// physical: the axes' columns, `lle_per_s`, `u_min_um`, `u_max_um`).
+/// physical: the axes' columns, `lle_per_s`, `u_min_um`, `u_max_um`; `dynamic_factor` and
+/// `iso_kv`, ratios, keep their names).
 pub fn header(x: SweepParam, y: SweepParam, units: Units) -> String {
     if units == Units::Dimensionless {
         return HEADER.to_string();
     }
     let (rate, d) = (Some(Quantity::Rate), Some(Quantity::Deflection));
     format!(
-        "{},{},motion,period,{},impact,{},{},dynamic_factor",
+        "{},{},motion,period,{},impact,{},{},dynamic_factor,iso_kv",
         axis_column(x, units, "x"),
         axis_column(y, units, "y"),
         column_name(rate, units, "lle", "lle"),
@@ -112,32 +241,37 @@ pub fn header(x: SweepParam, y: SweepParam, units: Units) -> String {
     )
 }
 
-/// [`pixel_line`] in `units` for a map of `spec`: x, y in their controls' units, the
-/// exponent per second, u_min and u_max as δ in µm.
-pub fn pixel_line_in(p: &Pixel, spec: &MapSpec, units: &CsvUnits) -> String {
+/// [`pixel_line`] in `units` (the pixel's pair's scales) for a map of `spec`: x, y in their
+/// controls' units (a design input in its own), the exponent per second, u_min and u_max as
+/// δ in µm.
+pub fn pixel_line_in(p: &Pixel, spec: &MapSpec, units: &CsvUnits, iso_kv: Option<f64>) -> String {
     if units.units == Units::Dimensionless {
-        return pixel_line(p);
+        return pixel_line(p, iso_kv);
     }
     let d = Some(Quantity::Deflection);
-    pixel_line(&Pixel {
-        x: units.to(param_quantity(spec.x.param), p.x),
-        y: units.to(param_quantity(spec.y.param), p.y),
-        lle: units.to(Some(Quantity::Rate), p.lle),
-        u_min: units.to(d, p.u_min),
-        u_max: units.to(d, p.u_max),
-        ..*p
-    })
+    pixel_line(
+        &Pixel {
+            x: units.to(param_quantity(spec.x.param), p.x),
+            y: units.to(param_quantity(spec.y.param), p.y),
+            lle: units.to(Some(Quantity::Rate), p.lle),
+            u_min: units.to(d, p.u_min),
+            u_max: units.to(d, p.u_max),
+            ..*p
+        },
+        iso_kv,
+    )
 }
 
-/// One data line (with its newline); a pixel that gives no pair to solve is its x, y and
-/// `invalid`, the other columns empty.
-pub fn pixel_line(p: &Pixel) -> String {
+/// One data line (with its newline), `iso_kv` its last column (empty for `None`); a pixel
+/// that gives no pair to solve is its x, y and `invalid`, the other columns empty.
+pub fn pixel_line(p: &Pixel, iso_kv: Option<f64>) -> String {
     if p.motion == crate::analysis::Motion::Invalid {
-        return format!("{},{},invalid,,,,,,\n", p.x, p.y);
+        return format!("{},{},invalid,,,,,,,\n", p.x, p.y);
     }
     let period = p.motion.period().map(|n| n.to_string()).unwrap_or_default();
+    let iso = iso_kv.map(|k| k.to_string()).unwrap_or_default();
     format!(
-        "{},{},{},{period},{},{},{},{},{}\n",
+        "{},{},{},{period},{},{},{},{},{},{iso}\n",
         p.x,
         p.y,
         p.motion.label(),
@@ -158,21 +292,23 @@ pub fn write(settings: &MapSettings, shard: Shard, rows: &[Vec<Pixel>]) -> Strin
 /// [`write()`] in `units` (the pair's scales from `settings.params`); dimensionless is
 /// [`write()`]'s file byte for byte.
 pub fn write_in(settings: &MapSettings, shard: Shard, rows: &[Vec<Pixel>], units: Units) -> String {
-    write_with(settings, shard, rows, units, "")
+    write_with(settings, shard, rows, units, "", &SharedTvms::new())
 }
 
 /// [`write_in`] with `invalid`'s `# invalid …` lines (a design map's pixels that give no
 /// pair, with their reasons; the same in every shard, so [`merge`] compares them as
-/// settings) after the settings.
+/// settings) after the settings, each geometry's TVMS (for the pixels' ISO K_v and scales)
+/// from `tvms` (the solve's, so nothing is computed twice).
 pub fn write_with(
     settings: &MapSettings,
     shard: Shard,
     rows: &[Vec<Pixel>],
     units: Units,
     invalid: &str,
+    tvms: &SharedTvms,
 ) -> String {
     let ways = Ways::of(settings.spec.direction);
-    write_ways(settings, ways, shard, &[rows], units, invalid)
+    write_ways(settings, ways, shard, &[rows], units, invalid, tvms)
 }
 
 /// [`write_with`] of a map solved both ways: `rows` = [up rows, down rows], each as
@@ -185,8 +321,17 @@ pub fn write_both(
     [up, down]: [&[Vec<Pixel>]; 2],
     units: Units,
     invalid: &str,
+    tvms: &SharedTvms,
 ) -> String {
-    write_ways(settings, Ways::Both, shard, &[up, down], units, invalid)
+    write_ways(
+        settings,
+        Ways::Both,
+        shard,
+        &[up, down],
+        units,
+        invalid,
+        tvms,
+    )
 }
 
 /// The CSV of a map over `ways`, `rows[k]` the rows of its k-th direction.
@@ -197,11 +342,8 @@ fn write_ways(
     rows: &[&[Vec<Pixel>]],
     units: Units,
     invalid: &str,
+    tvms: &SharedTvms,
 ) -> String {
-    let csv_units = CsvUnits {
-        units,
-        ..CsvUnits::dimensionless(&settings.params)
-    };
     let mut out = settings_lines_of(settings, ways) + &units_line(units) + invalid;
     if shard != Shard::WHOLE {
         out.push_str(&format!("{SHARD_PREFIX}{shard}\n"));
@@ -215,13 +357,20 @@ fn write_ways(
     out.push('\n');
     let count = rows.iter().map(|r| r.len()).max().unwrap_or(0);
     for r in 0..count {
+        let y = rows.iter().find_map(|d| d.get(r)?.first()).map(|p| p.y);
+        let pairs = RowPairs::new(settings, y.unwrap_or(f64::NAN), tvms);
         for (way, dir_rows) in ways.directions().iter().zip(rows) {
             for p in dir_rows.get(r).into_iter().flatten() {
                 if both {
                     out.push_str(way.name());
                     out.push(',');
                 }
-                out.push_str(&pixel_line_in(p, &settings.spec, &csv_units));
+                let pair = pairs.at(p.x);
+                let csv_units = CsvUnits {
+                    units,
+                    scales: pair.scales,
+                };
+                out.push_str(&pixel_line_in(p, &settings.spec, &csv_units, pair.iso_kv));
             }
         }
     }

@@ -279,13 +279,45 @@ fn a_design_map_writes_invalid_rows_with_reasons_and_its_shards_merge() {
         .collect();
     assert_eq!(lines.len(), 12);
     assert!(
-        lines[8..].iter().all(|l| l.ends_with(",1.5,invalid,,,,,,")),
+        lines[8..]
+            .iter()
+            .all(|l| l.ends_with(",1.5,invalid,,,,,,,")),
         "{lines:?}"
     );
     assert!(
         lines[..8].iter().all(|l| !l.contains("invalid")),
         "{lines:?}"
     );
+    // Each valid pixel's iso_kv is `hcrg design`'s at that geometry and speed.
+    for line in &lines[..8] {
+        let cells: Vec<&str> = line.split(',').collect();
+        let (rpm, addendum, iso) = (cells[0], cells[1], cells[9]);
+        let o = hcrg(&[
+            "design",
+            "--vary",
+            "addendum",
+            "--from",
+            addendum,
+            "--to",
+            addendum,
+            "--points",
+            "1",
+            "--rpm",
+            rpm,
+            "--transient",
+            "20",
+            "--periods",
+            "8",
+        ]);
+        let study = stdout(&o);
+        let row = study
+            .lines()
+            .find(|l| l.starts_with(&format!("{addendum},")))
+            .unwrap_or_else(|| panic!("{study}"));
+        let want = row.rsplit(',').next().unwrap();
+        assert!(!want.is_empty(), "{row}");
+        assert_eq!(iso, want, "rpm {rpm}, addendum {addendum}");
+    }
 }
 
 /// A failed run: exit code 2 and one line on stderr that names `flag`.

@@ -3,11 +3,13 @@
 //! flag.
 
 use hcrg::analysis::continuation::{solve_value, Carry};
+use hcrg::analysis::engineering::IsoOptions;
 use hcrg::analysis::impact::ImpactRegime;
 use hcrg::analysis::map::{self, Axis, MapError, MapSpec, Pixel, Shard, MAX_PIXELS};
 use hcrg::analysis::sweep::{plan_chunks, run_continuation, Direction, SweepParam};
 use hcrg::analysis::Window;
-use hcrg::map_csv::{self, MapSettings, MergeError};
+use hcrg::gear::GearPairGeometry;
+use hcrg::map_csv::{self, MapPair, MapSettings, MergeError};
 use hcrg::model::{Controls, GearPairParams, GearSystem, REST};
 
 #[path = "support/small_map.rs"]
@@ -29,6 +31,8 @@ fn settings(direction: Direction) -> MapSettings {
         base: Controls::default(),
         spec: spec(direction),
         window: short_window(),
+        pair: MapPair::over_controls(Some(GearPairGeometry::table1())),
+        iso: IsoOptions::default(),
     }
 }
 

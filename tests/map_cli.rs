@@ -5,15 +5,17 @@
 use std::path::{Path, PathBuf};
 use std::process::{Command, Output};
 
+use hcrg::analysis::engineering::IsoOptions;
 use hcrg::analysis::map::{self, Shard};
 use hcrg::analysis::sweep::Direction;
 use hcrg::analysis::Window;
-use hcrg::map_csv::{self, MapSettings};
+use hcrg::gear::GearPairGeometry;
+use hcrg::map_csv::{self, MapPair, MapSettings};
 use hcrg::model::{Controls, GearPairParams};
 
 #[path = "support/cli.rs"]
 mod cli;
-use cli::{data_lines, hcrg, refusal};
+use cli::{data_lines, hcrg, json, refusal};
 #[path = "support/small_map.rs"]
 mod small_map;
 
@@ -101,6 +103,8 @@ fn the_cli_map_is_the_library_map_at_the_same_settings() {
             steps_per_period: 64,
             waveform_periods: 12,
         },
+        pair: MapPair::over_controls(Some(GearPairGeometry::table1())),
+        iso: IsoOptions::default(),
     };
     let rows = map::solve(&s.params, &s.base, &s.spec, &s.window, Shard::WHOLE, |_| {}).unwrap();
     assert_eq!(
@@ -377,18 +381,18 @@ fn physical_map_rows_are_the_dimensionless_rows_in_physical_units() {
     let (dl, pl) = (data_lines(&text), data_lines(&phys));
     assert_eq!(
         pl[0],
-        "n1_rpm,b_n_um,motion,period,lle_per_s,impact,u_min_um,u_max_um,dynamic_factor"
+        "n1_rpm,b_n_um,motion,period,lle_per_s,impact,u_min_um,u_max_um,dynamic_factor,iso_kv"
     );
     assert_eq!(pl.len(), dl.len());
     let (um, rpm, wn) = scales();
-    let scale = [rpm, um, 1.0, 1.0, wn, 1.0, um, um, 1.0];
+    let scale = [rpm, um, 1.0, 1.0, wn, 1.0, um, um, 1.0, 1.0];
     let mut chaotic_or_lle = 0;
     for (a, b) in dl[1..].iter().zip(&pl[1..]) {
         let (a, b): (Vec<&str>, Vec<&str>) = (a.split(',').collect(), b.split(',').collect());
-        assert_eq!(a.len(), 9);
-        assert_eq!(b.len(), 9);
-        for k in 0..9 {
-            if matches!(k, 2 | 3 | 5 | 8) {
+        assert_eq!(a.len(), 10);
+        assert_eq!(b.len(), 10);
+        for k in 0..10 {
+            if matches!(k, 2 | 3 | 5 | 8 | 9) {
                 assert_eq!(a[k], b[k], "column {k}");
                 continue;
             }
@@ -460,11 +464,11 @@ fn physical_map_headers_name_each_parameters_unit() {
     };
     assert_eq!(
         header("zeta", ["0.05", "0.1"], "fe", ["0.1", "0.2"]),
-        "x,e_a_um,motion,period,lle_per_s,impact,u_min_um,u_max_um,dynamic_factor"
+        "x,e_a_um,motion,period,lle_per_s,impact,u_min_um,u_max_um,dynamic_factor,iso_kv"
     );
     assert_eq!(
         header("bearing", ["0.5", "1"], "zeta", ["0.05", "0.1"]),
-        "b_bearing_um,y,motion,period,lle_per_s,impact,u_min_um,u_max_um,dynamic_factor"
+        "b_bearing_um,y,motion,period,lle_per_s,impact,u_min_um,u_max_um,dynamic_factor,iso_kv"
     );
 }
 
@@ -503,4 +507,103 @@ fn physical_shards_merge_and_mixed_units_are_refused() {
     let o = hcrg(&["merge", "--csv", out, &d2, &p1]);
     refused(&o, "physical units");
     refused(&run(&with(&["--units", "si"])), "--units");
+}
+
+/// The cells of the data line of pixel (column `col`, row `row`) of a one-way map file with
+/// `nx` pixels per row, by the header's column names.
+fn pixel(
+    text: &str,
+    nx: usize,
+    col: usize,
+    row: usize,
+) -> std::collections::HashMap<String, String> {
+    let lines = data_lines(text);
+    let names: Vec<String> = lines[0].split(',').map(str::to_string).collect();
+    let cells = lines[1 + row * nx + col].split(',').map(str::to_string);
+    names.into_iter().zip(cells).collect()
+}
+
+#[test]
+fn a_pixels_iso_kv_is_classify_iso_kv_at_its_point_and_the_grade_is_a_setting() {
+    let d = dir("iso");
+    let text = whole(&d);
+    assert!(
+        text.contains("\n# iso: {") && text.contains("\"sigma_h_lim_n_per_mm2\":1500"),
+        "{text}"
+    );
+    assert!(text.contains("\"grade\":6"), "{text}");
+    let mut seen = 0;
+    for (col, row) in [(0, 0), (2, 1), (5, 3)] {
+        let p = pixel(&text, 6, col, row);
+        let (omega, b) = (&p["x"], &p["y"]);
+        let c = json(&[
+            "classify",
+            "--json",
+            "--omega",
+            omega,
+            "--b",
+            b,
+            "--transient",
+            "40",
+            "--periods",
+            "12",
+            "--steps",
+            "64",
+        ]);
+        let want = c["iso_kv"].as_f64().expect("classify's iso_kv");
+        let got: f64 = p["iso_kv"].parse().unwrap();
+        assert_eq!(got, want, "Ω = {omega}, b = {b}");
+        seen += 1;
+    }
+    assert_eq!(seen, 3);
+    // Another grade: another column and another settings line, so shards do not merge.
+    let f = d.join("grade9-1.csv");
+    ok(&run(&with(&[
+        "--iso-grade",
+        "9",
+        "--shard",
+        "1/2",
+        "--csv",
+        f.to_str().unwrap(),
+    ])));
+    let g = d.join("grade6-2.csv");
+    ok(&run(&with(&[
+        "--shard",
+        "2/2",
+        "--csv",
+        g.to_str().unwrap(),
+    ])));
+    let nine = read(&f);
+    assert!(nine.contains("\"grade\":9"));
+    let p9 = pixel(&nine, 6, 0, 0);
+    let c9 = json(&[
+        "classify",
+        "--json",
+        "--omega",
+        &p9["x"],
+        "--b",
+        &p9["y"],
+        "--iso-grade",
+        "9",
+        "--transient",
+        "40",
+        "--periods",
+        "12",
+        "--steps",
+        "64",
+    ]);
+    assert_eq!(
+        p9["iso_kv"].parse::<f64>().unwrap(),
+        c9["iso_kv"].as_f64().unwrap()
+    );
+    assert_ne!(p9["iso_kv"], pixel(&text, 6, 0, 0)["iso_kv"]);
+    let out = d.join("mixed.csv");
+    let o = hcrg(&[
+        "merge",
+        "--csv",
+        out.to_str().unwrap(),
+        f.to_str().unwrap(),
+        g.to_str().unwrap(),
+    ]);
+    refused(&o, "settings differ");
 }

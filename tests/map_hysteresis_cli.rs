@@ -7,10 +7,12 @@
 use std::path::{Path, PathBuf};
 
 use hcrg::analysis::curve::CurveKind;
+use hcrg::analysis::engineering::IsoOptions;
 use hcrg::analysis::map::{self, coexists, Axis, KindCurves, MapSpec, Shard};
 use hcrg::analysis::sweep::{Direction, SweepParam};
 use hcrg::analysis::Window;
-use hcrg::map_csv::{self, MapSettings};
+use hcrg::gear::GearPairGeometry;
+use hcrg::map_csv::{self, MapPair, MapSettings};
 use hcrg::model::{Controls, GearPairParams};
 
 #[path = "support/cli.rs"]
@@ -124,6 +126,8 @@ fn both_ways_rows_equal_the_up_and_down_maps_bit_for_bit() {
         base: Controls::default(),
         spec: spec(),
         window: Window::default(),
+        pair: MapPair::over_controls(Some(GearPairGeometry::table1())),
+        iso: IsoOptions::default(),
     };
     let rows: Vec<usize> = Shard::WHOLE.rows(3).collect();
     let [u, d] =
@@ -134,6 +138,7 @@ fn both_ways_rows_equal_the_up_and_down_maps_bit_for_bit() {
         [&u, &d],
         hcrg::model::units::Units::Dimensionless,
         "",
+        &hcrg::analysis::design::SharedTvms::new(),
     );
     assert_eq!(both, lib);
 }

@@ -1,11 +1,13 @@
 //! The regime-map panel's state machine (`ui::map_panel`) and its URL keys (`ui::map_link`),
 //! driven natively with real solves through `protocol::serve`.
 
+use hcrg::analysis::engineering::IsoOptions;
 use hcrg::analysis::live::LiveSolver;
 use hcrg::analysis::map::{self, Axis, MapField, MapSpec, Shard, Ways};
 use hcrg::analysis::sweep::{Direction, SweepParam};
 use hcrg::analysis::Window;
-use hcrg::map_csv::{self, MapSettings};
+use hcrg::gear::GearPairGeometry;
+use hcrg::map_csv::{self, MapPair, MapSettings};
 use hcrg::model::{Controls, GearPairParams};
 use hcrg::protocol::{serve, MapGrid, Request, Response};
 use hcrg::ui::map_link::{self, MapLink};
@@ -122,6 +124,8 @@ fn a_small_map_on_one_and_three_workers_in_any_order_equals_map_solve_and_the_cl
         base,
         spec: s,
         window: short(),
+        pair: MapPair::over_controls(Some(GearPairGeometry::table1())),
+        iso: IsoOptions::default(),
     };
     let cli_csv = map_csv::write(&settings, Shard::WHOLE, &reference);
     for (workers, seed) in [(1, 1), (3, 7), (3, 12345)] {
@@ -134,7 +138,12 @@ fn a_small_map_on_one_and_three_workers_in_any_order_equals_map_solve_and_the_cl
         let rows = run.complete_rows().unwrap();
         assert_eq!(rows, reference);
         assert_eq!(bits(&rows), bits(&reference));
-        assert_eq!(panel.csv(&params).unwrap(), cli_csv);
+        assert_eq!(
+            panel
+                .csv(&params, &GearPairGeometry::table1(), &IsoOptions::default())
+                .unwrap(),
+            cli_csv
+        );
         let st = panel.status(1000.0);
         assert_eq!(st.panel.state, "done");
         assert_eq!(st.pixels, 72);
@@ -345,7 +354,13 @@ fn bad_input_names_its_field_and_keeps_the_last_good_map() {
         assert_eq!((st.panel.state, st.panel.invalid), ("error", Some(field)));
         assert_eq!(st.panel.message, message);
         assert_eq!(st.pixels, 24, "the last good map is kept");
-        assert!(panel.csv(&GearPairParams::paper()).is_some());
+        assert!(panel
+            .csv(
+                &GearPairParams::paper(),
+                &GearPairGeometry::table1(),
+                &IsoOptions::default()
+            )
+            .is_some());
     }
     // A Run with an invalid spec gets the same treatment (the MapError's flag -> the field).
     let bad = MapSpec {
@@ -673,6 +688,8 @@ fn write_reference() {
         base,
         spec,
         window,
+        pair: MapPair::over_controls(Some(GearPairGeometry::table1())),
+        iso: IsoOptions::default(),
     };
     std::fs::write(f[10], map_csv::write(&settings, Shard::WHOLE, &rows)).unwrap();
 }

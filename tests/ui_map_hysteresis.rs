@@ -4,11 +4,13 @@
 //! `md=both`, `mc=coexistence` and `mcv=1`, and the toggle asks the workers for the curves.
 
 use hcrg::analysis::curve::CurveKind;
+use hcrg::analysis::engineering::IsoOptions;
 use hcrg::analysis::live::LiveSolver;
 use hcrg::analysis::map::{self, coexists, Axis, KindCurves, MapField, MapSpec, Shard, Ways};
 use hcrg::analysis::sweep::{Direction, SweepParam};
 use hcrg::analysis::Window;
-use hcrg::map_csv::{self, MapSettings};
+use hcrg::gear::GearPairGeometry;
+use hcrg::map_csv::{self, MapPair, MapSettings};
 use hcrg::model::units::Units;
 use hcrg::model::{Controls, GearPairParams};
 use hcrg::protocol::{serve, MapGrid, Request, Response};
@@ -126,6 +128,8 @@ fn a_both_ways_map_deals_each_row_up_and_down_and_equals_the_cli() {
         base,
         spec: spec(),
         window: short(),
+        pair: MapPair::over_controls(Some(GearPairGeometry::table1())),
+        iso: IsoOptions::default(),
     };
     let csv = map_csv::write_both(
         &settings,
@@ -133,8 +137,14 @@ fn a_both_ways_map_deals_each_row_up_and_down_and_equals_the_cli() {
         [&up, &down],
         Units::Dimensionless,
         "",
+        &hcrg::analysis::design::SharedTvms::new(),
     );
-    assert_eq!(panel.csv(&params).unwrap(), csv);
+    assert_eq!(
+        panel
+            .csv(&params, &GearPairGeometry::table1(), &IsoOptions::default())
+            .unwrap(),
+        csv
+    );
 
     // The coexistence colouring: the image's colour of every pixel is the pair's.
     let (bytes, drawn) = rgba(run, Colour::Coexistence);

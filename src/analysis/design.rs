@@ -583,6 +583,22 @@ impl DesignPair {
         )
     }
 
+    /// The ISO 6336-1 Method B K_v of this pair solved as `params` at `controls`
+    /// ([`Self::solved_with`]): of its geometry at its Ω ([`iso_dynamic_factor`]); `None`
+    /// without a geometry that describes a pair, or where the standard's inputs leave its
+    /// range.
+    pub fn iso_kv(
+        &self,
+        params: &GearPairParams,
+        controls: &Controls,
+        options: &IsoOptions,
+    ) -> Option<f64> {
+        let geometry = self.geometry.as_ref()?.validate().ok()?;
+        iso_dynamic_factor(params, &geometry, controls.omega, options)
+            .ok()
+            .map(|d| d.kv)
+    }
+
     /// The speed in rpm for reasons ([`Invalid::reason`]): the held rpm, else Ω's.
     fn rpm(&self) -> f64 {
         match self.speed {
@@ -692,15 +708,12 @@ impl<'a> DesignFamily<'a> {
     }
 
     /// The ISO 6336-1 Method B K_v at `value` (`None` where the value gives no pair or the
-    /// standard's inputs leave its range), of the value's geometry.
+    /// standard's inputs leave its range), of the value's geometry ([`DesignPair::iso_kv`]).
     pub fn iso_kv(&self, value: f64, options: &IsoOptions) -> Option<f64> {
         let (params, controls) = self.pair_at(value).ok()?;
         let base = self.base.as_ref().ok()?;
         let pair = base.with(self.param, value).ok()?;
-        let geometry = pair.geometry?.validate().ok()?;
-        iso_dynamic_factor(&params, &geometry, controls.omega, options)
-            .ok()
-            .map(|d| d.kv)
+        pair.iso_kv(&params, &controls, options)
     }
 }
 

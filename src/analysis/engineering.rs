@@ -529,6 +529,17 @@ impl Default for IsoOptions {
     }
 }
 
+impl IsoOptions {
+    /// The defaults with the deviations of ISO 1328-1 flank tolerance class `grade` (the
+    /// page's choices: its only ISO input is the grade).
+    pub fn at_grade(grade: u8) -> Self {
+        Self {
+            deviations: iso6336::Deviations::Grade { grade },
+            ..Self::default()
+        }
+    }
+}
+
 /// mm per m.
 const MM_PER_M: f64 = 1e3;
 /// N/(mm·µm) per (N/m per mm of face width).

@@ -9,7 +9,6 @@ use crate::analysis::design::{
 };
 use crate::analysis::engineering::IsoOptions;
 use crate::analysis::Window;
-use crate::gear::iso6336::Deviations;
 use crate::gear::{GearPairGeometry, GeometryField};
 use crate::model::limits::{CLI_DESIGN_POINTS, PAGE_DESIGN_POINTS};
 use crate::model::{Controls, GearPairParams};
@@ -56,12 +55,7 @@ impl StudyRequest {
             pinion_rpm: self.pinion_rpm,
             torque_nm: None,
             window: self.window,
-            iso: IsoOptions {
-                deviations: Deviations::Grade {
-                    grade: self.iso_grade,
-                },
-                ..IsoOptions::default()
-            },
+            iso: IsoOptions::at_grade(self.iso_grade),
         })
     }
 }

@@ -6,7 +6,7 @@
 use crate::analysis::engineering::{iso_dynamic_factor, IsoOptions};
 use crate::analysis::sweep::{Direction, SweepParam};
 use crate::gear::geometry::PairGeometry;
-use crate::gear::iso6336::{Deviations, DynamicFactor, IsoError, KvLimit, DEFAULT_GRADE, GRADES};
+use crate::gear::iso6336::{DynamicFactor, IsoError, KvLimit, DEFAULT_GRADE, GRADES};
 use crate::model::controls::Control;
 use crate::model::units::{label, PhysicalScales, Quantity, Units};
 use crate::model::GearPairParams;
@@ -119,10 +119,7 @@ fn iso_points<'a>(
     grade: u8,
     axis: KvAxis,
 ) -> impl Iterator<Item = (f64, Result<DynamicFactor, IsoError>)> + 'a {
-    let options = IsoOptions {
-        deviations: Deviations::Grade { grade },
-        ..IsoOptions::default()
-    };
+    let options = IsoOptions::at_grade(grade);
     let scales = PhysicalScales::of(params);
     let n = n.max(2);
     (0..n).map(move |i| {
@@ -195,10 +192,7 @@ pub fn csv_rows(
     grade: u8,
 ) -> String {
     let scales = PhysicalScales::of(params);
-    let options = IsoOptions {
-        deviations: Deviations::Grade { grade },
-        ..IsoOptions::default()
-    };
+    let options = IsoOptions::at_grade(grade);
     let omega = Control::Omega;
     let x = crate::model::units::column_name(
         Some(Quantity::Speed),

@@ -17,11 +17,14 @@
 
 use std::collections::{BTreeSet, VecDeque};
 
+use crate::analysis::design::SharedTvms;
+use crate::analysis::engineering::IsoOptions;
 use crate::analysis::map::{
     coexists, controls_at, in_direction, Axis, MapField, MapSpec, Pixel, Ways, LANE_ROWS,
 };
 use crate::analysis::Window;
-use crate::map_csv::{self, MapSettings};
+use crate::gear::GearPairGeometry;
+use crate::map_csv::{self, MapPair, MapSettings};
 use crate::model::{Controls, GearPairParams};
 use crate::protocol::{MapGrid, Request};
 
@@ -777,8 +780,14 @@ impl MapPanel {
         ))
     }
 
-    /// The CSV of the finished map: exactly `hcrg map --csv`'s for the same settings.
-    pub fn csv(&self, params: &GearPairParams) -> Option<String> {
+    /// The CSV of the finished map of the pair `params` with `geometry` (its `iso_kv` column
+    /// with the Method B choices `iso`): exactly `hcrg map --csv`'s for the same settings.
+    pub fn csv(
+        &self,
+        params: &GearPairParams,
+        geometry: &GearPairGeometry,
+        iso: &IsoOptions,
+    ) -> Option<String> {
         let run = self.run.as_ref()?;
         let rows = run.complete_rows()?;
         let settings = MapSettings {
@@ -786,6 +795,8 @@ impl MapPanel {
             base: run.base,
             spec: run.spec,
             window: run.window,
+            pair: MapPair::over_controls(Some(geometry.clone())),
+            iso: *iso,
         };
         let whole = crate::analysis::map::Shard::WHOLE;
         if run.ways == Ways::Both {
@@ -797,6 +808,7 @@ impl MapPanel {
                 [&rows, &down],
                 units,
                 "",
+                &SharedTvms::new(),
             ));
         }
         Some(map_csv::write(&settings, whole, &rows))

@@ -349,17 +349,22 @@ pub fn geometry_texts(g: &GearPairGeometry) -> [String; N_FIELDS] {
     geometry_fields(g).map(|v| v.map(fmt_value).unwrap_or_default())
 }
 
+/// The gear geometry a stiffness choice describes: Table 1's pair for Table 2, else the
+/// applied geometry.
+pub fn applied_geometry(source: &StiffnessSource) -> GearPairGeometry {
+    match source {
+        StiffnessSource::Table2 => GearPairGeometry::table1(),
+        StiffnessSource::Geometry { geometry } => geometry.clone(),
+    }
+}
+
 /// The pair a stiffness choice describes, for the ISO 6336-1 K_v curve beside the model's:
 /// the model's parameters ([`StiffnessResult::apply`], the same the workers solve with) and
 /// the validated geometry — Table 1's pair for Table 2, else the applied geometry.
 pub fn applied_pair(
     source: &StiffnessSource,
 ) -> Result<(crate::model::GearPairParams, crate::gear::PairGeometry), GeometryError> {
-    let geometry = match source {
-        StiffnessSource::Table2 => GearPairGeometry::table1(),
-        StiffnessSource::Geometry { geometry } => geometry.clone(),
-    };
-    let pair = geometry.validate()?;
+    let pair = applied_geometry(source).validate()?;
     let (params, _) = StiffnessResult::apply(0, source)?;
     Ok((params, pair))
 }

@@ -12,8 +12,8 @@ use hcrg::analysis::design::{DesignFamily, SharedTvms};
 use hcrg::analysis::map::{self, Axis, KindCurves, MapSpec, Pixel, Shard, Ways};
 use hcrg::analysis::sweep::SweepParam;
 use hcrg::export::{param_quantity, param_title, CsvUnits};
-use hcrg::map_csv::{self, MapSettings};
-use hcrg::model::units::Units;
+use hcrg::map_csv::{self, MapPair, MapSettings};
+use hcrg::model::units::{Quantity, Units};
 use hcrg::ui::map_panel::curves::{self, image_point, CurveOverlay};
 use hcrg::ui::map_panel::{
     colour_refusal, kv_legend, legend as colour_legend, pair_rgb, Colour, Scales,
@@ -77,10 +77,11 @@ pub struct MapArgs {
     /// Continuation direction along each row.
     #[arg(long, value_enum, default_value = "up")]
     pub direction: MapDirection,
-    /// Output CSV (`#` settings lines, then x,y,motion,period,lle,impact,u_min,u_max in (y, x)
-    /// order; with --direction both each line starts with its direction, up or down, and
-    /// every row is its up pixels then its down pixels); stdout if neither --csv nor --png is
-    /// given.
+    /// Output CSV (`#` settings lines, then
+    /// x,y,motion,period,lle,impact,u_min,u_max,dynamic_factor,iso_kv in (y, x) order, iso_kv
+    /// the ISO 6336-1 K_v of each pixel's pair; with --direction both each line starts with
+    /// its direction, up or down, and every row is its up pixels then its down pixels); stdout
+    /// if neither --csv nor --png is given.
     #[arg(long)]
     pub csv: Option<PathBuf>,
     /// PNG image of the map with a legend (whole maps only), coloured as --colour says.
@@ -141,18 +142,30 @@ pub fn settings(a: &MapArgs) -> Result<(MapSettings, Shard)> {
         return fail("--integrator: a map integrates with rk4 (the sweeps' continuation)");
     }
     let design = a.x.is_design() || a.y.is_design();
-    if design && a.units == Units::Physical {
+    let geometry_axis = [a.x, a.y]
+        .iter()
+        .any(|p| matches!(p, SweepParam::Geometry(_)));
+    let speed_axis = [a.x, a.y]
+        .iter()
+        .any(|p| param_quantity(*p) == Some(Quantity::Speed));
+    if a.units == Units::Physical && geometry_axis && speed_axis {
         return fail(
-            "--units: a map over a design input is written in the inputs' own units with \
-             dimensionless results; drop --units physical",
+            "--units: Ω in rpm differs with each geometry's natural frequency, so a physical \
+             map over a geometry input takes the speed as rpm: use --x rpm (or --y rpm) for Ω",
         );
     }
-    let (base, params) = if design {
+    let (base, params, pair) = if design {
         let pair = a.model.design_pair(&[a.x, a.y])?;
-        (pair.controls, pair.params)
+        (pair.controls, pair.params.clone(), MapPair::of(&pair))
     } else {
-        (a.model.controls()?, a.model.params()?)
+        let geometry = a.model.geometry.geometry().ok();
+        (
+            a.model.controls()?,
+            a.model.params()?,
+            MapPair::over_controls(geometry),
+        )
     };
+    let iso = a.model.iso.options()?;
     let window = a.model.window.window()?;
     let spec = MapSpec {
         x: Axis {
@@ -191,6 +204,8 @@ pub fn settings(a: &MapArgs) -> Result<(MapSettings, Shard)> {
             base,
             spec,
             window,
+            pair,
+            iso,
         },
         shard,
     ))
@@ -214,11 +229,7 @@ pub fn run(a: &MapArgs) -> Result<()> {
     let mut invalid = String::new();
     let mut solved: Vec<Vec<Vec<Pixel>>> = Vec::new();
     let design = s.spec.x.param.is_design() || s.spec.y.param.is_design();
-    let pair = if design {
-        Some(a.model.design_pair(&[s.spec.x.param, s.spec.y.param])?)
-    } else {
-        None
-    };
+    let pair = design.then(|| s.design_pair());
     for &direction in ways.directions() {
         let spec = map::in_direction(&s.spec, direction);
         let one = if let Some(pair) = &pair {
@@ -236,8 +247,8 @@ pub fn run(a: &MapArgs) -> Result<()> {
     }
     bar.finish_and_clear();
     let text = match solved.as_slice() {
-        [one] => map_csv::write_with(&s, shard, one, a.units, &invalid),
-        [up, down] => map_csv::write_both(&s, shard, [up, down], a.units, &invalid),
+        [one] => map_csv::write_with(&s, shard, one, a.units, &invalid, &tvms),
+        [up, down] => map_csv::write_both(&s, shard, [up, down], a.units, &invalid, &tvms),
         _ => return fail("--direction: a map is solved one or both ways"),
     };
     if let Some(path) = &a.png {

@@ -20,8 +20,10 @@ use std::rc::Rc;
 use wasm_bindgen::JsCast;
 use web_sys::MouseEvent;
 
+use crate::analysis::engineering::IsoOptions;
 use crate::analysis::map::{MapSpec, Ways};
 use crate::analysis::sweep::SweepParam;
+use crate::gear::GearPairGeometry;
 use crate::model::GearPairParams;
 use crate::protocol::Response;
 use crate::ui::controls::fmt_value;
@@ -57,8 +59,9 @@ const STATUS_IDS: StatusIds = StatusIds {
 pub struct MapUi {
     pool: Option<Pool>,
     panel: MapPanel,
-    /// The gear pair the current map is solved with (for its CSV's settings).
-    params: Option<GearPairParams>,
+    /// The gear pair the current map is solved with and its geometry (for its CSV's settings
+    /// and ISO K_v).
+    params: Option<(GearPairParams, GearPairGeometry)>,
     geom: Option<Geom>,
     drag: Option<(f64, f64)>,
     shown: Option<Status>,
@@ -332,7 +335,10 @@ impl App {
     fn map_start(&mut self, spec: MapSpec, ways: Ways, window: crate::analysis::Window) {
         self.ensure_map_pool();
         // The map's workers use the pair in use now (stiffness and load); its CSV records it.
-        self.mp.params = Some(self.pair_params());
+        self.mp.params = Some((
+            self.pair_params(),
+            crate::ui::stiffness::applied_geometry(&self.st.applied),
+        ));
         let preamble = self.pool_preamble();
         if let Some(p) = self.mp.pool.as_mut() {
             p.set_preamble(preamble);
@@ -509,11 +515,16 @@ impl App {
     }
 
     fn export_map_csv(&mut self) -> Result<(), String> {
-        let params = self.mp.params.clone().unwrap_or_else(GearPairParams::paper);
+        let (params, geometry) = self
+            .mp
+            .params
+            .clone()
+            .unwrap_or_else(|| (GearPairParams::paper(), GearPairGeometry::table1()));
+        let iso = IsoOptions::at_grade(self.state().iso_grade);
         let text = self
             .mp
             .panel
-            .csv(&params)
+            .csv(&params, &geometry, &iso)
             .ok_or("the map is not finished: run it to the end to export its CSV")?;
         download_text(
             &format!("{}.csv", self.mp.panel.file_stem()),
