@@ -4,9 +4,9 @@
 //! Measured for the paper's Table 1 pair (`GearPairGeometry::table1()`: c* = 0.25,
 //! ρ* = 0.30, E = 206 GPa, ν = 0.3, a' = 89.7 mm), 360 samples, order 8:
 //! - contact ratio ε = 2.1027 (Table 1: 2.10);
-//! - k0 = 5.4400e8 N/m against Table 2's 5.589e8 N/m: deviation −2.67 %
-//!   (−1.490e7 N/m); asserted within ±10 % below;
-//! - fit rms 3.09 % of k0 (max 15.4 %, at the jumps), three-pair share 0.1028 vs
+//! - k0 = 5.4421e8 N/m against Table 2's 5.589e8 N/m: deviation −2.63 %
+//!   (−1.469e7 N/m); asserted within ±10 % below;
+//! - fit rms 3.00 % of k0 (max 15.4 %, at the jumps), three-pair share 0.1028 vs
 //!   ε − 2 = 0.1027;
 //! - ISO 6336-1 band: c'·b = 2.66e8 N/m, c_γα·b = 4.86e8 N/m (k0 / c_γα b = 1.12);
 //! - the fitted harmonics follow Table 2's in sign and size (the whole series is within
@@ -129,8 +129,14 @@ fn curve_is_consistent() {
     for i in 0..360 {
         let sum: f64 = c.per_pair_n_per_m.iter().map(|p| p[i]).sum();
         assert!((sum - c.total_n_per_m[i]).abs() < 1e-6);
+        // The pairs in contact carry stiffness; so may the one that left contact within half
+        // a sample (its share of the sample's cell).
         let n = c.per_pair_n_per_m.iter().filter(|p| p[i] > 0.0).count();
-        assert_eq!(n, c.pairs_in_contact[i]);
+        assert!(
+            n == c.pairs_in_contact[i] || n == c.pairs_in_contact[i] + 1,
+            "sample {i}: {n} pairs carry stiffness, {} in contact",
+            c.pairs_in_contact[i]
+        );
     }
     // Each pair's stiffness is continuous from one slot to the next (pair k at the end of
     // the period is pair k+1 at its start).
@@ -346,5 +352,35 @@ proptest! {
             // Invalid draws (e.g. a rack fillet too large for a tall tooth) must say why.
             Err(e) => prop_assert!(!e.to_string().is_empty()),
         }
+    }
+}
+
+/// The sampled TVMS moves continuously with the geometry: over addendum steps of 1e-5 (the
+/// end of contact crosses a sample about every 2e-3), no step changes k_0 or a harmonic by
+/// more than a few times the median step (a sample switching in or out of contact would
+/// jump by about a pair's stiffness / 360, hundreds of times more).
+#[test]
+fn the_tvms_moves_continuously_with_the_addendum() {
+    let at = |a: f64| {
+        let mut g = GearPairGeometry::table1();
+        g.addendum_coefficient = a;
+        let r = compute_tvms(&g, 360, 8).unwrap();
+        let mut v = vec![r.k0];
+        v.extend(r.harmonics.iter().flat_map(|h| *h));
+        v
+    };
+    let series: Vec<Vec<f64>> = (0..=400).map(|i| at(1.0 + 1e-5 * i as f64)).collect();
+    for c in 0..series[0].len() {
+        let mut steps: Vec<f64> = series
+            .windows(2)
+            .map(|w| (w[1][c] - w[0][c]).abs())
+            .collect();
+        let largest = steps.iter().cloned().fold(0.0, f64::max);
+        steps.sort_by(f64::total_cmp);
+        let median = steps[steps.len() / 2];
+        assert!(
+            largest < 5.0 * median + 1e-9 * series[0][0],
+            "coefficient {c}: largest step {largest}, median {median}"
+        );
     }
 }

@@ -103,13 +103,19 @@ impl MeshStiffnessModel {
         self.pair_compliance(s_m).stiffness()
     }
 
-    /// Eq. 18 over one mesh period, `samples` uniform pinion angles from 0.
+    /// Eq. 18 over one mesh period, `samples` uniform pinion angles from 0. A pair that
+    /// leaves contact within half a sample spacing of a sample counts there for the share of
+    /// the sample's cell it is still in contact (its stiffness at the end of contact times
+    /// that share), so the samples, and the Fourier fit of them, move continuously with the
+    /// geometry instead of jumping as the end of contact crosses a sample. The count of pairs
+    /// in contact is the sample's own.
     pub fn sample_period(&self, samples: usize) -> MeshPeriodSamples {
         let p = &self.pair;
         let slots = p.max_pairs();
         let rb1 = p.gears[0].base_radius_m;
         let period = p.mesh_period_rad();
         let tol = 1e-12 * p.base_pitch_m;
+        let cell = rb1 * period / samples as f64;
         let mut out = MeshPeriodSamples {
             pinion_angle_rad: Vec::with_capacity(samples),
             pairs_in_contact: Vec::with_capacity(samples),
@@ -120,12 +126,18 @@ impl MeshStiffnessModel {
             let theta = period * n as f64 / samples as f64;
             let mut total = 0.0;
             let mut count = 0;
-            for (k, slot) in out.per_pair_n_per_m.iter_mut().enumerate() {
+            // One slot more than the pairs: the pair that has just left contact.
+            for k in 0..=slots {
                 let s = p.path_start_m + rb1 * theta + k as f64 * p.base_pitch_m;
-                if s <= p.path_end_m + tol {
-                    let k_pair = self.pair_stiffness(s.min(p.path_end_m));
-                    slot[n] = k_pair;
+                let share = ((p.path_end_m - s) / cell + 0.5).clamp(0.0, 1.0);
+                if share > 0.0 {
+                    let k_pair = share * self.pair_stiffness(s.min(p.path_end_m));
+                    if let Some(slot) = out.per_pair_n_per_m.get_mut(k) {
+                        slot[n] = k_pair;
+                    }
                     total += k_pair;
+                }
+                if s <= p.path_end_m + tol && k < slots {
                     count += 1;
                 }
             }
