@@ -271,6 +271,10 @@ pub fn branch_end_text(param: SweepParam, id: usize, end: &BranchEnd) -> String 
             format!("merged back into its parent at {p} = {lambda}")
         }
         BranchEnd::Fold { lambda } => format!("fold at {p} = {lambda}"),
+        BranchEnd::NoSystem { lambda, edge, why } => format!(
+            "the geometry becomes invalid at {p} = {edge} ({why}); the last orbit is at {p} = \
+             {lambda}"
+        ),
     };
     format!("branch {id}: {why}")
 }

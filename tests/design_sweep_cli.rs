@@ -5,7 +5,7 @@
 
 #[path = "support/cli.rs"]
 mod cli;
-use cli::{hcrg, json, refusal, stdout, tmp};
+use cli::{hcrg, json, refusal, stdout, tmp, words};
 
 /// The data rows of a summary CSV, split into cells.
 fn rows(text: &str) -> Vec<Vec<String>> {
@@ -436,4 +436,69 @@ fn bad_design_input_is_one_line_naming_the_flag_and_exit_2() {
         "--param",
     );
     let _ = stdout;
+}
+
+/// The `# end = …` line of a branch file.
+fn branch_end(args: &[&str]) -> String {
+    let path = tmp("branch.csv");
+    let mut all = vec!["branch"];
+    all.extend_from_slice(args);
+    all.extend_from_slice(&["--csv", path.to_str().unwrap()]);
+    stdout(&hcrg(&all));
+    let text = std::fs::read_to_string(&path).unwrap();
+    let end = text.lines().find(|l| l.starts_with("# end = "));
+    end.unwrap_or_else(|| panic!("{text}")).to_string()
+}
+
+/// The number after `key` in `line`, up to the next space, `)` or `;`.
+fn number_after(line: &str, key: &str) -> f64 {
+    let rest = &line[line.find(key).unwrap_or_else(|| panic!("{key} in {line}")) + key.len()..];
+    let end = rest.find([' ', ')', ';']).unwrap_or(rest.len());
+    rest[..end].parse().unwrap_or_else(|_| panic!("{rest}"))
+}
+
+#[test]
+fn a_branch_over_addendum_runs_its_whole_valid_range_and_says_where_the_geometry_ends() {
+    // Inside the valid range: to its end.
+    let end = branch_end(&words("--param addendum --from 1.0 --to 1.3 --rpm 8000"));
+    assert!(end.contains("left the range after addendum = "), "{end}");
+    assert!(number_after(&end, "addendum = ") > 1.28, "{end}");
+    // Beyond it: the branch runs up to the edge of possible pairs and names it.
+    let end = branch_end(&words("--param addendum --from 1.0 --to 1.6 --rpm 8000"));
+    assert!(
+        end.contains("the geometry becomes invalid at addendum = ")
+            && end.contains("rack-tip-radius"),
+        "{end}"
+    );
+    let edge = number_after(&end, "invalid at addendum = ");
+    let last = number_after(&end, "the last orbit is at addendum = ");
+    assert!(last < edge && edge - last < 1e-4, "{end}");
+    // `hcrg design` (analysis::design's own check) refuses the edge and solves the last orbit's
+    // value and a value just below the edge.
+    let design = |v: f64| {
+        let v = v.to_string();
+        hcrg(&[
+            "design",
+            "--vary",
+            "addendum",
+            "--from",
+            &v,
+            "--to",
+            &v,
+            "--points",
+            "1",
+            "--rpm",
+            "8000",
+            "--transient",
+            "20",
+            "--periods",
+            "8",
+        ])
+    };
+    let refused = refusal(&design(edge), "design at the edge");
+    assert!(refused.contains("rack-tip-radius"), "{refused}");
+    for v in [last, edge - 1e-8] {
+        let text = stdout(&design(v));
+        assert!(!text.contains("invalid"), "{v}: {text}");
+    }
 }

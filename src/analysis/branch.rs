@@ -189,6 +189,17 @@ pub enum BranchEnd {
         /// λ of the fold.
         lambda: f64,
     },
+    /// The step fell below its minimum next to the edge of the values that give a system:
+    /// a little beyond the last point the family has none (a design input's impossible
+    /// geometry).
+    NoSystem {
+        /// λ of the last point.
+        lambda: f64,
+        /// Where the values without a system begin (the first found, to a relative 1e-9).
+        edge: f64,
+        /// Why the value at `edge` gives none, in the family's words.
+        why: String,
+    },
 }
 
 /// Where a switched branch came from.

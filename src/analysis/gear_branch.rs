@@ -630,7 +630,59 @@ pub fn continued_branches_in<'f, F: Family>(
         value: spec.from,
         motion: Motion::Periodic(orbit.period as u32),
     })?;
+    let branches = branches
+        .into_iter()
+        .map(|b| edge_of_the_family(f, b))
+        .collect();
     Ok((section, branches))
+}
+
+/// How far beyond a branch's last point [`edge_of_the_family`] looks for a value without a
+/// system, relative to 1 + |λ|: from well above the smallest step (where the step halving
+/// stops, [`ContinuationOptions::min_step`]) by factors of ten up to about a largest step.
+const EDGE_PROBES: [f64; 5] = [1e-6, 1e-5, 1e-4, 1e-3, 1e-2];
+
+/// The relative width, to 1 + |λ|, to which [`edge_of_the_family`] locates the edge.
+const EDGE_TOLERANCE: f64 = 1e-9;
+
+/// `b`, its end a [`BranchEnd::NoSystem`] when its step fell below the minimum next to the
+/// edge of the family: a little beyond its last point, in the direction it was travelling,
+/// the family gives no system (near such an edge, an impossible geometry, the pair changes
+/// fast, so the steps shrink before it is reached). The edge is bisected between the last
+/// value with a system and the first without.
+fn edge_of_the_family<F: Family>(f: &F, mut b: ContinuedBranch) -> ContinuedBranch {
+    let BranchEnd::StepTooSmall { lambda } = b.end else {
+        return b;
+    };
+    let Some(last) = b.points.last() else {
+        return b;
+    };
+    let scale = (1.0 + lambda.abs()) * last.tangent_lambda.signum();
+    let invalid = |v: f64| match f.system_at(v) {
+        Err(SweepRunError::Invalid(why)) => Some(why),
+        _ => None,
+    };
+    let Some((mut bad, mut why)) = EDGE_PROBES
+        .iter()
+        .map(|d| lambda + d * scale)
+        .find_map(|v| invalid(v).map(|why| (v, why)))
+    else {
+        return b;
+    };
+    let mut good = lambda;
+    while (bad - good).abs() > EDGE_TOLERANCE * scale.abs() {
+        let mid = 0.5 * (good + bad);
+        match invalid(mid) {
+            Some(w) => (bad, why) = (mid, w),
+            None => good = mid,
+        }
+    }
+    b.end = BranchEnd::NoSystem {
+        lambda,
+        edge: bad,
+        why,
+    };
+    b
 }
 
 /// One orbit of a branch drawn as a phase portrait: u and u′ after every RK4 step of its
