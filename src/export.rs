@@ -101,7 +101,18 @@ pub fn bifurcation_rows(pts: &[SweepPoint]) -> String {
 /// ([`value_column`]) and `delta_um,ddelta_mm_s` (the file's header carries the
 /// [`units_line`]).
 pub fn bifurcation_rows_in(pts: &[SweepPoint], param: SweepParam, u: &CsvUnits) -> String {
-    if u.units == Units::Dimensionless {
+    bifurcation_rows_scaled(pts, param, u.units, |_| u.scales)
+}
+
+/// [`bifurcation_rows_in`] with each value's own scales from `scales_at` (a design input's
+/// values are pairs of their own: ω_n and z_1 move with the geometry).
+pub fn bifurcation_rows_scaled(
+    pts: &[SweepPoint],
+    param: SweepParam,
+    units: Units,
+    scales_at: impl Fn(f64) -> PhysicalScales,
+) -> String {
+    if units == Units::Dimensionless {
         return bifurcation_rows(pts);
     }
     let (d, v, p) = (
@@ -111,11 +122,15 @@ pub fn bifurcation_rows_in(pts: &[SweepPoint], param: SweepParam, u: &CsvUnits) 
     );
     let mut s = format!(
         "direction,{},{},{}\n",
-        value_column(param, u.units),
-        column_name(d, u.units, "u", "delta"),
-        column_name(v, u.units, "du", "ddelta")
+        value_column(param, units),
+        column_name(d, units, "u", "delta"),
+        column_name(v, units, "du", "ddelta")
     );
     for pt in pts {
+        let u = CsvUnits {
+            units,
+            scales: scales_at(pt.value),
+        };
         let x = u.to(p, pt.value);
         for [a, b] in &pt.poincare {
             s += &format!(
@@ -156,17 +171,39 @@ pub fn summary_rows_over(
     param: SweepParam,
     units: Option<&CsvUnits>,
 ) -> String {
-    let physical = units.filter(|u| u.units == Units::Physical);
+    match units {
+        Some(u) => summary_rows_scaled(pts, omega_at, param, u.units, |_| u.scales),
+        None => summary_rows_scaled(pts, omega_at, param, Units::Dimensionless, |_| {
+            PhysicalScales::of(&crate::model::GearPairParams::paper())
+        }),
+    }
+}
+
+/// [`summary_rows_over`] in `units` with each value's own scales from `scales_at` (a design
+/// input's values are pairs of their own: ω_n and z_1 move with the geometry).
+pub fn summary_rows_scaled(
+    pts: &[SweepPoint],
+    omega_at: impl Fn(f64) -> f64,
+    param: SweepParam,
+    units: Units,
+    scales_at: impl Fn(f64) -> PhysicalScales,
+) -> String {
+    let physical = (units == Units::Physical).then_some(units);
     let mut s = match physical {
         None => String::from("direction,value,motion,period,lle,lle_per_period,dynamic_factor\n"),
-        Some(u) => format!(
+        Some(units) => format!(
             "direction,{},motion,period,{},lle_per_period,dynamic_factor\n",
-            value_column(param, u.units),
-            column_name(Some(Quantity::Rate), u.units, "lle", "lle")
+            value_column(param, units),
+            column_name(Some(Quantity::Rate), units, "lle", "lle")
         ),
     };
     let (p, rate) = (param_quantity(param), Some(Quantity::Rate));
     for pt in pts {
+        let u = physical.map(|units| CsvUnits {
+            units,
+            scales: scales_at(pt.value),
+        });
+        let physical = u.as_ref();
         if pt.motion == crate::analysis::Motion::Invalid {
             let x = physical.map_or(pt.value, |u| u.to(p, pt.value));
             s += &format!("{},{x},invalid,,,,\n", pt.direction.name());
@@ -284,6 +321,16 @@ pub fn branch_end_text(param: SweepParam, id: usize, end: &BranchEnd) -> String 
 /// [`BRANCH_COLUMNS`] and one row per point in continuation order (in physical units the
 /// parameter, u and the state in their units under the same names, after a [`units_line`]).
 pub fn branch_rows(r: &BranchResult, u: &CsvUnits) -> String {
+    branch_rows_scaled(r, u.units, |_| u.scales)
+}
+
+/// [`branch_rows`] in `units` with each value's own scales from `scales_at` (a design input's
+/// values are pairs of their own: ω_n and z_1 move with the geometry).
+pub fn branch_rows_scaled(
+    r: &BranchResult,
+    units: Units,
+    scales_at: impl Fn(f64) -> PhysicalScales,
+) -> String {
     let p = r.param.name();
     let mut s = String::new();
     for b in &r.branches {
@@ -297,11 +344,15 @@ pub fn branch_rows(r: &BranchResult, u: &CsvUnits) -> String {
     for b in &r.branches {
         s += &format!("# end = {}\n", branch_end_text(r.param, b.id, &b.end));
     }
-    s += &units_line(u.units);
+    s += &units_line(units);
     s += BRANCH_COLUMNS;
     s.push('\n');
     let (d, v) = (Some(Quantity::Deflection), Some(Quantity::Velocity));
     for row in &r.rows {
+        let u = CsvUnits {
+            units,
+            scales: scales_at(row.value),
+        };
         let x = &row.state;
         s += &format!(
             "{},{},{},{},{},{},{},{},{},{},{},{},{},{},{}\n",

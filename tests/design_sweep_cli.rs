@@ -502,3 +502,136 @@ fn a_branch_over_addendum_runs_its_whole_valid_range_and_says_where_the_geometry
         assert!(!text.contains("invalid"), "{v}: {text}");
     }
 }
+
+/// ω_n = sqrt(k_0 / m_e) by hand for Table 1's pair with `flag value` (the `model::units`
+/// scale): k_0 of `hcrg tvms`, m_e = I_1 I_2 / (I_1 R_2² + I_2 R_1²) of Table 1's inertias
+/// and base radii m z cos α / 2 (module 3 mm, 29 and 31 teeth, α = 20°).
+fn natural_frequency(flag: &str, value: &str) -> f64 {
+    let k0 = json(&["tvms", flag, value, "--json"])["k0"]
+        .as_f64()
+        .unwrap();
+    let (i1, i2) = (1053e-6, 1416e-6);
+    let r = |z: f64| 3e-3 * z * 20f64.to_radians().cos() / 2.0;
+    let (r1, r2) = (r(29.0), r(31.0));
+    (k0 * (i1 * r2 * r2 + i2 * r1 * r1) / (i1 * i2)).sqrt()
+}
+
+/// b_c of Table 1, m.
+const BC_M: f64 = 10e-6;
+
+fn close(a: f64, b: f64) -> bool {
+    (a - b).abs() <= 1e-9 * b.abs().max(1e-12)
+}
+
+#[test]
+fn physical_units_convert_each_design_value_with_its_own_pairs_scales() {
+    let sweep = "bifurcation --param addendum --from 1.0 --to 1.2 --points 3 --rpm 8000 \
+                 --transient 20 --periods 8 --steps 64";
+    let files = |units: &str| {
+        let (c, s) = (tmp(&format!("{units}.csv")), tmp(&format!("{units}-s.csv")));
+        let mut a = words(sweep);
+        a.extend(["--units", units, "--csv", c.to_str().unwrap()]);
+        a.extend(["--summary", s.to_str().unwrap()]);
+        stdout(&hcrg(&a));
+        let read = |p: &std::path::Path| std::fs::read_to_string(p).unwrap();
+        (read(&c), read(&s))
+    };
+    let (dc, ds) = files("dimensionless");
+    let (pc, ps) = files("physical");
+    assert!(
+        pc.contains("direction,value,delta_um,ddelta_mm_s\n"),
+        "{pc}"
+    );
+    assert!(
+        ps.contains("direction,value,motion,period,lle_per_s,"),
+        "{ps}"
+    );
+    let mut ratios = Vec::new();
+    for v in ["1", "1.1", "1.2"] {
+        let wn = natural_frequency("--addendum", v);
+        let row = |t: &str| rows(t).into_iter().find(|r| r[1] == v).unwrap();
+        let (d, p) = (row(&ds), row(&ps));
+        let lle: f64 = d[4].parse().unwrap();
+        assert!(
+            close(p[4].parse().unwrap(), lle * wn),
+            "{v}: {p:?} vs {d:?} × {wn}"
+        );
+        let (d, p) = (row(&dc), row(&pc));
+        let [u, du]: [f64; 2] = [d[2].parse().unwrap(), d[3].parse().unwrap()];
+        assert!(close(p[2].parse().unwrap(), u * BC_M * 1e6), "{v}: {p:?}");
+        assert!(
+            close(p[3].parse().unwrap(), du * wn * BC_M * 1e3),
+            "{v}: {p:?}"
+        );
+        ratios.push(wn);
+    }
+    assert!(
+        ratios[0] != ratios[2],
+        "each value has its own ω_n: {ratios:?}"
+    );
+
+    // A branch over face width: the state rows in each value's own scales, the header as ever.
+    let path = tmp("branch-phys.csv");
+    let mut a = words("branch --param face-width-mm --from 20 --to 22 --rpm 8000 --max-points 6");
+    a.extend(["--units", "physical", "--csv", path.to_str().unwrap()]);
+    stdout(&hcrg(&a));
+    let text = std::fs::read_to_string(&path).unwrap();
+    let data: Vec<&str> = text.lines().filter(|l| !l.starts_with('#')).collect();
+    assert_eq!(data[0], hcrg::export::BRANCH_COLUMNS);
+    let dim_path = tmp("branch-dim.csv");
+    let mut a = words("branch --param face-width-mm --from 20 --to 22 --rpm 8000 --max-points 6");
+    a.extend(["--csv", dim_path.to_str().unwrap()]);
+    stdout(&hcrg(&a));
+    let dim = std::fs::read_to_string(&dim_path).unwrap();
+    let dim: Vec<&str> = dim.lines().filter(|l| !l.starts_with('#')).collect();
+    let (p, d): (Vec<&str>, Vec<&str>) =
+        (data[3].split(',').collect(), dim[3].split(',').collect());
+    assert_eq!(p[2], d[2], "the face width stays in mm");
+    let wn = natural_frequency("--face-width-mm", p[2]);
+    let du: f64 = d[14].parse().unwrap();
+    assert!(
+        close(p[14].parse().unwrap(), du * wn * BC_M * 1e3),
+        "{p:?} vs {d:?}"
+    );
+
+    // A design map in physical units: each pixel's exponent per second of its own pair; Ω as an
+    // axis beside a geometry input is refused (its rpm differs with each geometry).
+    let map = "map --x rpm --x-from 6000 --x-to 9000 --nx 2 --y addendum --y-from 1.0 \
+               --y-to 1.2 --ny 2 --transient 20 --periods 8 --steps 64";
+    let text = |extra: &[&str]| {
+        let mut a = words(map);
+        a.extend_from_slice(extra);
+        stdout(&hcrg(&a))
+    };
+    let (dm, pm) = (text(&[]), text(&["--units", "physical"]));
+    let lines = |t: &str| -> Vec<Vec<String>> {
+        t.lines()
+            .filter(|l| !l.starts_with('#'))
+            .skip(1)
+            .map(|l| l.split(',').map(str::to_string).collect())
+            .collect()
+    };
+    assert!(
+        pm.contains(
+            "\nx,y,motion,period,lle_per_s,impact,u_min_um,u_max_um,dynamic_factor,iso_kv\n"
+        ),
+        "{pm}"
+    );
+    for (d, p) in lines(&dm).iter().zip(lines(&pm)) {
+        assert_eq!(d[..2], p[..2]);
+        let wn = natural_frequency("--addendum", &d[1]);
+        assert!(
+            close(p[4].parse().unwrap(), d[4].parse::<f64>().unwrap() * wn),
+            "{p:?}"
+        );
+        assert_eq!(d[9], p[9], "iso_kv is a ratio in both");
+    }
+    let omega_map = map.replace(
+        "--x rpm --x-from 6000 --x-to 9000",
+        "--x omega --x-from 0.6 --x-to 0.9",
+    );
+    let mut a = words(&omega_map);
+    a.extend(["--units", "physical"]);
+    let why = refusal(&hcrg(&a), "a physical Ω × addendum map");
+    assert!(why.contains("--units"), "{why}");
+}

@@ -8,7 +8,7 @@ use hcrg::analysis::design::{DesignFamily, SharedTvms};
 use hcrg::analysis::gear_branch::{orbit_branches, orbit_branches_in, BranchError, BranchSpec};
 use hcrg::analysis::gear_curve::{bifurcation_curves, CurveError, CurveSpec};
 use hcrg::analysis::sweep::SweepParam;
-use hcrg::export::{branch_events_rows, branch_rows, CsvUnits};
+use hcrg::export::{branch_events_rows, branch_rows_scaled, CsvUnits};
 use hcrg::gear::GeometryField;
 use hcrg::model::units::{PhysicalScales, Units};
 
@@ -32,13 +32,6 @@ pub fn branch_cmd(
     }
     let window = model.window.window()?;
     let design = b.param.is_design();
-    if design && units == Units::Physical {
-        return fail(format!(
-            "--units: a branch over {} is written in its own unit with dimensionless results; \
-             drop --units physical",
-            b.param.name()
-        ));
-    }
     if let SweepParam::Geometry(GeometryField::Teeth(_)) = b.param {
         return fail(format!(
             "--param: {} is a whole number of teeth; orbits are continued over a parameter \
@@ -75,12 +68,15 @@ pub fn branch_cmd(
         x0,
     };
     let tvms = SharedTvms::new();
-    let r = match pair {
-        Some(pair) => {
-            let f = DesignFamily::new(pair, b.param, window.steps_per_period, &tvms);
-            orbit_branches_in(&f, &base, &window, &spec)
-        }
+    let family = pair.map(|pair| DesignFamily::new(pair, b.param, window.steps_per_period, &tvms));
+    let r = match &family {
+        Some(f) => orbit_branches_in(f, &base, &window, &spec),
         None => orbit_branches(&params, &base, &window, &spec),
+    };
+    // Each value's own scales (a design input's pair has its own ω_n and z_1).
+    let scales_at = |v: f64| {
+        let at = family.as_ref().and_then(|f| f.pair_at(v).ok());
+        PhysicalScales::of(at.as_ref().map_or(&params, |(p, _)| p))
     };
     let r = r.map_err(|e| match e {
         BranchError::NoPeriodicOrbit {
@@ -106,7 +102,10 @@ pub fn branch_cmd(
         scales: PhysicalScales::of(&params),
     };
     if csv.is_some() || (events_path.is_none() && svg.is_none()) {
-        output(csv, &(header.clone() + &branch_rows(&r, &in_units)))?;
+        output(
+            csv,
+            &(header.clone() + &branch_rows_scaled(&r, units, scales_at)),
+        )?;
     }
     if let Some(path) = events_path {
         write_file(path, &(header + &branch_events_rows(&r)))?;

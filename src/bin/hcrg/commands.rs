@@ -19,7 +19,10 @@ use hcrg::analysis::steady::{run, run_observed, Record, SampleObserver};
 use hcrg::analysis::sweep::{family, Direction, SweepParam, SweepPoint, SweepSpec};
 use hcrg::analysis::Motion;
 use hcrg::analysis::Window;
-use hcrg::export::{bifurcation_rows_in, settings_header, summary_rows_over, tvms_rows, CsvUnits};
+use hcrg::export::{
+    bifurcation_rows_in, bifurcation_rows_scaled, settings_header, summary_rows_scaled, tvms_rows,
+    CsvUnits,
+};
 use hcrg::gear::iso6336::{DynamicFactor, KvLimit};
 use hcrg::model::limits::CLI_FIGURE_DENSITY;
 use hcrg::model::units::{column_name, units_line, PhysicalScales, Quantity, Units};
@@ -405,7 +408,7 @@ fn summary_with_sources(
     units: &CsvUnits,
     at: &ValueFacts,
 ) -> String {
-    let rows = summary_rows_over(&columns(branches), &at.omega, p, Some(units));
+    let rows = summary_rows_scaled(&columns(branches), &at.omega, p, units.units, &at.scales);
     let mut lines = rows.lines();
     let mut s = lines.next().unwrap_or_default().to_string();
     s += ",lle_source,floquet_max_modulus,route,iso_kv\n";
@@ -432,9 +435,11 @@ fn summary_with_sources(
 }
 
 /// What the summary reads of each value besides its solution: Ω (for the exponent per
-/// period), the ISO 6336-1 K_v, and why it gives no pair (a design input's invalid value).
+/// period), the pair's physical scales, the ISO 6336-1 K_v, and why it gives no pair (a
+/// design input's invalid value).
 pub struct ValueFacts<'a> {
     pub omega: Box<dyn Fn(f64) -> f64 + 'a>,
+    pub scales: Box<dyn Fn(f64) -> PhysicalScales + 'a>,
     pub iso_kv: Box<dyn Fn(f64) -> Option<f64> + 'a>,
     pub invalid: Box<dyn Fn(f64) -> Option<String> + 'a>,
 }
@@ -543,13 +548,6 @@ pub fn bifurcation(
     let p = spec.param;
     let window = model.window.window()?;
     if p.is_design() {
-        if units == Units::Physical {
-            return fail(format!(
-                "--units: a sweep of {} is written in its own unit with dimensionless results \
-                 (each value has its own scales); drop --units physical",
-                p.name()
-            ));
-        }
         let pair = model.design_pair(&[p])?;
         let base = pair.controls;
         let params = pair.params.clone();
@@ -567,6 +565,9 @@ pub fn bifurcation(
         let iso = model.iso.options()?;
         let facts = ValueFacts {
             omega: Box::new(|v| f.pair_at(v).map_or(f64::NAN, |(_, c)| c.omega)),
+            scales: Box::new(|v| {
+                PhysicalScales::of(&f.pair_at(v).map_or(params.clone(), |(p, _)| p))
+            }),
             iso_kv: Box::new(|v| f.iso_kv(v, &iso)),
             invalid: Box::new(|v| f.pair_at(v).err()),
         };
@@ -584,6 +585,7 @@ pub fn bifurcation(
     let f = family(&params, base, p, window.steps_per_period);
     let facts = ValueFacts {
         omega: Box::new(|v| p.apply(&base, v).omega),
+        scales: Box::new(|_| PhysicalScales::of(&params)),
         iso_kv: Box::new(|v| {
             model
                 .iso_kv(&params, p.apply(&base, v).omega)
@@ -660,7 +662,7 @@ fn sweep_and_write(
     if let Some(csv) = csv {
         write_file(
             csv,
-            &(units_header.clone() + &bifurcation_rows_in(&pts, p, &in_units)),
+            &(units_header.clone() + &bifurcation_rows_scaled(&pts, p, units, &facts.scales)),
         )?;
     }
     if let Some(path) = summary {

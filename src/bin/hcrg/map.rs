@@ -93,8 +93,9 @@ pub struct MapArgs {
     pub colour: Colour,
     /// Units of the CSV and the PNG's axes: the paper's dimensionless values, or physical ones
     /// (a `# units = physical` line; x and y in their controls' units — Ω as pinion rpm
-    /// `n1_rpm`, b as `b_n_um`, F_e as `e_a_um`, b̄ as `b_bearing_um`, ζ_m a ratio —,
-    /// `lle_per_s`, `u_min_um`, `u_max_um`), as `bifurcation --units`.
+    /// `n1_rpm`, b as `b_n_um`, F_e as `e_a_um`, b̄ as `b_bearing_um`, ζ_m a ratio, a design
+    /// input in its own unit —, `lle_per_s`, `u_min_um`, `u_max_um`, each pixel in its own
+    /// pair's scales), as `bifurcation --units`.
     #[arg(long, default_value = "dimensionless", value_parser = units_parser())]
     pub units: Units,
     /// Draw the fold, period-doubling, Neimark–Sacker and grazing curves in (--x, --y) over the
