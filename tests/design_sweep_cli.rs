@@ -5,7 +5,7 @@
 
 #[path = "support/cli.rs"]
 mod cli;
-use cli::{hcrg, json, refusal, stdout, tmp};
+use cli::{hcrg, json, refusal, stdout, tmp, words};
 
 /// The data rows of a summary CSV, split into cells.
 fn rows(text: &str) -> Vec<Vec<String>> {
@@ -279,13 +279,45 @@ fn a_design_map_writes_invalid_rows_with_reasons_and_its_shards_merge() {
         .collect();
     assert_eq!(lines.len(), 12);
     assert!(
-        lines[8..].iter().all(|l| l.ends_with(",1.5,invalid,,,,,,")),
+        lines[8..]
+            .iter()
+            .all(|l| l.ends_with(",1.5,invalid,,,,,,,")),
         "{lines:?}"
     );
     assert!(
         lines[..8].iter().all(|l| !l.contains("invalid")),
         "{lines:?}"
     );
+    // Each valid pixel's iso_kv is `hcrg design`'s at that geometry and speed.
+    for line in &lines[..8] {
+        let cells: Vec<&str> = line.split(',').collect();
+        let (rpm, addendum, iso) = (cells[0], cells[1], cells[9]);
+        let o = hcrg(&[
+            "design",
+            "--vary",
+            "addendum",
+            "--from",
+            addendum,
+            "--to",
+            addendum,
+            "--points",
+            "1",
+            "--rpm",
+            rpm,
+            "--transient",
+            "20",
+            "--periods",
+            "8",
+        ]);
+        let study = stdout(&o);
+        let row = study
+            .lines()
+            .find(|l| l.starts_with(&format!("{addendum},")))
+            .unwrap_or_else(|| panic!("{study}"));
+        let want = row.rsplit(',').next().unwrap();
+        assert!(!want.is_empty(), "{row}");
+        assert_eq!(iso, want, "rpm {rpm}, addendum {addendum}");
+    }
 }
 
 /// A failed run: exit code 2 and one line on stderr that names `flag`.
@@ -404,4 +436,202 @@ fn bad_design_input_is_one_line_naming_the_flag_and_exit_2() {
         "--param",
     );
     let _ = stdout;
+}
+
+/// The `# end = …` line of a branch file.
+fn branch_end(args: &[&str]) -> String {
+    let path = tmp("branch.csv");
+    let mut all = vec!["branch"];
+    all.extend_from_slice(args);
+    all.extend_from_slice(&["--csv", path.to_str().unwrap()]);
+    stdout(&hcrg(&all));
+    let text = std::fs::read_to_string(&path).unwrap();
+    let end = text.lines().find(|l| l.starts_with("# end = "));
+    end.unwrap_or_else(|| panic!("{text}")).to_string()
+}
+
+/// The number after `key` in `line`, up to the next space, `)` or `;`.
+fn number_after(line: &str, key: &str) -> f64 {
+    let rest = &line[line.find(key).unwrap_or_else(|| panic!("{key} in {line}")) + key.len()..];
+    let end = rest.find([' ', ')', ';']).unwrap_or(rest.len());
+    rest[..end].parse().unwrap_or_else(|_| panic!("{rest}"))
+}
+
+#[test]
+fn a_branch_over_addendum_runs_its_whole_valid_range_and_says_where_the_geometry_ends() {
+    // Inside the valid range: to its end.
+    let end = branch_end(&words("--param addendum --from 1.0 --to 1.3 --rpm 8000"));
+    assert!(end.contains("left the range after addendum = "), "{end}");
+    assert!(number_after(&end, "addendum = ") > 1.28, "{end}");
+    // Beyond it: the branch runs up to the edge of possible pairs and names it.
+    let end = branch_end(&words("--param addendum --from 1.0 --to 1.6 --rpm 8000"));
+    assert!(
+        end.contains("the geometry becomes invalid at addendum = ")
+            && end.contains("rack-tip-radius"),
+        "{end}"
+    );
+    let edge = number_after(&end, "invalid at addendum = ");
+    let last = number_after(&end, "the last orbit is at addendum = ");
+    assert!(last < edge && edge - last < 1e-4, "{end}");
+    // `hcrg design` (analysis::design's own check) refuses the edge and solves the last orbit's
+    // value and a value just below the edge.
+    let design = |v: f64| {
+        let v = v.to_string();
+        hcrg(&[
+            "design",
+            "--vary",
+            "addendum",
+            "--from",
+            &v,
+            "--to",
+            &v,
+            "--points",
+            "1",
+            "--rpm",
+            "8000",
+            "--transient",
+            "20",
+            "--periods",
+            "8",
+        ])
+    };
+    let refused = refusal(&design(edge), "design at the edge");
+    assert!(refused.contains("rack-tip-radius"), "{refused}");
+    for v in [last, edge - 1e-8] {
+        let text = stdout(&design(v));
+        assert!(!text.contains("invalid"), "{v}: {text}");
+    }
+}
+
+/// ω_n = sqrt(k_0 / m_e) by hand for Table 1's pair with `flag value` (the `model::units`
+/// scale): k_0 of `hcrg tvms`, m_e = I_1 I_2 / (I_1 R_2² + I_2 R_1²) of Table 1's inertias
+/// and base radii m z cos α / 2 (module 3 mm, 29 and 31 teeth, α = 20°).
+fn natural_frequency(flag: &str, value: &str) -> f64 {
+    let k0 = json(&["tvms", flag, value, "--json"])["k0"]
+        .as_f64()
+        .unwrap();
+    let (i1, i2) = (1053e-6, 1416e-6);
+    let r = |z: f64| 3e-3 * z * 20f64.to_radians().cos() / 2.0;
+    let (r1, r2) = (r(29.0), r(31.0));
+    (k0 * (i1 * r2 * r2 + i2 * r1 * r1) / (i1 * i2)).sqrt()
+}
+
+/// b_c of Table 1, m.
+const BC_M: f64 = 10e-6;
+
+fn close(a: f64, b: f64) -> bool {
+    (a - b).abs() <= 1e-9 * b.abs().max(1e-12)
+}
+
+#[test]
+fn physical_units_convert_each_design_value_with_its_own_pairs_scales() {
+    let sweep = "bifurcation --param addendum --from 1.0 --to 1.2 --points 3 --rpm 8000 \
+                 --transient 20 --periods 8 --steps 64";
+    let files = |units: &str| {
+        let (c, s) = (tmp(&format!("{units}.csv")), tmp(&format!("{units}-s.csv")));
+        let mut a = words(sweep);
+        a.extend(["--units", units, "--csv", c.to_str().unwrap()]);
+        a.extend(["--summary", s.to_str().unwrap()]);
+        stdout(&hcrg(&a));
+        let read = |p: &std::path::Path| std::fs::read_to_string(p).unwrap();
+        (read(&c), read(&s))
+    };
+    let (dc, ds) = files("dimensionless");
+    let (pc, ps) = files("physical");
+    assert!(
+        pc.contains("direction,value,delta_um,ddelta_mm_s\n"),
+        "{pc}"
+    );
+    assert!(
+        ps.contains("direction,value,motion,period,lle_per_s,"),
+        "{ps}"
+    );
+    let mut ratios = Vec::new();
+    for v in ["1", "1.1", "1.2"] {
+        let wn = natural_frequency("--addendum", v);
+        let row = |t: &str| rows(t).into_iter().find(|r| r[1] == v).unwrap();
+        let (d, p) = (row(&ds), row(&ps));
+        let lle: f64 = d[4].parse().unwrap();
+        assert!(
+            close(p[4].parse().unwrap(), lle * wn),
+            "{v}: {p:?} vs {d:?} × {wn}"
+        );
+        let (d, p) = (row(&dc), row(&pc));
+        let [u, du]: [f64; 2] = [d[2].parse().unwrap(), d[3].parse().unwrap()];
+        assert!(close(p[2].parse().unwrap(), u * BC_M * 1e6), "{v}: {p:?}");
+        assert!(
+            close(p[3].parse().unwrap(), du * wn * BC_M * 1e3),
+            "{v}: {p:?}"
+        );
+        ratios.push(wn);
+    }
+    assert!(
+        ratios[0] != ratios[2],
+        "each value has its own ω_n: {ratios:?}"
+    );
+
+    // A branch over face width: the state rows in each value's own scales, the header as ever.
+    let path = tmp("branch-phys.csv");
+    let mut a = words("branch --param face-width-mm --from 20 --to 22 --rpm 8000 --max-points 6");
+    a.extend(["--units", "physical", "--csv", path.to_str().unwrap()]);
+    stdout(&hcrg(&a));
+    let text = std::fs::read_to_string(&path).unwrap();
+    let data: Vec<&str> = text.lines().filter(|l| !l.starts_with('#')).collect();
+    assert_eq!(data[0], hcrg::export::BRANCH_COLUMNS);
+    let dim_path = tmp("branch-dim.csv");
+    let mut a = words("branch --param face-width-mm --from 20 --to 22 --rpm 8000 --max-points 6");
+    a.extend(["--csv", dim_path.to_str().unwrap()]);
+    stdout(&hcrg(&a));
+    let dim = std::fs::read_to_string(&dim_path).unwrap();
+    let dim: Vec<&str> = dim.lines().filter(|l| !l.starts_with('#')).collect();
+    let (p, d): (Vec<&str>, Vec<&str>) =
+        (data[3].split(',').collect(), dim[3].split(',').collect());
+    assert_eq!(p[2], d[2], "the face width stays in mm");
+    let wn = natural_frequency("--face-width-mm", p[2]);
+    let du: f64 = d[14].parse().unwrap();
+    assert!(
+        close(p[14].parse().unwrap(), du * wn * BC_M * 1e3),
+        "{p:?} vs {d:?}"
+    );
+
+    // A design map in physical units: each pixel's exponent per second of its own pair; Ω as an
+    // axis beside a geometry input is refused (its rpm differs with each geometry).
+    let map = "map --x rpm --x-from 6000 --x-to 9000 --nx 2 --y addendum --y-from 1.0 \
+               --y-to 1.2 --ny 2 --transient 20 --periods 8 --steps 64";
+    let text = |extra: &[&str]| {
+        let mut a = words(map);
+        a.extend_from_slice(extra);
+        stdout(&hcrg(&a))
+    };
+    let (dm, pm) = (text(&[]), text(&["--units", "physical"]));
+    let lines = |t: &str| -> Vec<Vec<String>> {
+        t.lines()
+            .filter(|l| !l.starts_with('#'))
+            .skip(1)
+            .map(|l| l.split(',').map(str::to_string).collect())
+            .collect()
+    };
+    assert!(
+        pm.contains(
+            "\nx,y,motion,period,lle_per_s,impact,u_min_um,u_max_um,dynamic_factor,iso_kv\n"
+        ),
+        "{pm}"
+    );
+    for (d, p) in lines(&dm).iter().zip(lines(&pm)) {
+        assert_eq!(d[..2], p[..2]);
+        let wn = natural_frequency("--addendum", &d[1]);
+        assert!(
+            close(p[4].parse().unwrap(), d[4].parse::<f64>().unwrap() * wn),
+            "{p:?}"
+        );
+        assert_eq!(d[9], p[9], "iso_kv is a ratio in both");
+    }
+    let omega_map = map.replace(
+        "--x rpm --x-from 6000 --x-to 9000",
+        "--x omega --x-from 0.6 --x-to 0.9",
+    );
+    let mut a = words(&omega_map);
+    a.extend(["--units", "physical"]);
+    let why = refusal(&hcrg(&a), "a physical Ω × addendum map");
+    assert!(why.contains("--units"), "{why}");
 }

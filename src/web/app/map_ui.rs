@@ -5,7 +5,9 @@
 
 use std::rc::Rc;
 
+use crate::analysis::engineering::IsoOptions;
 use crate::analysis::map::{MapSpec, Ways};
+use crate::gear::GearPairGeometry;
 use crate::model::GearPairParams;
 use crate::protocol::Response;
 use crate::ui::map_link::{self, MapLink};
@@ -24,8 +26,9 @@ pub struct MapUi {
     pool: Option<Pool>,
     panel: MapPanel,
     view: Option<MapView>,
-    /// The gear pair the current map is solved with (for its CSV's settings).
-    params: Option<GearPairParams>,
+    /// The gear pair the current map is solved with and its geometry (for its CSV's settings
+    /// and ISO K_v).
+    params: Option<(GearPairParams, GearPairGeometry)>,
 }
 
 impl MapUi {
@@ -155,7 +158,10 @@ impl App {
     fn map_start(&mut self, spec: MapSpec, ways: Ways, window: crate::analysis::Window) {
         self.ensure_map_pool();
         // The map's workers use the pair in use now (stiffness and load); its CSV records it.
-        self.mp.params = Some(self.pair_params());
+        self.mp.params = Some((
+            self.pair_params(),
+            crate::ui::stiffness::applied_geometry(&self.st.applied),
+        ));
         let preamble = self.pool_preamble();
         if let Some(p) = self.mp.pool.as_mut() {
             p.set_preamble(preamble);
@@ -282,11 +288,16 @@ impl App {
     }
 
     pub(in crate::web) fn export_map_csv(&mut self) -> Result<(), String> {
-        let params = self.mp.params.clone().unwrap_or_else(GearPairParams::paper);
+        let (params, geometry) = self
+            .mp
+            .params
+            .clone()
+            .unwrap_or_else(|| (GearPairParams::paper(), GearPairGeometry::table1()));
+        let iso = IsoOptions::at_grade(self.state().iso_grade);
         let text = self
             .mp
             .panel
-            .csv(&params)
+            .csv(&params, &geometry, &iso)
             .ok_or("the map is not finished: run it to the end to export its CSV")?;
         download_text(
             &format!("{}.csv", self.mp.panel.file_stem()),
