@@ -1,4 +1,4 @@
-//! Speed of basins of attraction (`hcrg basins`): a 100 × 100 plane of starts at Ω = 0.95
+//! Speed of basins of attraction (`hcrg basins`): 100 × 100 and 400 × 400 planes at Ω = 0.95
 //! (two coexisting period-1 orbits: the catalogue from 26 seeds, the saddle, both orbits'
 //! kicks, then every start by recurrence on lanes), and the basin fractions of 2000 seeded
 //! starts at 71 values of Ω in [0.88, 1.02], on all cores (rayon).
@@ -43,6 +43,18 @@ fn basins(c: &mut Criterion) {
         b.iter(|| {
             let r =
                 solve_plane(&params, &base, &window, &plane(100), &rows, |_| {}).expect("a plane");
+            black_box(r.starts.len())
+        })
+    });
+    g.bench_function("plane_400x400_omega_0.95", |b| {
+        let base = Controls {
+            omega: 0.95,
+            ..Controls::default()
+        };
+        let rows: Vec<usize> = (0..400).collect();
+        b.iter(|| {
+            let r =
+                solve_plane(&params, &base, &window, &plane(400), &rows, |_| {}).expect("a plane");
             black_box(r.starts.len())
         })
     });
