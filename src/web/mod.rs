@@ -17,6 +17,7 @@ pub mod classroom_view;
 pub mod design;
 pub mod dom;
 pub mod export;
+pub mod heap;
 pub mod live_view;
 pub mod map_view;
 pub mod mesh;

@@ -7,11 +7,14 @@
 //  - zero console errors;
 //  - every action reaches a settled state (a new result, a shown message, a sweep running then
 //    done or cancelled, a stiffness read-out) within its bound;
-//  - the page's JS heap (CDP Runtime.getHeapUsage after a forced GC), the page's wasm memory
-//    and each worker's wasm memory (memory.buffer.byteLength of its wasm exports, read in
-//    the worker through worker_loader.js's self.hcrgWasm) grow less than 20 % between the
-//    baseline (minute 2 of 10, i.e. 20 % of the run, after a warm-up with the run's largest
-//    sweeps) and the end. Cancel replaces the busy
+//  - the page's JS heap (CDP Runtime.getHeapUsage after a forced GC), the bytes the page's
+//    wasm heap holds live (its exported heap_in_use_bytes) and each worker's wasm memory
+//    (memory.buffer.byteLength of its wasm exports, read in the worker through
+//    worker_loader.js's self.hcrgWasm) grow less than 20 % between the baseline (minute 2 of
+//    10, i.e. 20 % of the run, after a warm-up with the run's largest sweeps) and the end,
+//    the page brought to the same state before both samples (settle()). The page's memory
+//    size is reported beside its live bytes: it is a high-water mark, which depends on how
+//    the run's requests happened to overlap, not only on what the page holds. Cancel replaces the busy
 //    sweep workers by design, so a worker born after the baseline is compared with the largest
 //    memory the workers it replaced (those gone by the end) had from the baseline on, and the
 //    number of workers must stay the same.
@@ -239,18 +242,40 @@ const BAG = Object.entries(WEIGHTS).flatMap(([k, w]) => Array(w).fill(k));
 async function sample(label) {
   await cdp.send('HeapProfiler.collectGarbage');
   const heap = await cdp.send('Runtime.getHeapUsage');
-  const pageWasm = await page.evaluate(() => window.hcrgBoot?.wasm?.memory?.buffer.byteLength ?? null);
+  const [pageWasm, pageLive] = await page.evaluate(() => {
+    const w = window.hcrgBoot?.wasm;
+    return [w?.memory?.buffer.byteLength ?? null, w?.heap_in_use_bytes ? w.heap_in_use_bytes() : null];
+  });
   const workers = [];
   for (const w of page.workers()) {
     // Each worker gets a name on first sight, so a replaced worker (Cancel terminates the busy
     // sweep workers and starts fresh ones, by design) is told apart from a growing one.
     const r = await w.evaluate(() => {
       self.soakName ??= Math.random().toString(36).slice(2, 8);
-      return [self.soakName, self.hcrgWasm?.memory?.buffer.byteLength ?? null];
+      const x = self.hcrgWasm;
+      return [self.soakName, x?.memory?.buffer.byteLength ?? null, x?.heap_in_use_bytes ? x.heap_in_use_bytes() : null];
     }).catch(() => null);
-    if (r) workers.push({ name: r[0], bytes: r[1], url: w.url().split("/").pop() });
+    if (r) workers.push({ name: r[0], bytes: r[1], live: r[2], url: w.url().split("/").pop() });
   }
-  return { label, t: Date.now(), jsHeapUsed: heap.usedSize, jsHeapTotal: heap.totalSize, pageWasm, workers };
+  return { label, t: Date.now(), jsHeapUsed: heap.usedSize, jsHeapTotal: heap.totalSize, pageWasm, pageLive, workers };
+}
+
+// The same state before the baseline and the end samples, so that what the page holds live
+// (the last sweep's and the last map's data, the charts at one window size) is the same
+// request both times: the run's first window, the paper's defaults, the Fig. 4 preset and the
+// Ω × b map preset run to the end.
+async function settle() {
+  await cancel();
+  await page.evaluate(() => { const b = document.querySelector('#map-cancel'); if (b && !b.disabled) b.click(); });
+  await page.setViewportSize({ width: 1440, height: 900 });
+  const u = await updates(page);
+  await page.click('#defaults');
+  await waitUpdate(page, u, 20000).catch(() => {});
+  await page.click('[data-preset="fig4"]');
+  await sweepState(['done'], 240000);
+  await page.click('[data-preset="map-omega-b"]');
+  await page.waitForFunction(() => document.querySelector('#map-status')?.dataset.state === 'done', null, { timeout: 240000 });
+  await page.waitForTimeout(1000);
 }
 const mb = (x) => (x == null ? '—' : (x / 1048576).toFixed(2));
 
@@ -305,18 +330,21 @@ try {
     }
     if (errors.length > e0) violations.push(`${kind}: console error ${errors.slice(e0).join(' | ').slice(0, 200)}`);
     n += 1;
-    if (!baseline && Date.now() >= baselineAt) { baseline = await sample(`baseline ${((Date.now() - t0) / 60000).toFixed(1)} min`); samples.push(baseline); }
+    if (!baseline && Date.now() >= baselineAt) {
+      await settle();
+      baseline = await sample(`baseline ${((Date.now() - t0) / 60000).toFixed(1)} min`);
+      samples.push(baseline);
+    }
     if (Date.now() >= nextSample) { samples.push(await sample(`${((Date.now() - t0) / 60000).toFixed(1)} min`)); nextSample += 60000; }
   }
-  // Let the last sweep stop, then the final sample.
-  await cancel();
-  await page.waitForTimeout(1000);
+  // The state of the baseline again, then the final sample.
+  await settle();
   const last = await sample(`end ${((Date.now() - t0) / 60000).toFixed(1)} min`);
   samples.push(last);
   await page.screenshot({ path: path.join(shots, 'soak-end.png') });
 
-  console.log('sample                  JS heap MB  page wasm MB  worker wasm MB');
-  for (const s of samples) console.log(`${s.label.padEnd(22)}  ${mb(s.jsHeapUsed).padStart(10)}  ${mb(s.pageWasm).padStart(12)}  ${s.workers.map((w) => `${w.name}:${w.url}:${mb(w.bytes)}`).join(' ')}`);
+  console.log('sample                  JS heap MB  page wasm MB (live)  worker wasm MB (live)');
+  for (const s of samples) console.log(`${s.label.padEnd(22)}  ${mb(s.jsHeapUsed).padStart(10)}  ${`${mb(s.pageWasm)} (${mb(s.pageLive)})`.padStart(19)}  ${s.workers.map((w) => `${w.name}:${w.url}:${mb(w.bytes)} (${mb(w.live)})`).join(' ')}`);
   const growth = (a, b) => (a ? (b - a) / a : null);
   // A worker alive at both samples is compared with itself; a worker started after the
   // baseline (a sweep worker replaced by Cancel: it runs the same wasm on the same kinds of
@@ -335,17 +363,19 @@ try {
   const g = {
     jsHeap: growth(baseline.jsHeapUsed, last.jsHeapUsed),
     pageWasm: growth(baseline.pageWasm, last.pageWasm),
+    pageLive: growth(baseline.pageLive, last.pageLive),
     workers: workerGrowth.map((w) => w.growth),
   };
   const pct = (x) => (x == null ? 'n/a' : `${(100 * x).toFixed(1)} %`);
   console.log(`actions: ${n} (${Object.entries(counts).map(([k, c]) => `${k} ${c}`).join(', ')})`);
-  console.log(`SOAK ${JSON.stringify({ minutes: MINUTES, seed: SEED, actions: n, counts, violations: violations.length, consoleErrors: errors.length, baseline: baseline.label, growth: { jsHeap: pct(g.jsHeap), pageWasm: pct(g.pageWasm), workers: g.workers.map(pct) }, jsHeapMB: [mb(baseline.jsHeapUsed), mb(last.jsHeapUsed)], pageWasmMB: [mb(baseline.pageWasm), mb(last.pageWasm)], workerWasmMB: [baseline.workers.map((w) => mb(w.bytes)), last.workers.map((w) => mb(w.bytes))], workersKept: workerGrowth.filter((w) => w.same).length })}`);
+  console.log(`SOAK ${JSON.stringify({ minutes: MINUTES, seed: SEED, actions: n, counts, violations: violations.length, consoleErrors: errors.length, baseline: baseline.label, growth: { jsHeap: pct(g.jsHeap), pageWasm: pct(g.pageWasm), pageLive: pct(g.pageLive), workers: g.workers.map(pct) }, jsHeapMB: [mb(baseline.jsHeapUsed), mb(last.jsHeapUsed)], pageWasmMB: [mb(baseline.pageWasm), mb(last.pageWasm)], pageLiveMB: [mb(baseline.pageLive), mb(last.pageLive)], workerWasmMB: [baseline.workers.map((w) => mb(w.bytes)), last.workers.map((w) => mb(w.bytes))], workersKept: workerGrowth.filter((w) => w.same).length })}`);
 
   check(`${n} actions in ${MINUTES} min, each settled within its bound`, violations.length === 0, violations.slice(0, 8).join(' ;; '));
   check('zero console errors', errors.length === 0, errors.slice(0, 5).join(' | '));
   check('as many workers at the end as at the baseline (cancelled ones are terminated, not piling up)', baseline.workers.length === last.workers.length && last.workers.length >= 3, `${baseline.workers.length} → ${last.workers.length}; ${workerGrowth.filter((w) => w.same).length} the same`);
   check(`JS heap grows < 20 % after the baseline`, g.jsHeap != null && g.jsHeap < GROWTH_LIMIT, `${mb(baseline.jsHeapUsed)} → ${mb(last.jsHeapUsed)} MB (${pct(g.jsHeap)})`);
-  check(`page wasm memory grows < 20 %`, g.pageWasm != null && g.pageWasm < GROWTH_LIMIT, `${mb(baseline.pageWasm)} → ${mb(last.pageWasm)} MB (${pct(g.pageWasm)})`);
+  check(`page wasm heap in use grows < 20 % (the same state at both samples)`, g.pageLive != null && g.pageLive < GROWTH_LIMIT,
+    `${mb(baseline.pageLive)} → ${mb(last.pageLive)} MB live (${pct(g.pageLive)}); the memory's size ${mb(baseline.pageWasm)} → ${mb(last.pageWasm)} MB (${pct(g.pageWasm)})`);
   check(`every worker's wasm memory grows < 20 %`, g.workers.length >= 2 && g.workers.every((x) => x != null && x < GROWTH_LIMIT), workerGrowth.map((w) => `${w.name}${w.same ? '' : ' (new)'} ${pct(w.growth)}`).join(', '));
 } catch (err) {
   crashed(err);
