@@ -142,6 +142,39 @@ pub(super) fn listen(target: &web_sys::EventTarget, kind: &str, f: impl FnMut(Ev
     cb.forget();
 }
 
+/// The mouse position of a mouse event, in CSS px of its target.
+pub(super) fn mouse_offset(e: &Event) -> Option<(f64, f64)> {
+    e.dyn_ref::<web_sys::MouseEvent>()
+        .map(|m| (f64::from(m.offset_x()), f64::from(m.offset_y())))
+}
+
+/// Forward `target`'s mouse events `kind` to the app's `f` at their position.
+pub(super) fn listen_at(target: &web_sys::EventTarget, kind: &str, f: fn(&mut App, (f64, f64))) {
+    listen(target, kind, move |e| {
+        if let Some(p) = mouse_offset(&e) {
+            with_app(move |app| f(app, p));
+        }
+    });
+}
+
+/// Forward a chart's drag, each event to the app at its position: `press` on mousedown (the
+/// browser's own text selection prevented), `drag` on mousemove, `release` on mouseup.
+pub(super) fn listen_drag(
+    target: &web_sys::EventTarget,
+    press: fn(&mut App, (f64, f64)),
+    drag: fn(&mut App, (f64, f64)),
+    release: fn(&mut App, (f64, f64)),
+) {
+    listen(target, "mousedown", move |e| {
+        if let Some(p) = mouse_offset(&e) {
+            e.prevent_default();
+            with_app(move |app| press(app, p));
+        }
+    });
+    listen_at(target, "mousemove", drag);
+    listen_at(target, "mouseup", release);
+}
+
 fn checkbox(id: &str) -> Option<HtmlInputElement> {
     input(id)
 }

@@ -13,15 +13,14 @@
 //! `#basins-fr-samples`, `#basins-fr-run`, canvas `#basins-fractions`,
 //! `#basins-fr-status[data-state][data-rest-change]`, `#basins-fr-legend`, `#basins-fr-csv`.
 
-use wasm_bindgen::JsCast;
-use web_sys::{Element, HtmlCanvasElement, MouseEvent};
+use web_sys::{Element, HtmlCanvasElement};
 
 use crate::analysis::basins::Plane;
 use crate::ui::basins_panel::{
     field_input, rgb, BasinsPanel, Form, FractionsForm, LegendItem, Msg, Status, FIELDS,
 };
 
-use super::app::{listen, with_app};
+use super::app::{listen, listen_at, with_app, App};
 use super::charts::basins::{self as chart, PlanePlot};
 use super::charts::map::Geom;
 use super::dom::{
@@ -47,11 +46,6 @@ pub struct BasinsView {
     shown: Option<Status>,
     /// The legend as last written.
     listed: Vec<LegendItem>,
-}
-
-fn offset(e: &web_sys::Event) -> Option<(f64, f64)> {
-    e.dyn_ref::<MouseEvent>()
-        .map(|m| (f64::from(m.offset_x()), f64::from(m.offset_y())))
 }
 
 impl BasinsView {
@@ -100,19 +94,11 @@ impl BasinsView {
                 listen(&section, kind, |_| with_app(|app| app.ensure_basins_pool()));
             }
         }
-        listen(&view.canvas, "mousemove", |e| {
-            if let Some(p) = offset(&e) {
-                with_app(move |app| app.basins_hover(p));
-            }
-        });
+        listen_at(&view.canvas, "mousemove", App::basins_hover);
         listen(&view.canvas, "mouseleave", |_| {
             with_app(|app| app.basins_hover((-1.0, -1.0)))
         });
-        listen(&view.canvas, "click", |e| {
-            if let Some(p) = offset(&e) {
-                with_app(move |app| app.basins_click(p));
-            }
-        });
+        listen_at(&view.canvas, "click", App::basins_click);
         Some(view)
     }
 

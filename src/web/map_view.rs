@@ -15,8 +15,7 @@
 //! `#map-picked`, `#map-msg`, `#map-export-png`, `#map-export-csv`, presets
 //! `[data-preset="map-omega-b" | "map-omega-fe" | "map-omega-zeta" | "map-omega-bearing"]`.
 
-use wasm_bindgen::JsCast;
-use web_sys::{Element, HtmlCanvasElement, HtmlInputElement, MouseEvent};
+use web_sys::{Element, HtmlCanvasElement, HtmlInputElement};
 
 use crate::analysis::map::{MapSpec, Ways};
 use crate::analysis::sweep::SweepParam;
@@ -27,7 +26,7 @@ use crate::ui::map_panel::{
 };
 use crate::ui::sweep_panel::default_range;
 
-use super::app::{listen, with_app};
+use super::app::{listen, listen_drag, with_app, App};
 use super::charts::map::{self as chart, Geom};
 use super::charts::map_curves;
 use super::dom::{
@@ -54,12 +53,6 @@ pub struct MapView {
     drag: Option<(f64, f64)>,
     /// The status as last written (only changes are written).
     shown: Option<Status>,
-}
-
-/// The mouse position of a mouse event, in CSS px of its target.
-fn offset(e: &web_sys::Event) -> Option<(f64, f64)> {
-    e.dyn_ref::<MouseEvent>()
-        .map(|m| (m.offset_x() as f64, m.offset_y() as f64))
 }
 
 impl MapView {
@@ -165,22 +158,7 @@ impl MapView {
             });
         }
         let c = &view.canvas;
-        listen(c, "mousedown", |e| {
-            if let Some(p) = offset(&e) {
-                e.prevent_default();
-                with_app(move |app| app.map_press(p));
-            }
-        });
-        listen(c, "mousemove", |e| {
-            if let Some(p) = offset(&e) {
-                with_app(move |app| app.map_hover(p));
-            }
-        });
-        listen(c, "mouseup", |e| {
-            if let Some(p) = offset(&e) {
-                with_app(move |app| app.map_mouse_up(p));
-            }
-        });
+        listen_drag(c, App::map_press, App::map_hover, App::map_mouse_up);
         listen(c, "mouseleave", |_| with_app(|app| app.map_leave()));
         view.render_legend(Colour::default(), None, false);
         Some(view)

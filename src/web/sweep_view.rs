@@ -19,7 +19,7 @@
 //! (`ui::units::SweepAxes`; `data-x-title`, `data-y-title`, `data-units`).
 
 use wasm_bindgen::JsCast;
-use web_sys::{Element, HtmlCanvasElement, HtmlInputElement, HtmlSelectElement, MouseEvent};
+use web_sys::{Element, HtmlCanvasElement, HtmlInputElement, HtmlSelectElement};
 
 use crate::analysis::events::Event;
 use crate::analysis::sweep::{Direction, SweepParam, SweepSpec};
@@ -36,7 +36,7 @@ use crate::ui::sweep::{coexistence_attr, event_text, param_options};
 use crate::ui::sweep_panel::{default_range, figure_number, Form, Msg, Status, SweepPanel};
 use crate::ui::units::SweepAxes;
 
-use super::app::{listen, with_app};
+use super::app::{listen, listen_drag, with_app, App};
 use super::charts::bifurcation::{self, Geom, LabelBox, Marks, View};
 use super::charts::kv as kv_chart;
 use super::dom::{
@@ -88,12 +88,6 @@ pub struct SweepView {
     drag: Option<(f64, f64)>,
     /// The status as last written (only changes are written).
     shown: Option<Status>,
-}
-
-/// The mouse position of a mouse event, in CSS px of its target.
-fn offset(e: &web_sys::Event) -> Option<(f64, f64)> {
-    e.dyn_ref::<MouseEvent>()
-        .map(|m| (m.offset_x() as f64, m.offset_y() as f64))
 }
 
 /// The diagram's x range, y zoom, column spacing and selection, when a sweep is shown.
@@ -191,22 +185,7 @@ impl SweepView {
         let _ = js_sys::Reflect::set(&opts, &"willReadFrequently".into(), &true.into());
         let _ = view.diagram.get_context_with_context_options("2d", &opts);
         let c = &view.diagram;
-        listen(c, "mousedown", |e| {
-            if let Some(p) = offset(&e) {
-                e.prevent_default();
-                with_app(move |app| app.sweep_press(p));
-            }
-        });
-        listen(c, "mousemove", |e| {
-            if let Some(p) = offset(&e) {
-                with_app(move |app| app.sweep_drag(p));
-            }
-        });
-        listen(c, "mouseup", |e| {
-            if let Some(p) = offset(&e) {
-                with_app(move |app| app.sweep_release(p));
-            }
-        });
+        listen_drag(c, App::sweep_press, App::sweep_drag, App::sweep_release);
         // Keyboard: the key → message mapping is ui::sweep_keys; here keys are only forwarded.
         listen(c, "keydown", |e| {
             if let Some(k) = e.dyn_ref::<web_sys::KeyboardEvent>() {
