@@ -76,10 +76,16 @@ fn read(p: &Path) -> String {
     std::fs::read_to_string(p).unwrap()
 }
 
+/// `hcrg map` at the tests' settings with `extra` flags, its CSV written to `f`.
+fn write_map(f: &Path, extra: &[&str]) {
+    let csv = ["--csv", f.to_str().unwrap()];
+    ok(&run(&with(&[extra, &csv].concat())));
+}
+
 /// The unsharded map's file, written by the CLI into `d`.
 fn whole(d: &Path) -> String {
     let f = d.join("whole.csv");
-    ok(&run(&with(&["--csv", f.to_str().unwrap()])));
+    write_map(&f, &[]);
     read(&f)
 }
 
@@ -128,12 +134,7 @@ fn merged_shards_equal_the_unsharded_map_and_png_is_drawn() {
     let mut parts = Vec::new();
     for i in 1..=3 {
         let f = d.join(format!("part-{i}.csv"));
-        ok(&run(&with(&[
-            "--shard",
-            &format!("{i}/3"),
-            "--csv",
-            f.to_str().unwrap(),
-        ])));
+        write_map(&f, &["--shard", &format!("{i}/3")]);
         parts.push(f);
     }
     let out = d.join("merged.csv");
@@ -349,20 +350,10 @@ fn physical_map_rows_are_the_dimensionless_rows_in_physical_units() {
     let d = dir("units");
     let text = whole(&d);
     let f = d.join("default.csv");
-    ok(&run(&with(&[
-        "--units",
-        "dimensionless",
-        "--csv",
-        f.to_str().unwrap(),
-    ])));
+    write_map(&f, &["--units", "dimensionless"]);
     assert_eq!(read(&f), text);
     let f = d.join("physical.csv");
-    ok(&run(&with(&[
-        "--units",
-        "physical",
-        "--csv",
-        f.to_str().unwrap(),
-    ])));
+    write_map(&f, &["--units", "physical"]);
     let phys = read(&f);
     let comments = |t: &str| -> Vec<String> {
         t.lines()
@@ -478,22 +469,10 @@ fn physical_map_headers_name_each_parameters_unit() {
 fn physical_shards_merge_and_mixed_units_are_refused() {
     let d = dir("units-merge");
     let phys = d.join("whole.csv");
-    ok(&run(&with(&[
-        "--units",
-        "physical",
-        "--csv",
-        phys.to_str().unwrap(),
-    ])));
+    write_map(&phys, &["--units", "physical"]);
     let shard = |i: usize, units: &str| {
         let f = d.join(format!("{units}-{i}.csv"));
-        ok(&run(&with(&[
-            "--units",
-            units,
-            "--shard",
-            &format!("{i}/2"),
-            "--csv",
-            f.to_str().unwrap(),
-        ])));
+        write_map(&f, &["--units", units, "--shard", &format!("{i}/2")]);
         f.to_str().unwrap().to_string()
     };
     let (p1, p2) = (shard(1, "physical"), shard(2, "physical"));
@@ -558,21 +537,9 @@ fn a_pixels_iso_kv_is_classify_iso_kv_at_its_point_and_the_grade_is_a_setting() 
     assert_eq!(seen, 3);
     // Another grade: another column and another settings line, so shards do not merge.
     let f = d.join("grade9-1.csv");
-    ok(&run(&with(&[
-        "--iso-grade",
-        "9",
-        "--shard",
-        "1/2",
-        "--csv",
-        f.to_str().unwrap(),
-    ])));
+    write_map(&f, &["--iso-grade", "9", "--shard", "1/2"]);
     let g = d.join("grade6-2.csv");
-    ok(&run(&with(&[
-        "--shard",
-        "2/2",
-        "--csv",
-        g.to_str().unwrap(),
-    ])));
+    write_map(&g, &["--shard", "2/2"]);
     let nine = read(&f);
     assert!(nine.contains("\"grade\":9"));
     let p9 = pixel(&nine, 6, 0, 0);
