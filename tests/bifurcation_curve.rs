@@ -215,11 +215,16 @@ fn duffing_fold_curve_and_cusp_are_where_harmonic_balance_puts_them() {
     assert_eq!(duffing_folds(&d, 0.98 * g).len(), 0);
 }
 
-fn gear_fold_curve() -> hcrg::analysis::gear_curve::CurveResult {
+/// The gear's curves of `kind` over Ω × ζ_m = `omega` × `zeta` at the paper's defaults.
+fn gear_curves(
+    kind: CurveKind,
+    (w0, w1): (f64, f64),
+    (z0, z1): (f64, f64),
+) -> hcrg::analysis::gear_curve::CurveResult {
     let spec = CurveSpec::new(
-        CurveKind::Fold,
-        (SweepParam::Omega, 0.85, 1.1),
-        (SweepParam::Zeta, 0.04, 0.12),
+        kind,
+        (SweepParam::Omega, w0, w1),
+        (SweepParam::Zeta, z0, z1),
     );
     bifurcation_curves(
         &GearPairParams::paper(),
@@ -228,6 +233,10 @@ fn gear_fold_curve() -> hcrg::analysis::gear_curve::CurveResult {
         &spec,
     )
     .unwrap()
+}
+
+fn gear_fold_curve() -> hcrg::analysis::gear_curve::CurveResult {
+    gear_curves(CurveKind::Fold, (0.85, 1.1), (0.04, 0.12))
 }
 
 /// The folds of `orbit_branches` over Ω 0.85–1.1 at ζ_m = `zeta`.
@@ -332,18 +341,7 @@ fn the_cusp_is_where_the_two_turning_points_merge() {
 /// point has a multiplier within 1e-6 of −1, and it crosses ζ_m = 0.04 at the branch's doubling.
 #[test]
 fn the_period_doubling_curve_holds_a_multiplier_at_minus_one() {
-    let spec = CurveSpec::new(
-        CurveKind::PeriodDoubling,
-        (SweepParam::Omega, 1.5, 1.62),
-        (SweepParam::Zeta, 0.02, 0.08),
-    );
-    let r = bifurcation_curves(
-        &GearPairParams::paper(),
-        &Controls::default(),
-        &Window::default(),
-        &spec,
-    )
-    .unwrap();
+    let r = gear_curves(CurveKind::PeriodDoubling, (1.5, 1.62), (0.02, 0.08));
     assert_eq!(r.curves.len(), 1, "{:?}", r.curves);
     assert!(r.rows.len() > 10);
     for row in &r.rows {
@@ -358,18 +356,7 @@ fn the_period_doubling_curve_holds_a_multiplier_at_minus_one() {
 /// the extreme refined between samples, which lies below it by the grid's curvature error).
 #[test]
 fn the_grazing_curve_touches_its_boundary() {
-    let spec = CurveSpec::new(
-        CurveKind::Grazing,
-        (SweepParam::Omega, 0.85, 1.1),
-        (SweepParam::Zeta, 0.02, 0.12),
-    );
-    let r = bifurcation_curves(
-        &GearPairParams::paper(),
-        &Controls::default(),
-        &Window::default(),
-        &spec,
-    )
-    .unwrap();
+    let r = gear_curves(CurveKind::Grazing, (0.85, 1.1), (0.02, 0.12));
     assert!(!r.curves.is_empty());
     let b = Controls::default().b;
     for row in r.rows.iter().filter(|p| p.curve == 1) {
@@ -436,18 +423,7 @@ fn bad_input_names_the_field() {
 #[test]
 fn the_neimark_sacker_curve_holds_a_complex_pair_on_the_unit_circle() {
     let (from, to) = (1.02, 1.08);
-    let spec = CurveSpec::new(
-        CurveKind::NeimarkSacker,
-        (SweepParam::Omega, from, to),
-        (SweepParam::Zeta, 0.03, 0.06),
-    );
-    let r = bifurcation_curves(
-        &GearPairParams::paper(),
-        &Controls::default(),
-        &Window::default(),
-        &spec,
-    )
-    .unwrap();
+    let r = gear_curves(CurveKind::NeimarkSacker, (from, to), (0.03, 0.06));
     assert!(!r.curves.is_empty());
     let rows: Vec<_> = r.rows.iter().filter(|p| p.curve == 1).collect();
     assert!(rows.len() > 5, "{} points", rows.len());

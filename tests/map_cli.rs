@@ -23,30 +23,12 @@ const HCRG: &str = env!("CARGO_BIN_EXE_hcrg");
 
 /// A small Ω x b map at a short window (the same for every test).
 const MAP: &[&str] = &[
-    "map",
-    "--x",
-    "omega",
-    "--x-from",
-    "0.6",
-    "--x-to",
-    "2.1",
-    "--nx",
-    "6",
-    "--y",
-    "b",
-    "--y-from",
-    "0.5",
-    "--y-to",
-    "4",
-    "--ny",
-    "4",
-    "--transient",
-    "40",
-    "--periods",
-    "12",
-    "--steps",
-    "64",
+    "map", "--x", "omega", "--x-from", "0.6", "--x-to", "2.1", "--nx", "6", "--y", "b", "--y-from",
+    "0.5", "--y-to", "4", "--ny", "4",
 ];
+
+/// The short window every run of these tests uses.
+const WINDOW: [&str; 6] = ["--transient", "40", "--periods", "12", "--steps", "64"];
 
 fn dir(name: &str) -> PathBuf {
     let d = std::env::temp_dir().join(format!("hcrg-map-cli-{}-{name}", std::process::id()));
@@ -64,7 +46,16 @@ fn ok(o: &Output) {
 }
 
 fn with(extra: &[&str]) -> Vec<String> {
-    MAP.iter().chain(extra).map(|s| s.to_string()).collect()
+    MAP.iter()
+        .chain(&WINDOW)
+        .chain(extra)
+        .map(|s| s.to_string())
+        .collect()
+}
+
+/// `hcrg classify --json` with `extra` flags at the tests' window.
+fn classify(extra: &[&str]) -> serde_json::Value {
+    json(&[&["classify", "--json"][..], extra, &WINDOW].concat())
 }
 
 fn run(args: &[String]) -> Output {
@@ -296,7 +287,7 @@ fn a_slurm_job_array_merges_into_the_unsharded_map() {
     let text = whole(&d);
     // The job script of the Slurm recipe in docs/cli-and-maps.md; each array task runs it with
     // Slurm's variables.
-    let map_args = MAP.join(" ");
+    let map_args = with(&[]).join(" ");
     let script = format!(
         "#!/bin/sh\nset -e\nI=$((SLURM_ARRAY_TASK_ID - SLURM_ARRAY_TASK_MIN + 1))\n\
          \"{HCRG}\" {map_args} --shard $I/$SLURM_ARRAY_TASK_COUNT --csv part-$SLURM_ARRAY_TASK_ID.csv\n"
@@ -515,20 +506,7 @@ fn a_pixels_iso_kv_is_classify_iso_kv_at_its_point_and_the_grade_is_a_setting() 
     for (col, row) in [(0, 0), (2, 1), (5, 3)] {
         let p = pixel(&text, 6, col, row);
         let (omega, b) = (&p["x"], &p["y"]);
-        let c = json(&[
-            "classify",
-            "--json",
-            "--omega",
-            omega,
-            "--b",
-            b,
-            "--transient",
-            "40",
-            "--periods",
-            "12",
-            "--steps",
-            "64",
-        ]);
+        let c = classify(&["--omega", omega, "--b", b]);
         let want = c["iso_kv"].as_f64().expect("classify's iso_kv");
         let got: f64 = p["iso_kv"].parse().unwrap();
         assert_eq!(got, want, "Ω = {omega}, b = {b}");
@@ -543,22 +521,7 @@ fn a_pixels_iso_kv_is_classify_iso_kv_at_its_point_and_the_grade_is_a_setting() 
     let nine = read(&f);
     assert!(nine.contains("\"grade\":9"));
     let p9 = pixel(&nine, 6, 0, 0);
-    let c9 = json(&[
-        "classify",
-        "--json",
-        "--omega",
-        &p9["x"],
-        "--b",
-        &p9["y"],
-        "--iso-grade",
-        "9",
-        "--transient",
-        "40",
-        "--periods",
-        "12",
-        "--steps",
-        "64",
-    ]);
+    let c9 = classify(&["--omega", &p9["x"], "--b", &p9["y"], "--iso-grade", "9"]);
     assert_eq!(
         p9["iso_kv"].parse::<f64>().unwrap(),
         c9["iso_kv"].as_f64().unwrap()
