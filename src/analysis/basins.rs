@@ -448,9 +448,10 @@ impl Recogniser {
         let captures = (0..catalogue.len())
             .map(|i| {
                 let a = &catalogue[i];
-                let (Some(x0), Some(n)) = (a.orbit, a.motion.period()) else {
+                // A confirmed orbit's section is its orbit profile's n points.
+                if a.orbit.is_none() || a.motion.period().is_none() {
                     return None;
-                };
+                }
                 let away: Vec<State> = catalogue
                     .iter()
                     .enumerate()
@@ -458,7 +459,7 @@ impl Recogniser {
                     .flat_map(|(_, b)| b.section.iter().copied())
                     .chain(others.iter().copied())
                     .collect();
-                capture(sys, &x0, n as usize, &away)
+                capture(sys, &a.section, &away)
             })
             .collect();
         let hits = catalogue

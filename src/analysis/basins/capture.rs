@@ -132,16 +132,13 @@ fn flow_all(sys: &GearSystem, states: &[State], periods: usize) -> Option<Vec<St
     Some(out)
 }
 
-/// The capture region of the stable period-`n` orbit through `x0` (a point on the section),
-/// kept away from the orbit points `others`; `None` when the orbit is not a contraction or
-/// no level of the ladder passes.
-pub fn capture(sys: &GearSystem, x0: &State, n: usize, others: &[State]) -> Option<Capture> {
-    let n = n.max(1);
-    let mut points = Vec::with_capacity(n);
-    let mut x = *x0;
-    for _ in 0..n {
-        points.push(x);
-        x = flow_all(sys, &[x], 1)?[0];
+/// The capture region of the stable orbit whose n section points are `points` (its orbit
+/// profile's, in order from the shooting state), kept away from the orbit points `others`;
+/// `None` when the orbit is not a contraction or no level of the ladder passes.
+pub fn capture(sys: &GearSystem, points: &[State], others: &[State]) -> Option<Capture> {
+    let n = points.len();
+    if n == 0 {
+        return None;
     }
     let scale = points
         .iter()
@@ -151,7 +148,7 @@ pub fn capture(sys: &GearSystem, x0: &State, n: usize, others: &[State]) -> Opti
     let mut forms = Vec::with_capacity(n);
     let mut levels = Vec::with_capacity(n);
     let mut ratio = Vec::with_capacity(n);
-    for p in &points {
+    for p in points {
         let (_, m) = flow_with_monodromy(sys, p, n);
         let q = lyapunov_form(&m)?;
         let chol = q.cholesky()?;
@@ -183,7 +180,7 @@ pub fn capture(sys: &GearSystem, x0: &State, n: usize, others: &[State]) -> Opti
         ratio.push(rho);
     }
     Some(Capture {
-        points,
+        points: points.to_vec(),
         forms,
         levels,
         ratio,
